@@ -1,0 +1,89 @@
+cmake_minimum_required(VERSION 3.25)
+project(flocksim VERSION 0.1.0 LANGUAGES CXX)
+
+set(FLOCKSIM_TOP_LEVEL OFF)
+if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
+  set(FLOCKSIM_TOP_LEVEL ON)
+endif()
+
+if(FLOCKSIM_TOP_LEVEL)
+  option(FLOCKSIM_BUILD_TESTS "Build the GoogleTest suites" ON)
+  option(FLOCKSIM_BUILD_BENCHMARKS "Build the Google Benchmark target" ON)
+  option(FLOCKSIM_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+endif()
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(Threads REQUIRED)
+
+add_library(flocksim
+  src/core/rng.cpp
+  src/world/world.cpp
+  src/core/spatial_grid.cpp
+  src/sensing/sensing.cpp
+  src/sensing/medium.cpp
+  src/world/simulation.cpp
+  src/controllers/registry.cpp
+  src/controllers/leader_flocking.cpp
+  src/scenario/scenario.cpp
+  src/scenario/deployment.cpp
+  src/batch/batch.cpp
+  src/batch/statistics.cpp
+  src/io/output.cpp
+)
+add_library(flocksim::flocksim ALIAS flocksim)
+target_include_directories(flocksim PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:include>)
+target_link_libraries(flocksim
+  PUBLIC Eigen3::Eigen
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json fmt::fmt Threads::Threads)
+target_compile_options(flocksim PRIVATE -Wall -Wextra -Wpedantic
+  $<$<BOOL:${FLOCKSIM_WARNINGS_AS_ERRORS}>:-Werror>)
+set_target_properties(flocksim PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_definitions(flocksim PRIVATE
+  FLOCKSIM_SCENARIO_DIR="${CMAKE_CURRENT_SOURCE_DIR}/scenarios")
+
+add_executable(flocksim_cli apps/flocksim/main.cpp)
+set_target_properties(flocksim_cli PROPERTIES OUTPUT_NAME flocksim)
+target_link_libraries(flocksim_cli PRIVATE flocksim CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+target_compile_options(flocksim_cli PRIVATE -Wall -Wextra -Wpedantic
+  $<$<BOOL:${FLOCKSIM_WARNINGS_AS_ERRORS}>:-Werror>)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS flocksim flocksim_cli EXPORT flocksimTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/flocksim DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT flocksimTargets NAMESPACE flocksim:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flocksim)
+configure_package_config_file(cmake/flocksimConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/flocksimConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flocksim)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/flocksimConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/flocksimConfig.cmake
+  ${CMAKE_CURRENT_BINARY_DIR}/flocksimConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flocksim)
+install(DIRECTORY scenarios DESTINATION ${CMAKE_INSTALL_DATADIR}/flocksim)
+
+if(FLOCKSIM_TOP_LEVEL AND FLOCKSIM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(FLOCKSIM_TOP_LEVEL AND FLOCKSIM_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,161 @@
+// flocksim command-line interface: run, mc, validate, list.
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "flocksim/batch.hpp"
+#include "flocksim/output.hpp"
+#include "flocksim/registry.hpp"
+#include "flocksim/scenario.hpp"
+
+namespace fs = std::filesystem;
+using namespace flocksim;
+
+namespace {
+
+// Exit codes: 0 the command did its job (a run that misses the goal is still a
+// result), 1 an internal or I/O failure, 2 bad input (arguments or scenario).
+constexpr int kExitBadInput = 2;
+constexpr int kExitFailure = 1;
+
+void print_issues(const ScenarioError& e) {
+  for (const auto& issue : e.issues()) std::cerr << "error: " << issue.str() << '\n';
+  std::cerr << fmt::format("{} error{} found\n", e.issues().size(), e.issues().size() == 1 ? "" : "s");
+}
+
+std::string default_out(const Scenario& s, const std::string& suffix) {
+  std::string name = s.model.name;
+  for (char& c : name)
+    if (c == '/' || c == ' ') c = '_';
+  return (fs::path("runs") / (name + suffix)).string();
+}
+
+std::string fmt_opt(const std::optional<double>& v, const char* unit) {
+  return v ? fmt::format("{:.1f} {}", *v, unit) : std::string("—");
+}
+
+int cmd_run(const std::string& path, std::optional<std::uint64_t> seed_opt, std::string out) {
+  const Scenario scenario = load_scenario_file(path);
+  const std::uint64_t seed = seed_opt.value_or(scenario.seed);
+  if (out.empty()) out = default_out(scenario, fmt::format("-seed{}", seed));
+  draw_deployment(scenario, seed);  // fail on a bad deployment before creating anything
+  fs::create_directories(out);
+  const std::string summary_path = (fs::path(out) / "summary.json").string();
+  TrajectoryWriter log((fs::path(out) / "trajectory.csv").string());
+  const RunSummary s = run_once(scenario, seed, &log);
+  log.commit();
+  write_file_atomic(summary_path, run_summary_json(s));
+  std::cout << fmt::format("{}  seed {}  {}  end={}  steps={}  time_to_goal={}  collisions={}  min_clearance={:.2f} m  "
+                           "gathered={:.0f}%  wall={:.2f} ms\n",
+                           s.scenario, s.seed, s.success ? "SUCCESS" : "FAILURE", s.end_reason, s.steps,
+                           fmt_opt(s.time_to_goal, "s"), s.collisions, s.min_clearance, 100 * s.gathered_fraction,
+                           1e3 * s.wall_time);
+  std::cout << "wrote " << out << "/trajectory.csv and " << summary_path << '\n';
+  return 0;
+}
+
+int cmd_mc(const std::string& path, int runs, std::optional<std::uint64_t> seed_opt, int threads, std::string out) {
+  const Scenario scenario = load_scenario_file(path);
+  const std::uint64_t seed = seed_opt.value_or(scenario.seed);
+  if (out.empty()) out = default_out(scenario, "-mc");
+  fs::create_directories(out);
+  const bool tty = isatty(STDERR_FILENO) != 0;
+  std::mutex print_mutex;
+  auto progress = [&](int done, int total) {
+    if (!tty) return;
+    std::lock_guard lock(print_mutex);
+    const int width = 30, filled = total > 0 ? done * width / total : width;
+    std::fprintf(stderr, "\r[%s%s] %d/%d runs", std::string(filled, '#').c_str(),
+                 std::string(width - filled, ' ').c_str(), done, total);
+    if (done == total) std::fprintf(stderr, "\n");
+  };
+  const McSummary mc = run_batch(scenario, runs, seed, threads, progress);
+  const std::string summary_path = (fs::path(out) / "mc_summary.json").string();
+  write_file_atomic(summary_path, mc_summary_json(mc));
+  std::cout << fmt::format(
+      "{:<24} {:>5} {:>9} {:>17} {:>10} {:>10} {:>10} {:>12} {:>12}\n", "scenario", "runs", "success",
+      "95% CI", "ttg mean", "ttg p95", "min clr", "gathered", "wall/run");
+  std::cout << fmt::format("{:<24} {:>5} {:>9} {:>17} {:>10} {:>10} {:>10} {:>11.0f}% {:>9.2f} ms\n", mc.scenario,
+                           mc.runs, fmt::format("{}/{}", mc.successes, mc.runs),
+                           fmt::format("[{:.2f}, {:.2f}]", mc.success_ci95[0], mc.success_ci95[1]),
+                           fmt_opt(mc.ttg_mean, "s"), fmt_opt(mc.ttg_p95, "s"),
+                           fmt::format("{:.2f} m", mc.clearance_min), 100 * mc.gathered_fraction_mean,
+                           1e3 * mc.wall_per_run_mean);
+  std::cout << "wrote " << summary_path << '\n';
+  return 0;
+}
+
+int cmd_validate(const std::string& path) {
+  const Scenario scenario = load_scenario_file(path);
+  draw_deployment(scenario, scenario.seed);
+  std::cout << fmt::format("OK: {} ({}, {} robots, {} obstacles, dt {} s, max {} steps)\n", path,
+                           scenario.model.controller, scenario.model.robots.size(),
+                           scenario.model.world.obstacle_count(), scenario.model.dt, scenario.model.max_steps);
+  return 0;
+}
+
+int cmd_list() {
+  std::cout << "controllers:\n";
+  for (const auto& c : controller_registry()) std::cout << fmt::format("  {:<20} {}\n", c.name, c.description);
+  std::cout << "scenarios (" << shipped_scenario_dir() << "):\n";
+  for (const auto& s : shipped_scenarios()) std::cout << fmt::format("  {:<20} {}\n", s.name, s.description);
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"flocksim — flocking control of robot swarms (Cheng & Wang 2020, Kim 2023)"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "flocksim 0.1.0");
+
+  std::string scenario_path, out_dir;
+  std::optional<std::uint64_t> seed;
+  int runs = 20;
+  int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+
+  auto* run = app.add_subcommand("run", "Run one simulation; writes DIR/trajectory.csv and DIR/summary.json");
+  run->add_option("scenario", scenario_path, "Scenario YAML file")->required();
+  run->add_option("--seed", seed, "Run seed (default: the scenario's `seed:`)");
+  run->add_option("--out", out_dir, "Output directory (default: runs/<name>-seed<S>)");
+
+  auto* mc = app.add_subcommand("mc", "Monte-Carlo batch of independent runs; writes DIR/mc_summary.json");
+  mc->add_option("scenario", scenario_path, "Scenario YAML file")->required();
+  mc->add_option("--runs", runs, "Number of runs")->required()->check(CLI::Range(1, 10000000));
+  mc->add_option("--seed", seed, "Batch seed (default: the scenario's `seed:`)");
+  mc->add_option("--threads", threads, "Worker threads (results do not depend on it)")->check(CLI::Range(1, 1024));
+  mc->add_option("--out", out_dir, "Output directory (default: runs/<name>-mc)");
+
+  auto* validate = app.add_subcommand("validate", "Check a scenario file; prints every error found");
+  validate->add_option("scenario", scenario_path, "Scenario YAML file")->required();
+
+  auto* list = app.add_subcommand("list", "List the registered controllers and the shipped scenarios");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitBadInput;
+  }
+
+  try {
+    if (*run) return cmd_run(scenario_path, seed, out_dir);
+    if (*mc) return cmd_mc(scenario_path, runs, seed, threads, out_dir);
+    if (*validate) return cmd_validate(scenario_path);
+    if (*list) return cmd_list();
+  } catch (const ScenarioError& e) {
+    print_issues(e);
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return kExitFailure;
+  }
+  return kExitFailure;
+}

@@ -1,0 +1,69 @@
+// Single runs and Monte-Carlo batches, with their summaries.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "flocksim/scenario.hpp"
+#include "flocksim/simulation.hpp"
+
+namespace flocksim {
+
+class TrajectoryWriter;
+
+/// Per-run result (the content of summary.json).
+struct RunSummary {
+  std::string scenario;
+  std::uint64_t seed = 0;
+  bool success = false;
+  std::string end_reason;               ///< "goal", "collision" or "time_limit"
+  int collisions = 0;
+  int steps = 0;
+  std::optional<double> time_to_goal;   ///< s
+  double min_clearance = 0.0;           ///< m (finite: capped at a large value when no obstacle)
+  double mean_clearance = 0.0;          ///< m
+  double min_interrobot = 0.0;          ///< m
+  double gathered_fraction = 0.0;       ///< fraction of steps with eq. (2) true
+  double gathering_fraction = 0.0;      ///< fraction of steps the leader ran Algorithm 2
+  double disconnected_fraction = 0.0;   ///< fraction of steps with G disconnected
+  long long messages = 0;               ///< messages delivered
+  double wall_time = 0.0;               ///< s
+};
+
+/// Runs one simulation of `scenario` with `seed`; logs every step to `log` if given.
+RunSummary run_once(const Scenario& scenario, std::uint64_t seed, TrajectoryWriter* log = nullptr);
+
+/// Seed of run `index` of a batch seeded `seed` (what per_run reports).
+std::uint64_t batch_run_seed(std::uint64_t seed, int index);
+
+/// Monte-Carlo batch summary (mc_summary.json).
+struct McSummary {
+  std::string scenario;
+  std::uint64_t seed = 0;
+  int runs = 0;
+  int threads = 1;
+  int successes = 0;
+  double success_rate = 0.0;
+  double success_ci95[2] = {0.0, 0.0};  ///< Wilson score interval
+  std::optional<double> ttg_mean, ttg_median, ttg_p95;  ///< time to goal over successful runs, s
+  double clearance_min = 0.0, clearance_mean = 0.0;     ///< of per-run min clearance, m
+  double gathered_fraction_mean = 0.0;
+  double wall_total = 0.0;         ///< s, whole batch
+  double wall_per_run_mean = 0.0;  ///< s
+  std::vector<RunSummary> per_run;
+};
+
+/// Runs `runs` independent runs on `threads` threads; results do not depend on
+/// `threads`. `progress(done, total)` is called from worker threads if set.
+McSummary run_batch(const Scenario& scenario, int runs, std::uint64_t seed, int threads,
+                    const std::function<void(int, int)>& progress = {});
+
+/// Wilson score interval for `successes` of `n` at 95 % (z = 1.96).
+std::pair<double, double> wilson_interval(int successes, int n, double z = 1.959963984540054);
+/// Linear-interpolated quantile q ∈ [0, 1] of `values` (copied and sorted).
+double quantile(std::vector<double> values, double q);
+
+}  // namespace flocksim

@@ -1,0 +1,58 @@
+// The controller contract: an observation in, a command and messages out.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "flocksim/core.hpp"
+#include "flocksim/messages.hpp"
+
+namespace flocksim {
+
+/// One sensed neighbour: identity and relative position (world-aligned axes).
+struct NeighbourReading {
+  int id = -1;
+  Vec3 relative_position{0, 0, 0};  ///< neighbour − self, m
+  double distance = 0.0;            ///< ‖relative_position‖, m
+};
+
+/// Everything a robot's controller may know at one step: nothing else.
+struct Observation {
+  int self = -1;          ///< own robot id
+  int step = 0;           ///< step index k
+  double time = 0.0;      ///< k·dt, s
+  double dt = 1.0;        ///< control period, s
+  std::optional<Vec3> position;  ///< own position, only if the robot can localise itself, m
+  std::vector<NeighbourReading> neighbours;  ///< robots sensed (range + line of sight), by ascending id
+  std::vector<Vec3> obstacle_echoes;         ///< sonar returns relative to self (obstacle point − self), m
+  std::span<const Message> inbox;            ///< messages delivered this step
+};
+
+/// Motion command for one control period.
+struct Command {
+  Vec3 velocity{0, 0, 0};  ///< holonomic velocity s·c, m/s
+};
+
+/// What a controller returns each step.
+struct Decision {
+  Command command;
+  std::vector<Message> outbox;  ///< sender is filled in by the medium
+};
+
+/// A robot's on-board controller. Holds only its own memory; gets the world
+/// only through the Observation it is handed.
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  /// Decides this step's command and outgoing messages from the observation.
+  virtual Decision decide(const Observation& obs) = 0;
+  /// Writes the controller's loggable state, one value per status column of its
+  /// registry entry (e.g. gathering flag, mode, hop count, parent).
+  virtual void status(std::span<double> out) const = 0;
+};
+
+}  // namespace flocksim

@@ -1,0 +1,139 @@
+// Method B — leader-based 3D flocking (Kim 2023, SPEC B.1–B.6).
+#pragma once
+
+#include <map>
+#include <set>
+#include <vector>
+
+#include "flocksim/controller.hpp"
+#include "flocksim/model.hpp"
+
+namespace flocksim {
+
+/// Circling direction r_C of SPEC B.6: unit, in the vertical plane through the
+/// leader and the goal (normal N = (d₂, −d₁, 0)), perpendicular to r_N, with
+/// N·(r_C × r_N) < 0. Finite in every degenerate case (see docs/method-b.md).
+/// r_N = leader − closest obstacle point, d = goal − leader, both in metres.
+Vec3 circling_direction(const Vec3& r_n, const Vec3& d);
+
+/// Leader motion modes of SPEC B.6.
+enum class LeaderMotion { Seek = 0, Circle = 1, Escape = 2 };
+
+/// Reactive leader guidance of SPEC B.6 (goal seeking, circling in the vertical
+/// plane, exit conditions eqs. 22–23 and the clear-line test, emergency escape).
+class LeaderGuidance {
+ public:
+  struct Params {
+    double max_speed = 3.0;       ///< S_N, m/s
+    double circling_speed = 3.0;  ///< speed while circling, m/s
+    double dt = 1.0;              ///< s
+    double safety_margin = 21.0;  ///< SM = L_R + ε, m
+    double escape_radius = 10.0;  ///< η·F_R, m
+    double sonar_range = 40.0;    ///< m
+  };
+  explicit LeaderGuidance(Params p) : p_(p) {}
+
+  /// Velocity command (m/s) for this step from the leader's position, the goal
+  /// and the sonar echoes (obstacle points relative to the leader, m).
+  Vec3 update(const Vec3& position, const Vec3& goal, const std::vector<Vec3>& echoes);
+  LeaderMotion mode() const { return mode_; }
+  /// R_c = SM + S_N·dt, m.
+  double circling_threshold() const { return p_.safety_margin + p_.max_speed * p_.dt; }
+
+ private:
+  bool line_to_goal_clear(const Vec3& position, const Vec3& goal, const std::vector<Vec3>& echoes) const;
+
+  Params p_;
+  LeaderMotion mode_ = LeaderMotion::Seek;
+  double circle_start_goal_distance_ = kInfinity;  // ‖u_N(k_o) − D‖
+  double previous_obstacle_distance_ = kInfinity;  // ‖r_N(k−1)‖
+};
+
+/// Follower modes of Algorithm 2.
+enum class FollowerMode { Flocking = 0, Building = 1, Waiting = 2, Travelling = 3, Holding = 4 };
+
+/// The leader u_N: guidance, the gathering trigger (eqs. 2–3), root of Algorithm 1.
+class KimLeader final : public Controller {
+ public:
+  KimLeader(const LeaderFlockingParams& params, const RobotSpec& self, int robot_count, const Vec3& goal, double dt);
+  Decision decide(const Observation& obs) override;
+  void status(std::span<double> out) const override;
+
+  bool gathering() const { return gathering_; }
+  int epoch() const { return epoch_; }
+  bool tree_ready() const { return tree_ready_; }
+  const LeaderGuidance& guidance() const { return guidance_; }
+  /// Descendants reported to the leader in the current epoch (all reachable followers once built).
+  const std::set<int>& descendants() const { return descendants_; }
+
+ private:
+  void start_gathering(Decision& out, int step);
+
+  LeaderFlockingParams p_;
+  RobotSpec self_;
+  int robot_count_;
+  Vec3 goal_;
+  double dt_;
+  LeaderGuidance guidance_;
+  bool gathering_ = false;
+  bool tree_ready_ = false;
+  int epoch_ = 0;
+  int gather_start_step_ = 0;
+  struct Heard {
+    int step = 0;
+    TreeAnnounceMsg msg;
+  };
+  std::map<int, Heard> announces_;  // latest tree heartbeat per follower, this epoch
+  std::set<int> descendants_;
+};
+
+/// A follower u_i: velocity matching (eq. 26) and Algorithms 1–2 by messages.
+class KimFollower final : public Controller {
+ public:
+  KimFollower(const LeaderFlockingParams& params, const RobotSpec& self, int leader_id, double dt);
+  Decision decide(const Observation& obs) override;
+  void status(std::span<double> out) const override;
+
+  FollowerMode mode() const { return mode_; }
+  int epoch() const { return epoch_; }
+  /// Hop count to the leader in the current tree, -1 if unknown (∞).
+  int hops() const { return hops_; }
+  /// Parent in the current tree, -1 if none.
+  int parent() const { return parent_; }
+  /// Children: followers whose current heartbeat names this robot as parent.
+  std::vector<int> children() const;
+  /// All descendants known from the convergecast, ascending.
+  std::vector<int> descendants() const;
+  /// Descendants that have met this robot in the current epoch.
+  const std::set<int>& met() const { return met_; }
+  /// Robot currently travelled to (Algorithm 2), -1 if none.
+  int target() const { return target_; }
+
+ private:
+  void reset_tree(int epoch);
+
+  LeaderFlockingParams p_;
+  RobotSpec self_;
+  int leader_id_;
+  double dt_;
+  double meeting_distance_;
+  FollowerMode mode_ = FollowerMode::Flocking;
+  int epoch_ = 0;
+  int hops_ = -1;
+  int parent_ = -1;
+  bool tree_ready_ = false;
+  bool rebuild_requested_ = false;
+  int target_ = -1;
+  Vec3 last_leader_velocity_{0, 0, 0};
+  int last_command_step_ = -1000000;
+  int last_relayed_command_ = -1;
+  struct Heard {
+    int step = 0;
+    TreeAnnounceMsg msg;
+  };
+  std::map<int, Heard> announces_;  // latest tree heartbeat per robot, this epoch
+  std::set<int> met_;
+  bool hops_changed_ = false;
+};
+
+}  // namespace flocksim

@@ -1,0 +1,60 @@
+// Message payloads carried by the communication medium.
+#pragma once
+
+#include <variant>
+#include <vector>
+
+#include "flocksim/core.hpp"
+
+namespace flocksim {
+
+/// Receiver id meaning "every robot in range" (a local broadcast).
+inline constexpr int kBroadcast = -1;
+
+/// Leader → followers each step: the leader's own command (eq. 26) and swarm mode.
+struct LeaderCommandMsg {
+  int seq = 0;               ///< step at which the leader issued the command
+  Vec3 velocity{0, 0, 0};    ///< s_N(k)·c_N(k), m/s
+  bool gathering = false;    ///< true while Algorithm 2 runs (leader stopped)
+  int epoch = 0;             ///< tree epoch the gathering belongs to
+};
+
+/// Algorithm 1: "my hop count to the leader in tree epoch `epoch` is `hops`".
+struct HopsMsg {
+  int epoch = 0;
+  int hops = 0;
+};
+
+/// Periodic tree heartbeat of a follower: registers with its parent and
+/// convergecasts its descendant set; also tells travellers the next hop.
+struct TreeAnnounceMsg {
+  int epoch = 0;
+  int hops = 0;
+  int parent = -1;                   ///< parent id in the tree, -1 if none yet
+  Vec3 parent_offset{0, 0, 0};       ///< sensed position of the parent relative to the sender, m
+  bool parent_offset_valid = false;  ///< false if the parent is not currently sensed
+  std::vector<int> descendants;      ///< ids of all descendants (children included), ascending
+};
+
+/// Leader → everyone (flooded): the tree of `epoch` is complete, start Algorithm 2.
+struct TreeReadyMsg {
+  int epoch = 0;
+};
+
+/// Follower → leader (flooded): a tree link of `epoch` broke, please rebuild.
+struct RebuildRequestMsg {
+  int epoch = 0;
+  int origin = -1;  ///< id of the follower that detected the break
+};
+
+/// Any message body the medium can carry.
+using Payload = std::variant<LeaderCommandMsg, HopsMsg, TreeAnnounceMsg, TreeReadyMsg, RebuildRequestMsg>;
+
+/// One message. The medium fills `sender`; receivers see it unchanged.
+struct Message {
+  int sender = -1;
+  int receiver = kBroadcast;  ///< robot id, or kBroadcast
+  Payload payload;
+};
+
+}  // namespace flocksim

@@ -1,0 +1,79 @@
+// The immutable model of a run: world, robots, communication, method parameters.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "flocksim/core.hpp"
+#include "flocksim/world.hpp"
+
+namespace flocksim {
+
+/// Physical and sensing parameters of one robot.
+struct RobotSpec {
+  int id = 0;                  ///< index in Model::robots, 0..N-1
+  bool leader = false;         ///< the (single) leader of a leader-based method
+  bool localised = false;      ///< can measure its own world position
+  double max_speed = 3.0;      ///< speed limit S_i, m/s, > 0
+  double sensing_range = 10.0; ///< neighbour sensing range, m, > 0 (needs line of sight)
+  double comm_range = 10.0;    ///< radio range, m, > 0 (needs line of sight)
+  double sonar_range = 0.0;    ///< obstacle sonar range, m, 0 = no sonar
+  double body_radius = 0.5;    ///< collision radius, m, >= 0
+};
+
+/// Message medium settings (SPEC B.2): delivery after 1 + delay_steps steps.
+struct CommsConfig {
+  int delay_steps = 0;            ///< extra delay, steps, >= 0 (0: sent at k, read at k+1)
+  double loss_probability = 0.0;  ///< independent drop probability per delivery, [0, 1]
+};
+
+/// How initial positions are drawn (SPEC B.7).
+struct Deployment {
+  Vec3 leader_position{0, 0, 0};      ///< leader start, m
+  double follower_half_width = 5.0;   ///< followers uniform in leader ± this cube, m, > 0
+  int max_redraws = 1000;             ///< attempts to find a connected, collision-free draw, >= 1
+  std::vector<Vec3> positions;        ///< explicit positions for every robot (overrides drawing) if non-empty
+};
+
+/// Mission given to the robot(s) that know it (the leader in Method B).
+struct Mission {
+  std::optional<Vec3> goal;      ///< goal D, m
+  double goal_tolerance = 3.0;   ///< run succeeds when the leader is within this of D, m, > 0
+};
+
+/// Parameters of leader-based flocking (Method B, SPEC B.3–B.6).
+struct LeaderFlockingParams {
+  double follower_range = 10.0;   ///< F_R, m: bounds every neighbour link
+  double leader_range = 20.0;     ///< L_R, m, > F_R: leader sensing/comm range
+  double eta = 1.0;               ///< η in eq. (2), (0, 1]
+  double epsilon = 1.0;           ///< ε hysteresis of eq. (3) and safety margin SM = L_R + ε, m, > 0
+  double sonar_range = 40.0;      ///< leader sonar range, m, > SM + S_N·dt
+  double meeting_distance = 0.0;  ///< "met" radius of Algorithm 2, m; 0 means S·dt
+  double circling_speed = 0.0;    ///< leader speed while circling, m/s; 0 means S_N
+  double gather_end_factor = 1.0; ///< gathering ends when all followers < factor·η·F_R (paper: 1)
+  int command_timeout_steps = 3;  ///< follower keeps the last leader command this many steps, then stops
+  int announce_expiry_steps = 3;  ///< tree heartbeats older than this are forgotten, steps
+  int tree_timeout_steps = 0;     ///< leader starts Algorithm 2 on a partial tree after this; 0 = 2N + 5
+  int gather_timeout_steps = 0;   ///< leader rebuilds the tree if gathering lasts longer; 0 = 20N + 60
+};
+
+/// The compiled, immutable description of a run (MuJoCo's mjModel in spirit).
+struct Model {
+  std::string name;                    ///< scenario name
+  std::string controller = "leader_flocking";  ///< registered controller name
+  double dt = 1.0;                     ///< step, s, > 0
+  int max_steps = 1000;                ///< time limit, steps, >= 1
+  double process_noise_sigma = 0.5;    ///< σ of the N(0, σ²I) position noise per step, m, >= 0
+  World world;
+  std::vector<RobotSpec> robots;       ///< N >= 2 robots
+  CommsConfig comms;
+  Deployment deployment;
+  Mission mission;
+  LeaderFlockingParams leader_flocking;
+
+  /// Index of the leader robot, or -1.
+  int leader_id() const;
+};
+
+}  // namespace flocksim

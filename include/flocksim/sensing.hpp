@@ -1,0 +1,59 @@
+// Sensors and the radio: what robots can know about each other and obstacles.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "flocksim/controller.hpp"
+#include "flocksim/model.hpp"
+#include "flocksim/spatial_grid.hpp"
+#include "flocksim/world.hpp"
+
+namespace flocksim {
+
+/// Robots j ≠ i with ‖p_j − p_i‖ < range and a clear line of sight (SPEC B.2),
+/// as relative readings in ascending id order. `grid` must index `positions`.
+void sense_neighbours(int i, double range, const std::vector<Vec3>& positions, const World& world,
+                      const SpatialGrid& grid, std::vector<int>& scratch, std::vector<NeighbourReading>& out);
+
+/// Active sonar: the closest boundary point of every obstacle within `range`,
+/// relative to `position`, nearest first (so out[0] is C_No − u_N).
+void sense_sonar(const Vec3& position, double range, const World& world, std::vector<Vec3>& out);
+
+/// True if the graph with an edge wherever ‖p_i − p_j‖ < link_range and the
+/// segment p_i–p_j is unobstructed is connected (the initialNetworkAssumption).
+bool neighbour_graph_connected(const std::vector<Vec3>& positions, double link_range, const World& world);
+
+/// The message medium: a message sent at step k reaches every receiver within the
+/// sender's comm range with line of sight (evaluated at send time), and is read at
+/// step k + 1 + delay_steps unless lost (independent Bernoulli per delivery).
+class Medium {
+ public:
+  Medium(const CommsConfig& config, int robot_count, std::uint64_t seed);
+
+  /// Queues `outbox` of `sender`, sent at `step` from the `positions` snapshot.
+  void send(int sender, std::vector<Message>& outbox, int step, const std::vector<Vec3>& positions,
+            const std::vector<RobotSpec>& robots, const World& world, const SpatialGrid& grid);
+  /// Moves the messages due at `step` into the inboxes (clearing the previous ones).
+  void deliver(int step);
+  /// Messages robot i reads at the current step.
+  std::span<const Message> inbox(int i) const;
+  /// Total deliveries so far (after loss).
+  long long delivered() const { return delivered_; }
+
+ private:
+  struct Pending {
+    int due_step;
+    int receiver;
+    Message message;
+  };
+  CommsConfig config_;
+  Rng rng_;
+  std::vector<Pending> pending_;          // in send order; stable partition keeps it deterministic
+  std::vector<std::vector<Message>> inboxes_;
+  std::vector<int> scratch_;
+  long long delivered_ = 0;
+};
+
+}  // namespace flocksim

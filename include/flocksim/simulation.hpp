@@ -1,0 +1,100 @@
+// The engine: one synchronous step over a Model and its mutable State.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "flocksim/controller.hpp"
+#include "flocksim/model.hpp"
+#include "flocksim/spatial_grid.hpp"
+
+namespace flocksim {
+
+class Medium;
+
+/// Why a run ended.
+enum class EndReason { Running, Goal, Collision, TimeLimit };
+/// Lower-case name of an EndReason ("running", "goal", "collision", "time_limit").
+const char* to_string(EndReason r);
+
+/// Running per-run metrics (SPEC "Metrics"), updated after every step.
+struct RunMetrics {
+  int steps = 0;                       ///< steps executed
+  EndReason end = EndReason::Running;
+  int collisions = 0;                  ///< robot–obstacle contact onsets
+  double first_collision_time = -1.0;  ///< s, -1 if none
+  double min_clearance = kInfinity;    ///< min over robots and steps of surface-to-surface distance, m
+  double clearance_sum = 0.0;          ///< Σ over steps of the per-step min clearance (for the mean)
+  double min_interrobot = kInfinity;   ///< min centre distance between two robots, m
+  int gathered_steps = 0;              ///< steps where eq. (2) held (ground truth)
+  int gathering_steps = 0;             ///< steps where the leader ran Algorithm 2
+  double time_to_goal = -1.0;          ///< s, -1 if the goal was not reached
+  int disconnected_steps = 0;          ///< steps where the neighbour graph G was disconnected
+};
+
+/// Mutable state of a run: poses, controller memory, message queues, RNGs.
+class Simulation {
+ public:
+  /// Draws the deployment from `seed` (throws DeploymentError) and builds controllers.
+  Simulation(const Model& model, std::uint64_t seed);
+  /// Starts from explicit initial positions (one per robot).
+  Simulation(const Model& model, std::uint64_t seed, std::vector<Vec3> initial_positions);
+  ~Simulation();
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  /// One step: sense → decide (all robots, same snapshot) → deliver messages →
+  /// integrate with process noise → metrics. No-op once finished().
+  void step();
+  /// Runs until the goal, a collision or the time limit.
+  void run();
+  /// True once the run has ended.
+  bool finished() const { return metrics_.end != EndReason::Running; }
+
+  const Model& model() const { return model_; }
+  std::uint64_t seed() const { return seed_; }
+  int step_index() const { return step_; }
+  double time() const { return step_ * model_.dt; }
+  const std::vector<Vec3>& positions() const { return positions_; }
+  /// Velocities applied in the last step (command after saturation), m/s.
+  const std::vector<Vec3>& velocities() const { return velocities_; }
+  const RunMetrics& metrics() const { return metrics_; }
+  /// Names of the controller status columns (same for every robot).
+  const std::vector<std::string>& status_columns() const { return status_columns_; }
+  /// Controller status of robot i after the last step.
+  std::span<const double> status(int i) const;
+  /// True if eq. (2) holds now (every follower within η·F_R of the leader).
+  bool gathered_now() const;
+  /// Number of messages delivered so far.
+  long long messages_delivered() const;
+
+ private:
+  void init(std::vector<Vec3> initial_positions);
+  void sense(int i, Observation& obs) const;
+  void update_metrics();
+  bool graph_connected() const;
+
+  const Model& model_;
+  std::uint64_t seed_;
+  int step_ = 0;
+  std::vector<Vec3> positions_;
+  std::vector<Vec3> velocities_;
+  std::vector<std::unique_ptr<Controller>> controllers_;
+  std::vector<Rng> noise_rngs_;
+  std::unique_ptr<Medium> medium_;
+  SpatialGrid grid_;
+  double grid_cell_ = 1.0;
+  std::vector<std::string> status_columns_;
+  std::vector<double> status_;  // N × columns
+  std::vector<bool> in_contact_;
+  RunMetrics metrics_;
+  // Scratch buffers reused every step to keep the hot path allocation-free.
+  std::vector<Observation> observations_;
+  std::vector<Decision> decisions_;
+  mutable std::vector<int> scratch_;
+};
+
+}  // namespace flocksim

@@ -1,0 +1,116 @@
+#include "flocksim/batch.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <exception>
+#include <mutex>
+#include <numeric>
+#include <thread>
+
+#include "flocksim/output.hpp"
+
+namespace flocksim {
+
+RunSummary run_once(const Scenario& scenario, std::uint64_t seed, TrajectoryWriter* log) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Simulation sim(scenario.model, seed, draw_deployment(scenario, seed));
+  if (log) log->write(sim);
+  while (!sim.finished()) {
+    sim.step();
+    if (log) log->write(sim);
+  }
+  const auto t1 = std::chrono::steady_clock::now();
+
+  const RunMetrics& m = sim.metrics();
+  RunSummary s;
+  s.scenario = scenario.model.name;
+  s.seed = seed;
+  s.end_reason = to_string(m.end);
+  s.success = m.end == EndReason::Goal && m.collisions == 0;
+  s.collisions = m.collisions;
+  s.steps = m.steps;
+  if (m.time_to_goal >= 0.0) s.time_to_goal = m.time_to_goal;
+  s.min_clearance = m.min_clearance;
+  s.mean_clearance = m.clearance_sum / std::max(1, m.steps + 1);
+  s.min_interrobot = m.min_interrobot;
+  const double steps = std::max(1, m.steps);
+  s.gathered_fraction = m.gathered_steps / steps;
+  s.gathering_fraction = m.gathering_steps / steps;
+  s.disconnected_fraction = m.disconnected_steps / steps;
+  s.messages = sim.messages_delivered();
+  s.wall_time = std::chrono::duration<double>(t1 - t0).count();
+  return s;
+}
+
+std::uint64_t batch_run_seed(std::uint64_t seed, int index) {
+  return derive_seed(seed, (1ULL << 42) + static_cast<std::uint64_t>(index));
+}
+
+McSummary run_batch(const Scenario& scenario, int runs, std::uint64_t seed, int threads,
+                    const std::function<void(int, int)>& progress) {
+  McSummary mc;
+  mc.scenario = scenario.model.name;
+  mc.seed = seed;
+  mc.runs = std::max(0, runs);
+  mc.threads = std::clamp(threads, 1, std::max(1, mc.runs));
+  mc.per_run.resize(mc.runs);
+
+  const auto t0 = std::chrono::steady_clock::now();
+  // Runs are claimed dynamically but each writes only its own slot and uses
+  // only its own seed, so the results cannot depend on the thread count.
+  std::atomic<int> next{0}, done{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  auto worker = [&] {
+    for (int i = next++; i < mc.runs; i = next++) {
+      try {
+        mc.per_run[i] = run_once(scenario, batch_run_seed(seed, i));
+      } catch (...) {
+        std::lock_guard lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+        next = mc.runs;
+      }
+      const int d = ++done;
+      if (progress) progress(d, mc.runs);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < mc.threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  mc.wall_total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  std::vector<double> ttg, clearance;
+  double wall_sum = 0.0, gathered_sum = 0.0;
+  for (const auto& r : mc.per_run) {
+    if (r.success) ++mc.successes;
+    if (r.success && r.time_to_goal) ttg.push_back(*r.time_to_goal);
+    if (std::isfinite(r.min_clearance)) clearance.push_back(r.min_clearance);
+    wall_sum += r.wall_time;
+    gathered_sum += r.gathered_fraction;
+  }
+  if (mc.runs > 0) {
+    mc.success_rate = static_cast<double>(mc.successes) / mc.runs;
+    const auto [lo, hi] = wilson_interval(mc.successes, mc.runs);
+    mc.success_ci95[0] = lo;
+    mc.success_ci95[1] = hi;
+    mc.wall_per_run_mean = wall_sum / mc.runs;
+    mc.gathered_fraction_mean = gathered_sum / mc.runs;
+  }
+  if (!ttg.empty()) {
+    mc.ttg_mean = std::accumulate(ttg.begin(), ttg.end(), 0.0) / ttg.size();
+    mc.ttg_median = quantile(ttg, 0.5);
+    mc.ttg_p95 = quantile(ttg, 0.95);
+  }
+  if (!clearance.empty()) {
+    mc.clearance_min = *std::min_element(clearance.begin(), clearance.end());
+    mc.clearance_mean = std::accumulate(clearance.begin(), clearance.end(), 0.0) / clearance.size();
+  } else {
+    mc.clearance_min = mc.clearance_mean = kInfinity;
+  }
+  return mc;
+}
+
+}  // namespace flocksim

@@ -1,0 +1,47 @@
+#include "flocksim/registry.hpp"
+
+#include <stdexcept>
+
+#include "flocksim/leader_flocking.hpp"
+
+namespace flocksim {
+
+int Model::leader_id() const {
+  for (const auto& r : robots)
+    if (r.leader) return r.id;
+  return -1;
+}
+
+namespace {
+
+// The factory is the one place that reads the Model on a controller's behalf:
+// it hands over only the robot's own spec, its method parameters and, to the
+// leader alone, the mission goal.
+std::unique_ptr<Controller> make_leader_flocking(const Model& model, int robot, std::uint64_t /*seed*/) {
+  const RobotSpec& self = model.robots.at(static_cast<std::size_t>(robot));
+  if (self.leader) {
+    if (!model.mission.goal) throw std::invalid_argument("leader_flocking: the mission has no goal");
+    return std::make_unique<KimLeader>(model.leader_flocking, self, static_cast<int>(model.robots.size()),
+                                       *model.mission.goal, model.dt);
+  }
+  return std::make_unique<KimFollower>(model.leader_flocking, self, model.leader_id(), model.dt);
+}
+
+}  // namespace
+
+const std::vector<ControllerInfo>& controller_registry() {
+  static const std::vector<ControllerInfo> registry = {
+      {"leader_flocking",
+       "Method B (Kim 2023): 3D leader-based flocking, velocity matching + distributed BFS-tree gathering",
+       {"gathering", "mode", "hops", "parent", "epoch"}, make_leader_flocking},
+  };
+  return registry;
+}
+
+const ControllerInfo* find_controller(std::string_view name) {
+  for (const auto& info : controller_registry())
+    if (info.name == name) return &info;
+  return nullptr;
+}
+
+}  // namespace flocksim

@@ -1,0 +1,127 @@
+#include "flocksim/output.hpp"
+
+#include <fmt/format.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+namespace flocksim {
+
+namespace {
+
+using nlohmann::ordered_json;
+
+// JSON has no inf/NaN: a non-finite figure (e.g. clearance with no obstacle) is null.
+ordered_json number_or_null(double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); }
+ordered_json number_or_null(const std::optional<double>& v) { return v ? number_or_null(*v) : ordered_json(nullptr); }
+
+ordered_json to_json(const RunSummary& s) {
+  ordered_json j;
+  j["scenario"] = s.scenario;
+  j["seed"] = s.seed;
+  j["success"] = s.success;
+  j["end_reason"] = s.end_reason;
+  j["collisions"] = s.collisions;
+  j["steps"] = s.steps;
+  j["time_to_goal_s"] = number_or_null(s.time_to_goal);
+  j["min_clearance_m"] = number_or_null(s.min_clearance);
+  j["mean_clearance_m"] = number_or_null(s.mean_clearance);
+  j["min_interrobot_m"] = number_or_null(s.min_interrobot);
+  j["gathered_fraction"] = s.gathered_fraction;
+  j["gathering_fraction"] = s.gathering_fraction;
+  j["disconnected_fraction"] = s.disconnected_fraction;
+  j["messages_delivered"] = s.messages;
+  j["wall_time_s"] = s.wall_time;
+  return j;
+}
+
+}  // namespace
+
+std::string run_summary_json(const RunSummary& s) { return to_json(s).dump(2) + "\n"; }
+
+std::string mc_summary_json(const McSummary& s) {
+  ordered_json j;
+  j["scenario"] = s.scenario;
+  j["seed"] = s.seed;
+  j["runs"] = s.runs;
+  j["threads"] = s.threads;
+  j["successes"] = s.successes;
+  j["success_rate"] = s.success_rate;
+  j["success_ci95"] = {s.success_ci95[0], s.success_ci95[1]};
+  j["time_to_goal_s"] = {{"mean", number_or_null(s.ttg_mean)},
+                         {"median", number_or_null(s.ttg_median)},
+                         {"p95", number_or_null(s.ttg_p95)}};
+  j["min_clearance_m"] = {{"min", number_or_null(s.clearance_min)}, {"mean", number_or_null(s.clearance_mean)}};
+  j["gathered_fraction_mean"] = s.gathered_fraction_mean;
+  j["wall_time_s"] = {{"total", s.wall_total}, {"per_run_mean", s.wall_per_run_mean}};
+  ordered_json runs = ordered_json::array();
+  for (const auto& r : s.per_run) runs.push_back(to_json(r));
+  j["per_run"] = std::move(runs);
+  return j.dump(2) + "\n";
+}
+
+void write_file_atomic(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write " + tmp + ": " + std::strerror(errno));
+    out << text;
+    out.flush();
+    if (!out) throw std::runtime_error("error writing " + tmp);
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+TrajectoryWriter::TrajectoryWriter(std::string path) : path_(std::move(path)), partial_(path_ + ".partial") {
+  file_ = std::fopen(partial_.c_str(), "wb");
+  if (!file_) throw std::runtime_error("cannot write " + partial_ + ": " + std::strerror(errno));
+}
+
+TrajectoryWriter::~TrajectoryWriter() {
+  if (file_) {
+    std::fclose(file_);
+    std::remove(partial_.c_str());
+  }
+}
+
+void TrajectoryWriter::write(const Simulation& sim) {
+  buffer_.clear();
+  if (!header_written_) {
+    buffer_ += "step,time,robot,leader,x,y,z,vx,vy,vz,speed,clearance";
+    for (const auto& c : sim.status_columns()) buffer_ += "," + c;
+    buffer_ += '\n';
+    header_written_ = true;
+  }
+  const auto& robots = sim.model().robots;
+  const auto& world = sim.model().world;
+  for (std::size_t i = 0; i < sim.positions().size(); ++i) {
+    const Vec3& p = sim.positions()[i];
+    const Vec3& v = sim.velocities()[i];
+    const double clearance = world.clearance(p) - robots[i].body_radius;
+    fmt::format_to(std::back_inserter(buffer_), "{},{:.3f},{},{},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},", sim.step_index(),
+                   sim.time(), i, robots[i].leader ? 1 : 0, p.x(), p.y(), p.z(), v.x(), v.y(), v.z(), v.norm());
+    // No obstacle at all: clearance is unbounded, logged as empty.
+    if (std::isfinite(clearance)) fmt::format_to(std::back_inserter(buffer_), "{:.6f}", clearance);
+    for (double s : sim.status(static_cast<int>(i))) fmt::format_to(std::back_inserter(buffer_), ",{:g}", s);
+    buffer_ += '\n';
+  }
+  if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size())
+    throw std::runtime_error("error writing " + partial_);
+}
+
+void TrajectoryWriter::commit() {
+  if (!file_) return;
+  if (std::fclose(file_) != 0) {
+    file_ = nullptr;
+    throw std::runtime_error("error closing " + partial_);
+  }
+  file_ = nullptr;
+  std::filesystem::rename(partial_, path_);
+}
+
+}  // namespace flocksim

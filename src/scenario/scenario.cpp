@@ -1,0 +1,879 @@
+// Scenario loader: YAML text → validated Model. Every problem is collected with
+// its file position and key path before anything is thrown, so a user fixes a
+// file in one pass instead of one error per run.
+#include "flocksim/scenario.hpp"
+
+#include <fmt/core.h>
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <climits>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <initializer_list>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <string_view>
+#include <system_error>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "flocksim/registry.hpp"
+
+namespace flocksim {
+
+// ---------------------------------------------------------------------------
+// Issues and errors
+
+std::string ScenarioIssue::str() const {
+  std::string out = file;
+  if (line > 0) {
+    out += fmt::format(":{}", line);
+    if (column > 0) out += fmt::format(":{}", column);
+  }
+  if (!out.empty()) out += ": ";
+  if (!key_path.empty()) out += key_path + ": ";
+  out += message;
+  return out;
+}
+
+namespace {
+
+std::string join_issues(const std::vector<ScenarioIssue>& issues) {
+  if (issues.empty()) return "invalid scenario";
+  std::string out;
+  for (const auto& issue : issues) {
+    if (!out.empty()) out += '\n';
+    out += issue.str();
+  }
+  return out;
+}
+
+}  // namespace
+
+ScenarioError::ScenarioError(std::vector<ScenarioIssue> issues)
+    : std::runtime_error(join_issues(issues)), issues_(std::move(issues)) {}
+
+ScenarioIssue Scenario::issue_at(const std::string& key_path, std::string message) const {
+  ScenarioIssue issue{path, 0, 0, key_path, std::move(message)};
+  // Walk up "a.b[2].c" → "a.b[2]" → "a.b" → "a" until some level was written
+  // in the file; defaulted keys are thus reported at the section that lacks them.
+  std::string probe = key_path;
+  while (!probe.empty()) {
+    if (const auto it = marks.find(probe); it != marks.end()) {
+      issue.line = it->second.first;
+      issue.column = it->second.second;
+      break;
+    }
+    const auto cut = probe.find_last_of(".[");
+    probe.resize(cut == std::string::npos ? 0 : cut);
+  }
+  return issue;
+}
+
+namespace {
+
+// ---------------------------------------------------------------------------
+// Small helpers
+
+std::string lower(std::string_view s) {
+  std::string out(s);
+  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
+std::size_t levenshtein(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+/// The closest of `candidates` to `word` if it is a plausible typo: edit distance
+/// <= 2 or <= a third of the word, and not a rewrite of the whole word (so "x"
+/// does not suggest "dt"). Case is ignored, so "ETA" suggests "eta".
+std::optional<std::string> suggest(std::string_view word, const std::vector<std::string>& candidates) {
+  const std::string w = lower(word);
+  std::optional<std::string> best;
+  std::size_t best_distance = SIZE_MAX;
+  for (const auto& candidate : candidates) {
+    const std::size_t d = levenshtein(w, lower(candidate));
+    const std::size_t allowed = std::max<std::size_t>(2, w.size() / 3);
+    if (d <= allowed && d < w.size() && d < best_distance) {
+      best = candidate;
+      best_distance = d;
+    }
+  }
+  return best;
+}
+
+std::string join(const std::vector<std::string>& words) {
+  std::string out;
+  for (const auto& w : words) out += (out.empty() ? "" : ", ") + w;
+  return out;
+}
+
+std::string child(const std::string& path, std::string_view key) {
+  return path.empty() ? std::string(key) : path + "." + std::string(key);
+}
+
+std::string indexed(const std::string& path, std::size_t i) { return fmt::format("{}[{}]", path, i); }
+
+std::string format_number(double v) { return fmt::format("{}", v); }
+
+std::string format_vec(const Vec3& v) {
+  return fmt::format("[{}, {}, {}]", format_number(v.x()), format_number(v.y()), format_number(v.z()));
+}
+
+/// What a node holds, for "expected X, got Y" messages.
+std::string describe(const YAML::Node& node) {
+  switch (node.Type()) {
+    case YAML::NodeType::Scalar:
+      return node.Tag() == "!" ? fmt::format("the quoted string '{}'", node.Scalar())
+                               : fmt::format("'{}'", node.Scalar());
+    case YAML::NodeType::Sequence:
+      return fmt::format("a list of {} item{}", node.size(), node.size() == 1 ? "" : "s");
+    case YAML::NodeType::Map:
+      return "a map";
+    case YAML::NodeType::Null:
+    case YAML::NodeType::Undefined:
+      break;
+  }
+  return "nothing";
+}
+
+/// A plain (unquoted) scalar: quoted values are strings in YAML, so `dt: "1"`
+/// is a type error rather than silently a number.
+bool plain_scalar(const YAML::Node& node) { return node.IsScalar() && node.Tag() != "!"; }
+
+std::optional<double> parse_double(std::string_view text) {
+  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
+  double value = 0.0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (ec != std::errc() || end != text.data() + text.size() || text.empty()) return std::nullopt;
+  return value;
+}
+
+/// An integer; one too large for `long long` saturates so range checks report it.
+std::optional<long long> parse_integer(std::string_view text) {
+  if (!text.empty() && text.front() == '+') text.remove_prefix(1);
+  long long value = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (text.empty() || end != text.data() + text.size()) return std::nullopt;
+  if (ec == std::errc::result_out_of_range) return text.front() == '-' ? LLONG_MIN : LLONG_MAX;
+  if (ec != std::errc()) return std::nullopt;
+  return value;
+}
+
+bool mark_known(const YAML::Mark& m) { return m.line >= 0 && m.column >= 0; }
+
+/// A value read from the file (or its default), with what is needed to report
+/// a later range or cross-field check at the right place.
+template <class T>
+struct Field {
+  std::string path;
+  T value{};
+  bool given = false;   ///< written in the file
+  bool ok = true;       ///< parsed and passed its checks (a default is ok unless a base was bad)
+  std::string text;     ///< as written, for "(got ...)"
+  int line = 0;         ///< 1-based position of the value, 0 if defaulted
+  int column = 0;
+};
+
+/// One map level of the document, with its keys checked against the schema.
+struct Section {
+  std::string path;
+  struct Entry {
+    YAML::Node key;
+    YAML::Node value;
+  };
+  std::vector<std::pair<std::string, Entry>> entries;
+
+  const Entry* find(std::string_view key) const {
+    for (const auto& [name, entry] : entries)
+      if (name == key) return &entry;
+    return nullptr;
+  }
+};
+
+constexpr long long kMaxRobots = 1'000'000;
+
+// ---------------------------------------------------------------------------
+// The loader
+
+class Loader {
+ public:
+  explicit Loader(Scenario& scenario) : scenario_(scenario) {}
+
+  std::vector<ScenarioIssue>& issues() { return issues_; }
+
+  void load(const YAML::Node& root);
+
+ private:
+  // --- reporting ---------------------------------------------------------
+
+  void add(int line, int column, std::string path, std::string message) {
+    issues_.push_back(ScenarioIssue{scenario_.path, line, column, std::move(path), std::move(message)});
+  }
+  void add(const YAML::Mark& mark, std::string path, std::string message) {
+    if (mark_known(mark))
+      add(mark.line + 1, mark.column + 1, std::move(path), std::move(message));
+    else
+      add_at(std::move(path), std::move(message));
+  }
+  /// At the key path's recorded mark or its nearest written parent.
+  void add_at(std::string path, std::string message) {
+    issues_.push_back(scenario_.issue_at(path, std::move(message)));
+  }
+  void record(const std::string& path, const YAML::Mark& mark) {
+    if (mark_known(mark)) scenario_.marks.emplace(path, std::make_pair(mark.line + 1, mark.column + 1));
+  }
+
+  /// Where to point for a problem with `value`: the value itself when it sits on
+  /// the key's line (a scalar or flow collection), else the key — yaml-cpp marks
+  /// an empty value or a block collection at the following line.
+  static YAML::Mark value_mark(const Section::Entry& e) {
+    const YAML::Mark v = e.value.Mark();
+    const YAML::Mark k = e.key.Mark();
+    if (!mark_known(k)) return v;
+    if (e.value.IsNull() || !mark_known(v)) return k;
+    if (e.value.IsScalar() || v.line == k.line) return v;
+    return k;
+  }
+
+  /// Marks `f` bad and reports `message` at its value (or its section if defaulted).
+  template <class T>
+  void report(Field<T>& f, std::string message) {
+    f.ok = false;
+    if (f.line > 0)
+      add(f.line, f.column, f.path, std::move(message));
+    else
+      add_at(f.path, std::move(message));
+  }
+  /// Same, appending the offending value: "must be > 0 (got -1)".
+  template <class T>
+  void fail(Field<T>& f, std::string_view message) {
+    const std::string got = f.given ? f.text : fmt::format("{} by default", f.text);
+    report(f, fmt::format("{} (got {})", message, got));
+  }
+  /// A range or cross-field check; skipped when the value is already known bad.
+  template <class T>
+  void check(Field<T>& f, bool condition, std::string_view message) {
+    if (f.ok && !condition) fail(f, message);
+  }
+
+  // --- structure ---------------------------------------------------------
+
+  /// Opens the map at `node` (absent or empty → no entries), records the marks of
+  /// its keys and reports keys that are not in `keys`, duplicated, or not names.
+  Section open(const YAML::Node& node, const YAML::Mark& where, const std::string& path,
+               const std::vector<std::string>& keys) {
+    Section section{path, {}};
+    if (!node.IsDefined() || node.IsNull()) return section;
+    if (!node.IsMap()) {
+      add(where, path, fmt::format("expected a map with keys {}, got {}", join(keys), describe(node)));
+      return section;
+    }
+    for (auto it = node.begin(); it != node.end(); ++it) {
+      const YAML::Node key = it->first;
+      if (!key.IsScalar()) {
+        add(key.Mark(), path, fmt::format("expected a key name, got {}", describe(key)));
+        continue;
+      }
+      const std::string name = key.Scalar();
+      const std::string key_path = child(path, name);
+      if (std::find(keys.begin(), keys.end(), name) == keys.end()) {
+        const auto hint = suggest(name, keys);
+        add(key.Mark(), key_path,
+            hint ? fmt::format("unknown key '{}' (did you mean '{}'?)", name, *hint)
+                 : fmt::format("unknown key '{}' (expected one of: {})", name, join(keys)));
+        continue;
+      }
+      if (const Section::Entry* first = section.find(name)) {
+        const YAML::Mark m = first->key.Mark();
+        add(key.Mark(), key_path, fmt::format("duplicate key '{}' (first given at line {})", name, m.line + 1));
+        continue;
+      }
+      record(key_path, key.Mark());
+      section.entries.emplace_back(name, Section::Entry{key, it->second});
+    }
+    return section;
+  }
+
+  Section open(const Section& parent, std::string_view key, const std::vector<std::string>& keys) {
+    const std::string path = child(parent.path, key);
+    if (const Section::Entry* e = parent.find(key)) return open(e->value, value_mark(*e), path, keys);
+    return Section{path, {}};
+  }
+
+  // --- scalar fields -----------------------------------------------------
+
+  /// Starts a field: the default, or the written value's text and position.
+  /// Returns the entry when the key was written.
+  template <class T>
+  const Section::Entry* start(const Section& s, std::string_view key, T fallback, Field<T>& f) {
+    f.path = child(s.path, key);
+    f.value = fallback;
+    const Section::Entry* e = s.find(key);
+    if (!e) {
+      if constexpr (std::is_arithmetic_v<T>) f.text = format_number(static_cast<double>(fallback));
+      return nullptr;
+    }
+    f.given = true;
+    f.text = e->value.IsScalar() ? e->value.Scalar() : describe(e->value);
+    const YAML::Mark m = value_mark(*e);
+    if (mark_known(m)) {
+      f.line = m.line + 1;
+      f.column = m.column + 1;
+    }
+    return e;
+  }
+
+  /// Reports a value of the wrong kind at the field's position.
+  template <class T>
+  void wrong_type(Field<T>& f, const YAML::Node& value, std::string_view expected) {
+    report(f, fmt::format("expected {}, got {}", expected, describe(value)));
+  }
+
+  /// Gives a key whose default depends on other keys its resolved value; the
+  /// default is only as good as the keys it came from.
+  static void derive(Field<double>& f, double value, bool bases_ok) {
+    if (f.given) return;
+    f.value = value;
+    f.text = format_number(value);
+    f.ok = bases_ok;
+  }
+
+  Field<double> number(const Section& s, std::string_view key, double fallback) {
+    Field<double> f;
+    const Section::Entry* e = start(s, key, fallback, f);
+    if (!e) return f;
+    const std::optional<double> v = plain_scalar(e->value) ? parse_double(e->value.Scalar()) : std::nullopt;
+    if (!v) {
+      wrong_type(f, e->value, "a number");
+    } else if (!std::isfinite(*v)) {
+      wrong_type(f, e->value, "a finite number");
+    } else {
+      f.value = *v;
+    }
+    return f;
+  }
+
+  /// An integer in [min, max] (the bounds also keep it inside `int`).
+  Field<long long> integer(const Section& s, std::string_view key, long long fallback, long long min,
+                           long long max = INT_MAX) {
+    Field<long long> f;
+    const Section::Entry* e = start(s, key, fallback, f);
+    if (!e) return f;
+    const std::optional<long long> v = plain_scalar(e->value) ? parse_integer(e->value.Scalar()) : std::nullopt;
+    if (!v) {
+      wrong_type(f, e->value, "an integer");
+      return f;
+    }
+    f.value = *v;
+    check(f, f.value >= min, fmt::format("must be >= {}", min));
+    check(f, f.value <= max, fmt::format("must be <= {}", max));
+    return f;
+  }
+
+  Field<std::string> string(const Section& s, std::string_view key, std::string fallback) {
+    Field<std::string> f;
+    const Section::Entry* e = start(s, key, fallback, f);
+    f.text = f.value;
+    if (!e) return f;
+    if (!e->value.IsScalar())
+      wrong_type(f, e->value, "a string");
+    else
+      f.value = e->value.Scalar();
+    return f;
+  }
+
+  /// [x, y, z] at `node`; element errors name `path[i]`.
+  std::optional<Vec3> vec3(const YAML::Node& node, const YAML::Mark& where, const std::string& path) {
+    if (!node.IsSequence() || node.size() != 3) {
+      add(where, path, fmt::format("expected a list of 3 numbers [x, y, z], got {}", describe(node)));
+      return std::nullopt;
+    }
+    Vec3 v;
+    bool ok = true;
+    for (std::size_t i = 0; i < 3; ++i) {
+      const YAML::Node item = node[i];
+      const std::string item_path = indexed(path, i);
+      record(item_path, item.Mark());
+      const std::optional<double> x = plain_scalar(item) ? parse_double(item.Scalar()) : std::nullopt;
+      if (!x || !std::isfinite(*x)) {
+        add(mark_known(item.Mark()) && !item.IsNull() ? item.Mark() : where, item_path,
+            fmt::format("expected a {}number, got {}", x ? "finite " : "", describe(item)));
+        ok = false;
+        continue;
+      }
+      v[static_cast<int>(i)] = *x;
+    }
+    if (!ok) return std::nullopt;
+    return v;
+  }
+
+  Field<Vec3> vector(const Section& s, std::string_view key, const Vec3& fallback) {
+    Field<Vec3> f;
+    const Section::Entry* e = start(s, key, fallback, f);
+    if (!e) {
+      f.text = format_vec(fallback);
+      return f;
+    }
+    if (const auto v = vec3(e->value, value_mark(*e), f.path)) {
+      f.value = *v;
+      f.text = format_vec(*v);
+    } else {
+      f.ok = false;
+    }
+    return f;
+  }
+
+  // --- sections ------------------------------------------------------------
+
+  void load_world(const Section& top);
+  void load_positions(const Section& deployment, int count, bool count_ok, double body_radius,
+                      bool body_radius_ok);
+  /// Reports `p` at `f` when it is inside, or within `body_radius` of, an obstacle.
+  void check_clear(Field<Vec3>& f, std::string_view what, double body_radius, bool body_radius_ok);
+  std::string obstacle_name(int world_index) const {
+    const auto i = static_cast<std::size_t>(world_index);
+    return i < obstacle_paths_.size() ? obstacle_paths_[i] : fmt::format("obstacle {}", world_index);
+  }
+
+  Scenario& scenario_;
+  std::vector<ScenarioIssue> issues_;
+  std::vector<std::string> obstacle_paths_;  ///< key path of each World obstacle (spheres first, then boxes)
+};
+
+void Loader::check_clear(Field<Vec3>& f, std::string_view what, double body_radius, bool body_radius_ok) {
+  if (!f.ok) return;
+  const World& world = scenario_.model.world;
+  const BoundaryPoint nearest = world.closest(f.value);
+  if (nearest.obstacle < 0) return;
+  const double radius = body_radius_ok ? body_radius : 0.0;
+  if (nearest.distance <= 0.0) {
+    fail(f, fmt::format("{} is inside obstacle {}", what, obstacle_name(nearest.obstacle)));
+  } else if (nearest.distance <= radius) {
+    fail(f, fmt::format("{} is within body_radius {} m of obstacle {} (clearance {} m)", what,
+                        format_number(radius), obstacle_name(nearest.obstacle), format_number(nearest.distance)));
+  }
+}
+
+void Loader::load_world(const Section& top) {
+  const Section world = open(top, "world", {"obstacles"});
+  const Section::Entry* list = world.find("obstacles");
+  std::vector<Sphere> spheres;
+  std::vector<Box> boxes;
+  std::vector<std::string> sphere_paths, box_paths;
+  const std::string list_path = "world.obstacles";
+  if (list && !list->value.IsNull()) {
+    if (!list->value.IsSequence()) {
+      add(value_mark(*list), list_path,
+          fmt::format("expected a list of obstacles (- sphere: ... or - box: ...), got {}", describe(list->value)));
+    } else {
+      for (std::size_t i = 0; i < list->value.size(); ++i) {
+        const YAML::Node item = list->value[i];
+        const std::string item_path = indexed(list_path, i);
+        record(item_path, item.Mark());
+        const YAML::Mark item_mark = mark_known(item.Mark()) && !item.IsNull() ? item.Mark() : value_mark(*list);
+        if (!item.IsMap() || item.size() != 1) {
+          add(item_mark, item_path,
+              fmt::format("expected a map with exactly one key, 'sphere' or 'box', got {}",
+                          item.IsMap() ? fmt::format("a map with {} keys", item.size()) : describe(item)));
+          continue;
+        }
+        const Section shape = open(item, item_mark, item_path, {"sphere", "box"});
+        if (shape.find("sphere")) {
+          const Section s = open(shape, "sphere", {"center", "radius"});
+          Field<Vec3> center = vector(s, "center", Vec3::Zero());
+          Field<double> radius = number(s, "radius", 0.0);
+          if (!center.given) report(center, "required key missing (sphere centre [x, y, z], m)");
+          if (!radius.given) report(radius, "required key missing (sphere radius, m, > 0)");
+          check(radius, radius.value > 0.0, "must be > 0");
+          if (center.ok && radius.ok) {
+            spheres.push_back(Sphere{center.value, radius.value});
+            sphere_paths.push_back(item_path);
+          }
+        } else if (shape.find("box")) {
+          const Section b = open(shape, "box", {"min", "max"});
+          Field<Vec3> lo = vector(b, "min", Vec3::Zero());
+          Field<Vec3> hi = vector(b, "max", Vec3::Zero());
+          if (!lo.given) report(lo, "required key missing (lower corner [x, y, z], m)");
+          if (!hi.given) report(hi, "required key missing (upper corner [x, y, z], m)");
+          if (lo.ok && hi.ok) {
+            check(hi, (hi.value.array() > lo.value.array()).all(),
+                  fmt::format("must be > min {} on every axis", format_vec(lo.value)));
+            if (hi.ok) {
+              boxes.push_back(Box{lo.value, hi.value});
+              box_paths.push_back(item_path);
+            }
+          }
+        }
+      }
+    }
+  }
+  // World numbers spheres first, then boxes; keep each one's key path so later
+  // messages ("goal is inside obstacle world.obstacles[2]") point into the file.
+  obstacle_paths_ = sphere_paths;
+  obstacle_paths_.insert(obstacle_paths_.end(), box_paths.begin(), box_paths.end());
+  try {
+    scenario_.model.world = World(std::move(spheres), std::move(boxes));
+  } catch (const std::exception& e) {
+    add_at(list_path, e.what());
+    obstacle_paths_.clear();
+  }
+}
+
+void Loader::load_positions(const Section& deployment, int count, bool count_ok, double body_radius,
+                            bool body_radius_ok) {
+  const Section::Entry* e = deployment.find("positions");
+  const std::string path = child(deployment.path, "positions");
+  if (!e || e->value.IsNull()) return;
+  if (!e->value.IsSequence()) {
+    add(value_mark(*e), path, fmt::format("expected a list of [x, y, z] positions, got {}", describe(e->value)));
+    return;
+  }
+  if (count_ok && e->value.size() != static_cast<std::size_t>(count)) {
+    add(value_mark(*e), path,
+        fmt::format("expected exactly swarm.count = {} positions (followers first, the leader last), got {}",
+                    count, e->value.size()));
+  }
+  std::vector<Vec3> positions;
+  bool ok = true;
+  for (std::size_t i = 0; i < e->value.size(); ++i) {
+    const YAML::Node item = e->value[i];
+    Field<Vec3> f;
+    f.path = indexed(path, i);
+    f.given = true;
+    record(f.path, item.Mark());
+    const YAML::Mark m = mark_known(item.Mark()) && !item.IsNull() ? item.Mark() : value_mark(*e);
+    if (mark_known(m)) {
+      f.line = m.line + 1;
+      f.column = m.column + 1;
+    }
+    const auto v = vec3(item, m, f.path);
+    if (!v) {
+      ok = false;
+      continue;
+    }
+    f.value = *v;
+    f.text = format_vec(*v);
+    check_clear(f, fmt::format("robot {} start", i), body_radius, body_radius_ok);
+    positions.push_back(*v);
+  }
+  if (ok) scenario_.model.deployment.positions = std::move(positions);
+}
+
+void Loader::load(const YAML::Node& root) {
+  Model& model = scenario_.model;
+  const std::vector<std::string> top_keys = {"name",  "description", "controller", "seed",    "time",
+                                             "world", "swarm",       "comms",      "mission", "leader_flocking"};
+  if (!root.IsMap()) {
+    add(root.Mark(), "",
+        fmt::format("the document must be a map of scenario keys ({}), got {}", join(top_keys), describe(root)));
+    return;
+  }
+  const Section top = open(root, root.Mark(), "", top_keys);
+
+  // --- identity ------------------------------------------------------------
+  Field<std::string> name = string(top, "name", std::filesystem::path(scenario_.path).stem().string());
+  // The description has no place in the Model (shipped_scenarios() reads it for
+  // listing) but is still type-checked here.
+  string(top, "description", "");
+  Field<std::string> controller = string(top, "controller", "leader_flocking");
+  if (controller.ok && !find_controller(controller.value)) {
+    std::vector<std::string> names;
+    for (const auto& info : controller_registry()) names.push_back(info.name);
+    const auto hint = suggest(controller.value, names);
+    report(controller, hint ? fmt::format("unknown controller '{}' (did you mean '{}'?)", controller.value, *hint)
+                            : fmt::format("unknown controller '{}' (registered: {})", controller.value, join(names)));
+  }
+  model.name = name.value;
+  model.controller = controller.value;
+
+  {
+    Field<long long> seed;
+    const Section::Entry* e = start(top, "seed", 1LL, seed);
+    // Seeds span the full unsigned 64-bit range, so they bypass integer().
+    if (e) {
+      const std::optional<long long> as_signed = plain_scalar(e->value) ? parse_integer(e->value.Scalar()) : std::nullopt;
+      std::string_view text = as_signed ? std::string_view(e->value.Scalar()) : std::string_view();
+      if (!text.empty() && text.front() == '+') text.remove_prefix(1);
+      std::uint64_t value = 0;
+      if (!as_signed) {
+        wrong_type(seed, e->value, "an integer >= 0");
+      } else if (*as_signed < 0) {
+        fail(seed, "must be >= 0");
+      } else if (std::from_chars(text.data(), text.data() + text.size(), value).ec != std::errc()) {
+        fail(seed, "must be < 2^64");
+      } else {
+        scenario_.seed = value;
+      }
+    }
+  }
+
+  // --- time ----------------------------------------------------------------
+  const Section time = open(top, "time", {"dt", "max_steps"});
+  Field<double> dt = number(time, "dt", 1.0);
+  check(dt, dt.value > 0.0, "must be > 0");
+  Field<long long> max_steps = integer(time, "max_steps", 1000, 1);
+  model.dt = dt.value;
+  model.max_steps = static_cast<int>(max_steps.value);
+
+  // --- world ---------------------------------------------------------------
+  load_world(top);
+
+  // --- leader_flocking (read early: follower_range sets several defaults) ---
+  const Section lf = open(top, "leader_flocking",
+                          {"follower_range", "leader_range", "eta", "epsilon", "sonar_range", "meeting_distance",
+                           "circling_speed", "gather_end_factor", "command_timeout_steps", "announce_expiry_steps",
+                           "tree_timeout_steps", "gather_timeout_steps"});
+  const LeaderFlockingParams lf_defaults;
+  Field<double> follower_range = number(lf, "follower_range", lf_defaults.follower_range);
+  check(follower_range, follower_range.value > 0.0, "must be > 0");
+  Field<double> leader_range = number(lf, "leader_range", lf_defaults.leader_range);
+  check(leader_range, leader_range.value > 0.0, "must be > 0");
+  if (follower_range.ok)
+    check(leader_range, leader_range.value > follower_range.value,
+          fmt::format("must be > follower_range = {}", format_number(follower_range.value)));
+  Field<double> eta = number(lf, "eta", lf_defaults.eta);
+  check(eta, eta.value > 0.0 && eta.value <= 1.0, "must be in (0, 1]");
+  Field<double> epsilon = number(lf, "epsilon", lf_defaults.epsilon);
+  check(epsilon, epsilon.value > 0.0, "must be > 0");
+  Field<double> sonar_range = number(lf, "sonar_range", lf_defaults.sonar_range);
+  check(sonar_range, sonar_range.value > 0.0, "must be > 0");
+  Field<double> meeting_distance = number(lf, "meeting_distance", 0.0);
+  Field<double> circling_speed = number(lf, "circling_speed", 0.0);
+  Field<double> gather_end_factor = number(lf, "gather_end_factor", lf_defaults.gather_end_factor);
+  check(gather_end_factor, gather_end_factor.value > 0.0 && gather_end_factor.value <= 1.0, "must be in (0, 1]");
+  Field<long long> command_timeout = integer(lf, "command_timeout_steps", lf_defaults.command_timeout_steps, 0);
+  Field<long long> announce_expiry = integer(lf, "announce_expiry_steps", lf_defaults.announce_expiry_steps, 1);
+  Field<long long> tree_timeout = integer(lf, "tree_timeout_steps", lf_defaults.tree_timeout_steps, 0);
+  Field<long long> gather_timeout = integer(lf, "gather_timeout_steps", lf_defaults.gather_timeout_steps, 0);
+
+  // --- swarm ---------------------------------------------------------------
+  const Section swarm = open(top, "swarm",
+                             {"count", "max_speed", "leader_max_speed", "body_radius", "process_noise_sigma",
+                              "deployment"});
+  Field<long long> count = integer(swarm, "count", 0, 2, kMaxRobots);
+  if (!count.given) {
+    count.ok = false;
+    add_at("swarm.count", "required key missing (number of robots N, >= 2)");
+  }
+  Field<double> max_speed = number(swarm, "max_speed", 3.0);
+  check(max_speed, max_speed.value > 0.0, "must be > 0");
+  Field<double> leader_max_speed = number(swarm, "leader_max_speed", 0.0);
+  derive(leader_max_speed, max_speed.value, max_speed.ok);
+  check(leader_max_speed, leader_max_speed.value > 0.0, "must be > 0");
+  Field<double> body_radius = number(swarm, "body_radius", 0.5);
+  check(body_radius, body_radius.value >= 0.0, "must be >= 0");
+  Field<double> sigma = number(swarm, "process_noise_sigma", 0.5);
+  check(sigma, sigma.value >= 0.0, "must be >= 0");
+  model.process_noise_sigma = sigma.value;
+
+  // --- derived leader_flocking defaults and cross-field checks -------------
+  // SPEC B.2/B.6: the sonar must see obstacles before the leader's safety
+  // margin SM = L_R + ε is crossed within one step at full speed.
+  if (leader_range.ok && epsilon.ok && leader_max_speed.ok && dt.ok) {
+    const double threshold = leader_range.value + epsilon.value + leader_max_speed.value * dt.value;
+    check(sonar_range, sonar_range.value > threshold,
+          fmt::format("must be > leader_range + epsilon + leader_max_speed*dt = {} (SPEC B.2)",
+                      format_number(threshold)));
+  }
+  derive(meeting_distance, max_speed.value * dt.value, max_speed.ok && dt.ok);
+  check(meeting_distance, meeting_distance.value > 0.0, "must be > 0");
+  derive(circling_speed, leader_max_speed.value, leader_max_speed.ok);
+  check(circling_speed, circling_speed.value > 0.0, "must be > 0");
+  if (leader_max_speed.ok)
+    check(circling_speed, circling_speed.value <= leader_max_speed.value,
+          fmt::format("must be <= leader_max_speed = {}", format_number(leader_max_speed.value)));
+
+  LeaderFlockingParams& params = model.leader_flocking;
+  params.follower_range = follower_range.value;
+  params.leader_range = leader_range.value;
+  params.eta = eta.value;
+  params.epsilon = epsilon.value;
+  params.sonar_range = sonar_range.value;
+  params.meeting_distance = meeting_distance.value;
+  params.circling_speed = circling_speed.value;
+  params.gather_end_factor = gather_end_factor.value;
+  params.command_timeout_steps = static_cast<int>(command_timeout.value);
+  params.announce_expiry_steps = static_cast<int>(announce_expiry.value);
+  params.tree_timeout_steps = static_cast<int>(tree_timeout.value);
+  params.gather_timeout_steps = static_cast<int>(gather_timeout.value);
+
+  // --- deployment ----------------------------------------------------------
+  const Section deployment = open(swarm, "deployment", {"leader", "follower_half_width", "max_redraws", "positions"});
+  Field<Vec3> leader_start = vector(deployment, "leader", Vec3::Zero());
+  Field<double> half_width = number(deployment, "follower_half_width", 0.0);
+  derive(half_width, follower_range.value / 2.0, follower_range.ok);
+  check(half_width, half_width.value > 0.0, "must be > 0");
+  Field<long long> max_redraws = integer(deployment, "max_redraws", 1000, 1);
+  check_clear(leader_start, "the leader start", body_radius.value, body_radius.ok);
+  load_positions(deployment, static_cast<int>(count.value), count.ok, body_radius.value, body_radius.ok);
+  model.deployment.leader_position = leader_start.value;
+  model.deployment.follower_half_width = half_width.value;
+  model.deployment.max_redraws = static_cast<int>(max_redraws.value);
+  if (!model.deployment.positions.empty()) {
+    // Explicit positions list the leader last; a separate `leader:` must agree
+    // so that no part of the library sees two different leader starts.
+    const Vec3& last = model.deployment.positions.back();
+    if (!leader_start.given)
+      model.deployment.leader_position = last;
+    else if (leader_start.ok && last != leader_start.value)
+      fail(leader_start, fmt::format("differs from the leader's explicit position (last entry of positions) {}",
+                                     format_vec(last)));
+  }
+
+  // --- comms ---------------------------------------------------------------
+  const Section comms = open(top, "comms", {"delay_steps", "loss_probability"});
+  Field<long long> delay = integer(comms, "delay_steps", 0, 0);
+  Field<double> loss = number(comms, "loss_probability", 0.0);
+  check(loss, loss.value >= 0.0 && loss.value <= 1.0, "must be in [0, 1]");
+  model.comms.delay_steps = static_cast<int>(delay.value);
+  model.comms.loss_probability = loss.value;
+
+  // --- mission -------------------------------------------------------------
+  const Section mission = open(top, "mission", {"goal", "goal_tolerance"});
+  Field<Vec3> goal = vector(mission, "goal", Vec3::Zero());
+  if (!goal.given && controller.ok && controller.value == "leader_flocking")
+    add_at("mission.goal", "required when controller is leader_flocking (the leader's goal D, [x, y, z] in m)");
+  check_clear(goal, "the goal", body_radius.value, body_radius.ok);
+  if (goal.given && goal.ok) model.mission.goal = goal.value;
+  Field<double> tolerance = number(mission, "goal_tolerance", 0.0);
+  derive(tolerance, leader_max_speed.value * dt.value, leader_max_speed.ok && dt.ok);
+  check(tolerance, tolerance.value > 0.0, "must be > 0");
+  model.mission.goal_tolerance = tolerance.value;
+
+  // --- robots: followers 0..N-2, the leader N-1 (the paper's u_N) ----------
+  if (count.ok) {
+    const int n = static_cast<int>(count.value);
+    model.robots.resize(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) {
+      RobotSpec& r = model.robots[static_cast<std::size_t>(i)];
+      const bool is_leader = i == n - 1;
+      r.id = i;
+      r.leader = is_leader;
+      r.localised = is_leader;
+      r.max_speed = is_leader ? leader_max_speed.value : max_speed.value;
+      r.sensing_range = r.comm_range = is_leader ? leader_range.value : follower_range.value;
+      r.sonar_range = is_leader ? sonar_range.value : 0.0;
+      r.body_radius = body_radius.value;
+    }
+  }
+}
+
+/// Reads the file's documents, or throws the parser's error at its position.
+YAML::Node parse(std::string_view text, const std::string& file) {
+  std::vector<YAML::Node> documents;
+  try {
+    documents = YAML::LoadAll(std::string(text));
+  } catch (const YAML::ParserException& e) {
+    const bool known = mark_known(e.mark);
+    throw ScenarioError({ScenarioIssue{file, known ? e.mark.line + 1 : 0, known ? e.mark.column + 1 : 0, "",
+                                       fmt::format("malformed YAML: {}", e.msg)}});
+  } catch (const YAML::Exception& e) {
+    throw ScenarioError({ScenarioIssue{file, 0, 0, "", fmt::format("malformed YAML: {}", e.msg)}});
+  }
+  if (documents.size() > 1) {
+    const YAML::Mark m = documents[1].Mark();
+    const bool known = mark_known(m);
+    throw ScenarioError({ScenarioIssue{file, known ? m.line + 1 : 0, known ? m.column + 1 : 0, "",
+                                       fmt::format("expected one YAML document, found {}", documents.size())}});
+  }
+  return documents.empty() ? YAML::Node() : documents.front();
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------
+// Public entry points
+
+Scenario load_scenario_text(std::string_view yaml, const std::string& name) {
+  Scenario scenario;
+  scenario.path = name;
+  const YAML::Node root = parse(yaml, name);
+  Loader loader(scenario);
+  loader.load(root);
+  std::vector<ScenarioIssue>& issues = loader.issues();
+  if (!issues.empty()) {
+    // File order reads best; issues without a position (keys missing from a
+    // missing section) go last.
+    std::stable_sort(issues.begin(), issues.end(), [](const ScenarioIssue& a, const ScenarioIssue& b) {
+      const auto key = [](const ScenarioIssue& i) { return std::make_pair(i.line == 0 ? INT_MAX : i.line, i.column); };
+      return key(a) < key(b);
+    });
+    throw ScenarioError(std::move(issues));
+  }
+  return scenario;
+}
+
+Scenario load_scenario_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::error_code ec;
+  if (!in || std::filesystem::is_directory(path, ec)) throw ScenarioError({ScenarioIssue{path, 0, 0, "", "cannot open file"}});
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw ScenarioError({ScenarioIssue{path, 0, 0, "", "cannot read file"}});
+  return load_scenario_text(text.str(), path);
+}
+
+std::string shipped_scenario_dir() {
+  if (const char* dir = std::getenv("FLOCKSIM_SCENARIO_DIR"); dir && *dir) return dir;
+#ifdef FLOCKSIM_SCENARIO_DIR
+  return FLOCKSIM_SCENARIO_DIR;
+#else
+  return "scenarios";
+#endif
+}
+
+std::vector<ShippedScenario> shipped_scenarios() {
+  namespace fs = std::filesystem;
+  std::vector<ShippedScenario> found;
+  const fs::path root = shipped_scenario_dir();
+  std::error_code ec;
+  fs::recursive_directory_iterator it(root, fs::directory_options::skip_permission_denied, ec);
+  if (ec) return found;
+  for (const fs::recursive_directory_iterator end; it != end; it.increment(ec)) {
+    if (ec) break;
+    const fs::directory_entry& entry = *it;
+    std::error_code file_ec;
+    if (!entry.is_regular_file(file_ec) || entry.path().extension() != ".yaml") continue;
+    std::ifstream in(entry.path(), std::ios::binary);
+    if (!in) continue;
+    std::ostringstream text;
+    text << in.rdbuf();
+    ShippedScenario s;
+    s.path = fs::absolute(entry.path(), file_ec).lexically_normal().string();
+    s.name = entry.path().lexically_relative(root).replace_extension().generic_string();
+    // The description is only for listing; a file that does not parse is still
+    // listed so that running it shows the loader's full error.
+    try {
+      const YAML::Node doc = YAML::Load(text.str());
+      if (doc.IsMap() && doc["description"] && doc["description"].IsScalar())
+        s.description = doc["description"].Scalar();
+    } catch (const YAML::Exception&) {
+    }
+    found.push_back(std::move(s));
+  }
+  std::sort(found.begin(), found.end(),
+            [](const ShippedScenario& a, const ShippedScenario& b) { return a.name < b.name; });
+  return found;
+}
+
+}  // namespace flocksim

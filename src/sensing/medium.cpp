@@ -1,0 +1,95 @@
+#include <stdexcept>
+#include <string>
+
+#include "flocksim/sensing.hpp"
+
+namespace flocksim {
+
+Medium::Medium(const CommsConfig& config, int robot_count, std::uint64_t seed) : config_(config), rng_(seed) {
+  if (config_.delay_steps < 0) throw std::invalid_argument("Medium: delay_steps must be >= 0");
+  if (!(config_.loss_probability >= 0.0 && config_.loss_probability <= 1.0)) {
+    throw std::invalid_argument("Medium: loss_probability must be in [0, 1]");
+  }
+  if (robot_count < 0) throw std::invalid_argument("Medium: robot_count must be >= 0");
+  inboxes_.resize(static_cast<std::size_t>(robot_count));
+}
+
+void Medium::send(int sender, std::vector<Message>& outbox, int step, const std::vector<Vec3>& positions,
+                  const std::vector<RobotSpec>& robots, const World& world, const SpatialGrid& grid) {
+  if (outbox.empty()) return;
+  const int n = static_cast<int>(inboxes_.size());
+  if (sender < 0 || sender >= n || static_cast<std::size_t>(sender) >= robots.size() ||
+      static_cast<std::size_t>(sender) >= positions.size()) {
+    throw std::out_of_range("Medium::send: sender " + std::to_string(sender) + " out of range");
+  }
+  const Vec3& origin = positions[static_cast<std::size_t>(sender)];
+  const double range = robots[static_cast<std::size_t>(sender)].comm_range;
+  const int due = step + 1 + config_.delay_steps;
+
+  auto reachable = [&](int j) {
+    if (j == sender || j < 0 || j >= n || static_cast<std::size_t>(j) >= positions.size()) return false;
+    const Vec3& pj = positions[static_cast<std::size_t>(j)];
+    return (pj - origin).norm() < range && !world.segment_blocked(origin, pj);
+  };
+
+  // The broadcast audience is the same for every message of this outbox, so it
+  // is computed at most once per call, and only if some message is a broadcast.
+  bool audience_ready = false;
+  auto audience = [&]() -> const std::vector<int>& {
+    if (!audience_ready) {
+      scratch_.clear();
+      grid.query(origin, range, scratch_);
+      std::size_t w = 0;
+      for (int j : scratch_) {
+        if (reachable(j)) scratch_[w++] = j;
+      }
+      scratch_.resize(w);
+      audience_ready = true;
+    }
+    return scratch_;
+  };
+
+  // Drawing only when loss is possible keeps the RNG sequence a function of the
+  // delivery count alone, so lossless runs consume no randomness.
+  const bool lossy = config_.loss_probability > 0.0;
+  auto enqueue = [&](int receiver, const Message& message) {
+    if (lossy && rng_.uniform() < config_.loss_probability) return;
+    pending_.push_back(Pending{due, receiver, message});
+  };
+
+  for (Message& message : outbox) {
+    message.sender = sender;
+    if (message.receiver == kBroadcast) {
+      for (int j : audience()) enqueue(j, message);
+    } else if (reachable(message.receiver)) {
+      enqueue(message.receiver, message);
+    }
+  }
+  outbox.clear();
+}
+
+void Medium::deliver(int step) {
+  for (auto& box : inboxes_) box.clear();
+  // In-place stable compaction: due messages leave in send order, the rest keep theirs.
+  std::size_t w = 0;
+  for (std::size_t r = 0; r < pending_.size(); ++r) {
+    Pending& p = pending_[r];
+    if (p.due_step <= step) {
+      inboxes_[static_cast<std::size_t>(p.receiver)].push_back(std::move(p.message));
+      ++delivered_;
+    } else {
+      if (w != r) pending_[w] = std::move(p);
+      ++w;
+    }
+  }
+  pending_.erase(pending_.begin() + static_cast<std::ptrdiff_t>(w), pending_.end());
+}
+
+std::span<const Message> Medium::inbox(int i) const {
+  if (i < 0 || static_cast<std::size_t>(i) >= inboxes_.size()) {
+    throw std::out_of_range("Medium::inbox: robot " + std::to_string(i) + " out of range");
+  }
+  return inboxes_[static_cast<std::size_t>(i)];
+}
+
+}  // namespace flocksim

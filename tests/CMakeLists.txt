@@ -1,0 +1,31 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Each suite is its own executable so helpers can build and run one at a time.
+set(FLOCKSIM_TEST_SUITES
+  test_core
+  test_world
+  test_sensing
+  test_scenario
+  test_leader_flocking
+  test_simulation
+  test_batch
+  test_end_to_end
+  test_cli
+)
+foreach(suite IN LISTS FLOCKSIM_TEST_SUITES)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}.cpp)
+    add_executable(${suite} ${suite}.cpp)
+    target_link_libraries(${suite} PRIVATE flocksim::flocksim GTest::gtest GTest::gtest_main GTest::gmock)
+    target_include_directories(${suite} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_definitions(${suite} PRIVATE
+      FLOCKSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      FLOCKSIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+      FLOCKSIM_CLI="$<TARGET_FILE:flocksim_cli>")
+    target_compile_options(${suite} PRIVATE -Wall -Wextra $<$<BOOL:${FLOCKSIM_WARNINGS_AS_ERRORS}>:-Werror>)
+    gtest_discover_tests(${suite} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  endif()
+endforeach()
+if(TARGET test_cli)
+  add_dependencies(test_cli flocksim_cli)
+endif()

@@ -1,0 +1,131 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <regex>
+
+#include "test_helpers.hpp"
+
+namespace fs = std::filesystem;
+using flocksim::testing::run_cli;
+
+namespace {
+
+const std::string kScenario2 = flocksim::testing::source_path("scenarios/kim2023/scenario2.yaml");
+
+// The key a bad file's error message must name, from its "# expect: KEY" line.
+std::string expected_key(const fs::path& file) {
+  const std::string text = flocksim::testing::read_file(file.string());
+  std::smatch m;
+  if (std::regex_search(text, m, std::regex("# expect: *([^\\n]+)"))) return m[1];
+  return {};
+}
+
+std::vector<fs::path> bad_files() {
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(flocksim::testing::data_path("bad")))
+    if (e.path().extension() == ".yaml") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+}  // namespace
+
+TEST(Cli, HelpOnEverySubcommand) {
+  for (const char* sub : {"", "run", "mc", "validate", "list"}) {
+    const auto r = run_cli(std::string(sub) + " --help");
+    EXPECT_EQ(r.exit_code, 0) << sub;
+    EXPECT_NE(r.output.find("Usage"), std::string::npos) << sub << ": " << r.output;
+  }
+}
+
+TEST(Cli, ListShowsControllersAndShippedScenarios) {
+  const auto r = run_cli("list");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.output.find("leader_flocking"), std::string::npos);
+  for (int i = 1; i <= 4; ++i)
+    EXPECT_NE(r.output.find("kim2023/scenario" + std::to_string(i)), std::string::npos) << r.output;
+}
+
+TEST(Cli, ValidateAcceptsEveryShippedScenario) {
+  for (int i = 1; i <= 4; ++i) {
+    const auto r = run_cli("validate " + flocksim::testing::source_path("scenarios/kim2023/scenario" +
+                                                                        std::to_string(i) + ".yaml"));
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find("OK"), std::string::npos);
+  }
+}
+
+TEST(Cli, UnknownSubcommandOrOptionIsExitTwo) {
+  EXPECT_EQ(run_cli("frobnicate").exit_code, 2);
+  EXPECT_EQ(run_cli("run " + kScenario2 + " --no-such-option").exit_code, 2);
+  EXPECT_EQ(run_cli("mc " + kScenario2).exit_code, 2);  // --runs is required
+  EXPECT_EQ(run_cli("run /no/such/file.yaml").exit_code, 2);
+}
+
+TEST(Cli, EveryBadInputGivesExitTwoNamingTheKeyAndLeavesNoResult) {
+  const auto files = bad_files();
+  ASSERT_GE(files.size(), 10u);
+  for (const auto& file : files) {
+    const std::string key = expected_key(file);
+    ASSERT_FALSE(key.empty()) << file << " has no '# expect:' line";
+    const auto v = run_cli("validate " + file.string());
+    EXPECT_EQ(v.exit_code, 2) << file << "\n" << v.output;
+    EXPECT_NE(v.output.find(key), std::string::npos) << file << ": expected '" << key << "' in:\n" << v.output;
+    EXPECT_NE(v.output.find(file.filename().string() + ":"), std::string::npos) << v.output;
+
+    const auto out = flocksim::testing::fresh_dir("bad_" + file.stem().string());
+    const auto r = run_cli("run " + file.string() + " --out " + out.string());
+    EXPECT_EQ(r.exit_code, 2) << file << "\n" << r.output;
+    EXPECT_NE(r.output.find(key), std::string::npos) << r.output;
+    EXPECT_FALSE(fs::exists(out / "summary.json")) << file;
+    EXPECT_FALSE(fs::exists(out / "trajectory.csv")) << file;
+  }
+}
+
+TEST(Cli, RunWritesTrajectoryAndSummaryWithTheDocumentedFields) {
+  const auto out = flocksim::testing::fresh_dir("cli_run");
+  const auto r = run_cli("run " + kScenario2 + " --seed 4 --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_TRUE(fs::exists(out / "trajectory.csv"));
+  ASSERT_TRUE(fs::exists(out / "summary.json"));
+  for (const auto& e : fs::directory_iterator(out))
+    EXPECT_TRUE(e.path().filename() == "trajectory.csv" || e.path().filename() == "summary.json") << e.path();
+  const auto j = nlohmann::json::parse(flocksim::testing::read_file((out / "summary.json").string()));
+  for (const char* key : {"scenario", "seed", "success", "collisions", "steps", "time_to_goal_s", "min_clearance_m",
+                          "gathered_fraction", "wall_time_s"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["seed"].get<std::uint64_t>(), 4u);
+  EXPECT_TRUE(j["success"].get<bool>());
+  EXPECT_EQ(j["collisions"].get<int>(), 0);
+  const std::string csv = flocksim::testing::read_file((out / "trajectory.csv").string());
+  EXPECT_EQ(csv.rfind("step,time,robot,leader,x,y,z,", 0), 0u);
+  EXPECT_NE(csv.find(",gathering,"), std::string::npos);
+}
+
+TEST(Cli, McSummaryIsIndependentOfThreadsAndRunSeedsReproduce) {
+  const auto out1 = flocksim::testing::fresh_dir("cli_mc1");
+  const auto out2 = flocksim::testing::fresh_dir("cli_mc2");
+  ASSERT_EQ(run_cli("mc " + kScenario2 + " --runs 6 --seed 9 --threads 1 --out " + out1.string()).exit_code, 0);
+  ASSERT_EQ(run_cli("mc " + kScenario2 + " --runs 6 --seed 9 --threads 2 --out " + out2.string()).exit_code, 0);
+  auto a = nlohmann::json::parse(flocksim::testing::read_file((out1 / "mc_summary.json").string()));
+  auto b = nlohmann::json::parse(flocksim::testing::read_file((out2 / "mc_summary.json").string()));
+  for (const char* key : {"runs", "successes", "success_rate", "success_ci95", "time_to_goal_s", "min_clearance_m",
+                          "wall_time_s", "per_run"})
+    EXPECT_TRUE(a.contains(key)) << key;
+  ASSERT_EQ(a["per_run"].size(), 6u);
+  for (auto* j : {&a, &b}) {
+    (*j).erase("wall_time_s");
+    (*j).erase("threads");
+    for (auto& run : (*j)["per_run"]) run.erase("wall_time_s");
+  }
+  EXPECT_EQ(a, b);
+
+  // A per-run seed given to `run` reproduces that run exactly.
+  const auto seed = a["per_run"][2]["seed"].get<std::uint64_t>();
+  const auto out3 = flocksim::testing::fresh_dir("cli_mc_rerun");
+  ASSERT_EQ(run_cli("run " + kScenario2 + " --seed " + std::to_string(seed) + " --out " + out3.string()).exit_code, 0);
+  auto single = nlohmann::json::parse(flocksim::testing::read_file((out3 / "summary.json").string()));
+  single.erase("wall_time_s");
+  EXPECT_EQ(single, a["per_run"][2]);
+}

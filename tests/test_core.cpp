@@ -1,0 +1,110 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <set>
+#include <vector>
+
+#include "flocksim/core.hpp"
+
+namespace flocksim {
+namespace {
+
+std::vector<std::uint64_t> draws(std::uint64_t seed, int n) {
+  Rng rng(seed);
+  std::vector<std::uint64_t> out(static_cast<std::size_t>(n));
+  for (auto& v : out) v = rng.next();
+  return out;
+}
+
+TEST(Rng, SameSeedSameSequence) {
+  EXPECT_EQ(draws(42, 1000), draws(42, 1000));
+  Rng a(7), b(7);
+  for (int i = 0; i < 1000; ++i) {
+    ASSERT_EQ(a.uniform(), b.uniform());
+    ASSERT_EQ(a.normal(), b.normal());
+  }
+}
+
+TEST(Rng, DifferentSeedsDiffer) {
+  EXPECT_NE(draws(42, 16), draws(43, 16));
+  EXPECT_NE(draws(0, 16), draws(1, 16));
+}
+
+TEST(Rng, DerivedStreamsDiffer) {
+  const std::uint64_t seed = 12345;
+  std::set<std::uint64_t> seeds;
+  for (std::uint64_t s = 0; s < 100; ++s) seeds.insert(derive_seed(seed, s));
+  seeds.insert(derive_seed(seed, kStreamDeployment));
+  seeds.insert(derive_seed(seed, kStreamMedium));
+  seeds.insert(derive_seed(seed, kStreamController));
+  EXPECT_EQ(seeds.size(), 103u);
+
+  EXPECT_NE(draws(derive_seed(seed, 0), 16), draws(derive_seed(seed, 1), 16));
+  EXPECT_NE(draws(derive_seed(seed, 3), 16), draws(derive_seed(seed + 1, 3), 16));
+  // Derivation is a pure function of (seed, stream).
+  EXPECT_EQ(derive_seed(seed, 5), derive_seed(seed, 5));
+  static_assert(derive_seed(1, 2) == derive_seed(1, 2));
+}
+
+TEST(Rng, UniformInUnitInterval) {
+  Rng rng(2024);
+  constexpr int kN = 200000;
+  double sum = 0.0;
+  double lo = 1.0, hi = 0.0;
+  for (int i = 0; i < kN; ++i) {
+    const double u = rng.uniform();
+    ASSERT_GE(u, 0.0);
+    ASSERT_LT(u, 1.0);
+    sum += u;
+    lo = std::min(lo, u);
+    hi = std::max(hi, u);
+  }
+  EXPECT_NEAR(sum / kN, 0.5, 0.005);
+  EXPECT_LT(lo, 0.001);
+  EXPECT_GT(hi, 0.999);
+}
+
+TEST(Rng, UniformRange) {
+  Rng rng(99);
+  for (int i = 0; i < 10000; ++i) {
+    const double u = rng.uniform(-3.0, 5.0);
+    ASSERT_GE(u, -3.0);
+    ASSERT_LT(u, 5.0);
+  }
+}
+
+TEST(Rng, NormalMomentsMatchStandardNormal) {
+  Rng rng(31337);
+  constexpr int kN = 200000;
+  double sum = 0.0, sum2 = 0.0;
+  int beyond_two_sigma = 0;
+  for (int i = 0; i < kN; ++i) {
+    const double x = rng.normal();
+    ASSERT_TRUE(std::isfinite(x));
+    sum += x;
+    sum2 += x * x;
+    if (std::abs(x) > 2.0) ++beyond_two_sigma;
+  }
+  const double mean = sum / kN;
+  const double var = sum2 / kN - mean * mean;
+  EXPECT_NEAR(mean, 0.0, 0.01);
+  EXPECT_NEAR(var, 1.0, 0.02);
+  // P(|X| > 2) = 0.0455 for a standard normal.
+  EXPECT_NEAR(static_cast<double>(beyond_two_sigma) / kN, 0.0455, 0.004);
+}
+
+TEST(Core, SafeNormalizedNeverNaN) {
+  const Vec3 fallback(0, 0, 1);
+  const Vec3 n = safe_normalized(Vec3(3, 0, 4), fallback);
+  EXPECT_NEAR(n.x(), 0.6, 1e-15);
+  EXPECT_NEAR(n.z(), 0.8, 1e-15);
+  EXPECT_EQ(safe_normalized(Vec3(0, 0, 0), fallback), fallback);
+  EXPECT_EQ(safe_normalized(Vec3(1e-300, 0, 0), fallback), fallback);
+  EXPECT_TRUE(is_finite(Vec3(1, 2, 3)));
+  EXPECT_FALSE(is_finite(Vec3(1, kInfinity, 3)));
+  EXPECT_FALSE(is_finite(Vec3(std::nan(""), 0, 0)));
+}
+
+}  // namespace
+}  // namespace flocksim

@@ -1,0 +1,52 @@
+// Shared helpers for the test suites: paths, running the CLI, reading files.
+#pragma once
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace flocksim::testing {
+
+inline std::string source_path(const std::string& rel) { return std::string(FLOCKSIM_SOURCE_DIR) + "/" + rel; }
+inline std::string data_path(const std::string& rel) { return std::string(FLOCKSIM_TEST_DATA) + "/" + rel; }
+
+inline std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// A fresh, empty directory under the system temp dir.
+inline std::filesystem::path fresh_dir(const std::string& name) {
+  auto dir = std::filesystem::temp_directory_path() / ("flocksim_test_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr interleaved
+};
+
+/// Runs the flocksim CLI with `args` (shell words) and captures its output.
+inline CommandResult run_cli(const std::string& args) {
+  const std::string cmd = std::string("\"") + FLOCKSIM_CLI + "\" " + args + " 2>&1";
+  CommandResult r;
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  if (!pipe) return r;
+  std::array<char, 4096> buf{};
+  std::size_t n;
+  while ((n = std::fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
+  const int status = ::pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+}  // namespace flocksim::testing

@@ -1,0 +1,375 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <stdexcept>
+#include <vector>
+
+#include "flocksim/sensing.hpp"
+#include "flocksim/spatial_grid.hpp"
+
+namespace flocksim {
+namespace {
+
+std::vector<int> brute_force(const std::vector<Vec3>& pts, const Vec3& p, double radius) {
+  std::vector<int> out;
+  for (int j = 0; j < static_cast<int>(pts.size()); ++j) {
+    if ((pts[j] - p).norm() < radius) out.push_back(j);
+  }
+  return out;
+}
+
+std::vector<Vec3> random_points(std::uint64_t seed, int n, double half_width) {
+  Rng rng(seed);
+  std::vector<Vec3> pts(static_cast<std::size_t>(n));
+  for (auto& p : pts) {
+    p = Vec3(rng.uniform(-half_width, half_width), rng.uniform(-half_width, half_width),
+             rng.uniform(-half_width, half_width));
+  }
+  return pts;
+}
+
+std::vector<RobotSpec> robots_with_range(int n, double comm_range) {
+  std::vector<RobotSpec> robots(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    robots[i].id = i;
+    robots[i].comm_range = comm_range;
+  }
+  return robots;
+}
+
+Message hops(int value, int receiver = kBroadcast) {
+  Message m;
+  m.receiver = receiver;
+  m.payload = HopsMsg{0, value};
+  return m;
+}
+
+int hops_of(const Message& m) { return std::get<HopsMsg>(m.payload).hops; }
+
+// ---------------------------------------------------------------- SpatialGrid
+
+TEST(SpatialGrid, MatchesBruteForce) {
+  const std::vector<Vec3> pts = random_points(1, 3000, 50.0);
+  Rng rng(2);
+  for (double cell : {0.5, 2.0, 7.0, 30.0}) {
+    SpatialGrid grid;
+    grid.build(pts, cell);
+    for (double radius : {0.3, 1.0, 5.0, 12.0, 40.0}) {
+      for (int q = 0; q < 40; ++q) {
+        // Half the queries sit exactly on data points, half anywhere (also outside the cloud).
+        const Vec3 p = q % 2 == 0 ? pts[static_cast<std::size_t>(q * 37 % pts.size())]
+                                  : Vec3(rng.uniform(-60, 60), rng.uniform(-60, 60), rng.uniform(-60, 60));
+        std::vector<int> got;
+        grid.query(p, radius, got);
+        ASSERT_EQ(got, brute_force(pts, p, radius)) << "cell " << cell << " radius " << radius;
+        ASSERT_TRUE(std::is_sorted(got.begin(), got.end()));
+      }
+    }
+  }
+}
+
+TEST(SpatialGrid, ClusteredPointsOnCellBoundaries) {
+  // Points on exact multiples of the cell size, including negative ones.
+  std::vector<Vec3> pts;
+  for (int x = -3; x <= 3; ++x)
+    for (int y = -3; y <= 3; ++y)
+      for (int z = -3; z <= 3; ++z) pts.emplace_back(x * 1.0, y * 1.0, z * 1.0);
+  SpatialGrid grid;
+  grid.build(pts, 1.0);
+  for (double radius : {0.5, 1.0, 1.0001, 1.5, 2.5, 100.0}) {
+    for (const Vec3& p : {Vec3(0, 0, 0), Vec3(-1, -1, -1), Vec3(-0.5, 0.5, -2.5), Vec3(3, 3, 3)}) {
+      std::vector<int> got;
+      grid.query(p, radius, got);
+      EXPECT_EQ(got, brute_force(pts, p, radius));
+    }
+  }
+}
+
+TEST(SpatialGrid, AppendsAfterExistingContent) {
+  const std::vector<Vec3> pts = {Vec3(0, 0, 0), Vec3(0.5, 0, 0), Vec3(5, 0, 0)};
+  SpatialGrid grid;
+  grid.build(pts, 1.0);
+  std::vector<int> out = {99, -4};
+  grid.query(Vec3(0.1, 0, 0), 1.0, out);
+  EXPECT_EQ(out, (std::vector<int>{99, -4, 0, 1}));
+}
+
+TEST(SpatialGrid, EmptyAndDegenerateInputs) {
+  const std::vector<Vec3> none;
+  SpatialGrid grid;
+  std::vector<int> out;
+  grid.query(Vec3(0, 0, 0), 10.0, out);  // never built
+  EXPECT_TRUE(out.empty());
+  grid.build(none, 1.0);
+  grid.query(Vec3(0, 0, 0), 10.0, out);
+  EXPECT_TRUE(out.empty());
+
+  const std::vector<Vec3> pts = {Vec3(0, 0, 0), Vec3(1, 0, 0)};
+  grid.build(pts, 1.0);
+  grid.query(Vec3(0, 0, 0), 0.0, out);  // strict <: radius 0 finds nothing
+  EXPECT_TRUE(out.empty());
+  grid.query(Vec3(0, 0, 0), kInfinity, out);
+  EXPECT_EQ(out, (std::vector<int>{0, 1}));
+  EXPECT_THROW(grid.build(pts, 0.0), std::invalid_argument);
+}
+
+TEST(SpatialGrid, HugeRadiusRelativeToCell) {
+  const std::vector<Vec3> pts = random_points(5, 500, 1000.0);
+  SpatialGrid grid;
+  grid.build(pts, 0.01);
+  std::vector<int> got;
+  grid.query(Vec3(10, -20, 30), 900.0, got);
+  EXPECT_EQ(got, brute_force(pts, Vec3(10, -20, 30), 900.0));
+}
+
+// ----------------------------------------------------------------- Sensing
+
+TEST(Sensing, NeighboursRespectRangeAndLineOfSight) {
+  // 3 is hidden from 0 by the sphere; 2 is out of range; 4 and 1 are visible.
+  const std::vector<Vec3> pos = {Vec3(0, 0, 0), Vec3(3, 0, 0), Vec3(20, 0, 0), Vec3(0, 5, 0), Vec3(-4, 0, 0)};
+  const World world({Sphere{Vec3(0, 2.5, 0), 1.0}}, {});
+  SpatialGrid grid;
+  grid.build(pos, 2.0);
+  std::vector<int> scratch;
+  std::vector<NeighbourReading> out = {NeighbourReading{}};  // stale content must go
+
+  sense_neighbours(0, 10.0, pos, world, grid, scratch, out);
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(out[0].id, 1);
+  EXPECT_EQ(out[0].relative_position, Vec3(3, 0, 0));
+  EXPECT_DOUBLE_EQ(out[0].distance, 3.0);
+  EXPECT_EQ(out[1].id, 4);
+  EXPECT_EQ(out[1].relative_position, Vec3(-4, 0, 0));
+  EXPECT_DOUBLE_EQ(out[1].distance, 4.0);
+
+  // Without the sphere, 3 becomes visible; strictly-less range excludes distance == range.
+  const World open;
+  sense_neighbours(0, 10.0, pos, open, grid, scratch, out);
+  ASSERT_EQ(out.size(), 3u);
+  EXPECT_EQ(out[0].id, 1);
+  EXPECT_EQ(out[1].id, 3);
+  EXPECT_EQ(out[2].id, 4);
+  sense_neighbours(0, 4.0, pos, open, grid, scratch, out);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].id, 1);
+
+  // Occlusion is symmetric: 3 does not see 0, but the diagonals to 1 and 4 pass
+  // 7.5/sqrt(34) ≈ 1.29 m from the sphere centre, clear of its 1 m radius.
+  sense_neighbours(3, 10.0, pos, world, grid, scratch, out);
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(out[0].id, 1);
+  EXPECT_EQ(out[1].id, 4);
+}
+
+TEST(Sensing, SonarNearestFirstAndRelative) {
+  const World world({Sphere{Vec3(11, 1, 1), 2.0}}, {Box{Vec3(1, 6, 0), Vec3(2, 7, 2)}});
+  const Vec3 self(1, 1, 1);
+  std::vector<Vec3> out = {Vec3(9, 9, 9)};
+  sense_sonar(self, 20.0, world, out);
+  ASSERT_EQ(out.size(), 2u);
+  // Box face y = 6 at distance 5, sphere surface at distance 8.
+  EXPECT_TRUE(out[0].isApprox(Vec3(0, 5, 0)));
+  EXPECT_TRUE(out[1].isApprox(Vec3(8, 0, 0)));
+
+  sense_sonar(self, 6.0, world, out);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_TRUE(out[0].isApprox(Vec3(0, 5, 0)));
+
+  sense_sonar(self, 0.0, world, out);  // no sonar
+  EXPECT_TRUE(out.empty());
+}
+
+TEST(Sensing, SonarTiesBrokenByObstacleIndex) {
+  const World world({Sphere{Vec3(5, 0, 0), 1.0}, Sphere{Vec3(-5, 0, 0), 1.0}}, {});
+  std::vector<Vec3> out;
+  sense_sonar(Vec3(0, 0, 0), 10.0, world, out);
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_TRUE(out[0].isApprox(Vec3(4, 0, 0)));
+  EXPECT_TRUE(out[1].isApprox(Vec3(-4, 0, 0)));
+}
+
+TEST(Sensing, GraphConnectedChain) {
+  std::vector<Vec3> chain;
+  for (int i = 0; i < 6; ++i) chain.emplace_back(4.0 * i, 0, 0);
+  // Robot 0 in the middle of the chain, not at an end.
+  std::swap(chain[0], chain[3]);
+  const World open;
+  EXPECT_TRUE(neighbour_graph_connected(chain, 5.0, open));
+  EXPECT_FALSE(neighbour_graph_connected(chain, 4.0, open));  // links need distance < range
+
+  std::vector<Vec3> gap = chain;
+  gap[5] = Vec3(22, 0, 0);  // 6 m from the robot at x = 16
+  EXPECT_FALSE(neighbour_graph_connected(gap, 5.0, open));
+  EXPECT_TRUE(neighbour_graph_connected(gap, 6.5, open));
+}
+
+TEST(Sensing, GraphBrokenByOccluder) {
+  std::vector<Vec3> chain;
+  for (int i = 0; i < 5; ++i) chain.emplace_back(4.0 * i, 0, 0);
+  const World wall({Sphere{Vec3(10, 0, 0), 0.5}}, {});
+  EXPECT_FALSE(neighbour_graph_connected(chain, 5.0, wall));
+  // A relay above the sphere restores connectivity around it.
+  chain.emplace_back(10, 2.5, 0);
+  EXPECT_TRUE(neighbour_graph_connected(chain, 5.0, wall));
+}
+
+TEST(Sensing, GraphTrivialSizes) {
+  const World open;
+  EXPECT_TRUE(neighbour_graph_connected({}, 1.0, open));
+  EXPECT_TRUE(neighbour_graph_connected({Vec3(0, 0, 0)}, 1.0, open));
+  EXPECT_FALSE(neighbour_graph_connected({Vec3(0, 0, 0), Vec3(3, 0, 0)}, 1.0, open));
+}
+
+// ------------------------------------------------------------------ Medium
+
+struct MediumScene {
+  // 1 and 4 in range of 0; 2 out of range; 3 hidden behind the sphere.
+  std::vector<Vec3> pos = {Vec3(0, 0, 0), Vec3(5, 0, 0), Vec3(15, 0, 0), Vec3(0, 5, 0), Vec3(-3, 0, 0)};
+  std::vector<RobotSpec> robots = robots_with_range(5, 10.0);
+  World world{{Sphere{Vec3(0, 2.5, 0), 1.0}}, {}};
+  SpatialGrid grid;
+  MediumScene() { grid.build(pos, 3.0); }
+};
+
+TEST(Medium, BroadcastReachesOnlyInRangeWithLineOfSight) {
+  MediumScene s;
+  Medium medium(CommsConfig{}, 5, 1);
+  std::vector<Message> outbox = {hops(7)};
+  medium.send(0, outbox, 0, s.pos, s.robots, s.world, s.grid);
+  EXPECT_TRUE(outbox.empty());
+
+  medium.deliver(0);
+  for (int i = 0; i < 5; ++i) EXPECT_TRUE(medium.inbox(i).empty());
+  medium.deliver(1);
+  for (int i : {0, 2, 3}) EXPECT_TRUE(medium.inbox(i).empty()) << i;
+  for (int i : {1, 4}) {
+    ASSERT_EQ(medium.inbox(i).size(), 1u) << i;
+    EXPECT_EQ(medium.inbox(i)[0].sender, 0);
+    EXPECT_EQ(hops_of(medium.inbox(i)[0]), 7);
+  }
+  EXPECT_EQ(medium.delivered(), 2);
+  medium.deliver(2);  // inboxes hold only the current step's messages
+  EXPECT_TRUE(medium.inbox(1).empty());
+  EXPECT_EQ(medium.delivered(), 2);
+}
+
+TEST(Medium, RangeIsTheSendersCommRange) {
+  MediumScene s;
+  s.robots[1].comm_range = 10.5;  // 1 reaches 2 (10 m away), 2 cannot reach 1 back
+  Medium medium(CommsConfig{}, 5, 1);
+  std::vector<Message> from1 = {hops(1)};
+  std::vector<Message> from2 = {hops(2)};
+  medium.send(1, from1, 0, s.pos, s.robots, s.world, s.grid);
+  medium.send(2, from2, 0, s.pos, s.robots, s.world, s.grid);
+  medium.deliver(1);
+  ASSERT_EQ(medium.inbox(2).size(), 1u);
+  EXPECT_EQ(medium.inbox(2)[0].sender, 1);
+  // 1's only inbound would have been from 2, which is out of 2's range.
+  EXPECT_TRUE(medium.inbox(1).empty());
+}
+
+TEST(Medium, Unicast) {
+  MediumScene s;
+  Medium medium(CommsConfig{}, 5, 1);
+  std::vector<Message> outbox = {hops(1, 1), hops(2, 2), hops(3, 3), hops(4, 0), hops(5, 17), hops(6, 4)};
+  medium.send(0, outbox, 0, s.pos, s.robots, s.world, s.grid);
+  medium.deliver(1);
+  ASSERT_EQ(medium.inbox(1).size(), 1u);
+  EXPECT_EQ(hops_of(medium.inbox(1)[0]), 1);
+  EXPECT_EQ(medium.inbox(1)[0].receiver, 1);
+  ASSERT_EQ(medium.inbox(4).size(), 1u);
+  EXPECT_EQ(hops_of(medium.inbox(4)[0]), 6);
+  EXPECT_TRUE(medium.inbox(0).empty());  // no self-delivery
+  EXPECT_TRUE(medium.inbox(2).empty());  // out of range
+  EXPECT_TRUE(medium.inbox(3).empty());  // occluded
+  EXPECT_EQ(medium.delivered(), 2);
+}
+
+TEST(Medium, PreservesSendOrder) {
+  MediumScene s;
+  Medium medium(CommsConfig{}, 5, 1);
+  std::vector<Message> a = {hops(1), hops(2)};
+  std::vector<Message> b = {hops(3)};
+  medium.send(0, a, 4, s.pos, s.robots, s.world, s.grid);
+  medium.send(4, b, 4, s.pos, s.robots, s.world, s.grid);
+  medium.deliver(5);
+  ASSERT_EQ(medium.inbox(1).size(), 3u);
+  EXPECT_EQ(hops_of(medium.inbox(1)[0]), 1);
+  EXPECT_EQ(hops_of(medium.inbox(1)[1]), 2);
+  EXPECT_EQ(hops_of(medium.inbox(1)[2]), 3);
+  EXPECT_EQ(medium.inbox(1)[2].sender, 4);
+}
+
+void check_delay(int delay) {
+  MediumScene s;
+  CommsConfig cfg;
+  cfg.delay_steps = delay;
+  Medium medium(cfg, 5, 1);
+  const int k = 5;
+  for (int step = 0; step <= k + delay + 3; ++step) {
+    if (step == k) {
+      std::vector<Message> outbox = {hops(42)};
+      medium.send(0, outbox, step, s.pos, s.robots, s.world, s.grid);
+    }
+    medium.deliver(step);
+    const bool expected = step == k + 1 + delay;
+    EXPECT_EQ(medium.inbox(1).size(), expected ? 1u : 0u) << "delay " << delay << " step " << step;
+  }
+  EXPECT_EQ(medium.delivered(), 2);
+}
+
+TEST(Medium, DeliveryStepIsSendPlusOnePlusDelay) {
+  check_delay(0);
+  check_delay(2);
+}
+
+long long run_lossy(double loss, std::uint64_t seed, int messages, std::vector<int>* pattern = nullptr) {
+  MediumScene s;
+  CommsConfig cfg;
+  cfg.loss_probability = loss;
+  Medium medium(cfg, 5, seed);
+  for (int step = 0; step < messages; ++step) {
+    std::vector<Message> outbox = {hops(step)};
+    medium.send(0, outbox, step, s.pos, s.robots, s.world, s.grid);
+    medium.deliver(step);
+    if (pattern) {
+      for (int i : {1, 4}) {
+        for (const Message& m : medium.inbox(i)) pattern->push_back(i * 1000000 + hops_of(m));
+      }
+    }
+  }
+  medium.deliver(messages);
+  return medium.delivered();
+}
+
+TEST(Medium, LossProbability) {
+  constexpr int kMessages = 5000;  // two receivers each
+  EXPECT_EQ(run_lossy(1.0, 3, kMessages), 0);
+  EXPECT_EQ(run_lossy(0.0, 3, kMessages), 2 * kMessages);
+  const double kept = static_cast<double>(run_lossy(0.3, 3, kMessages)) / (2 * kMessages);
+  EXPECT_NEAR(kept, 0.7, 0.03);
+}
+
+TEST(Medium, SameSeedSamePattern) {
+  std::vector<int> a, b, c;
+  run_lossy(0.5, 11, 500, &a);
+  run_lossy(0.5, 11, 500, &b);
+  run_lossy(0.5, 12, 500, &c);
+  EXPECT_FALSE(a.empty());
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+}
+
+TEST(Medium, RejectsBadConfig) {
+  CommsConfig bad_loss;
+  bad_loss.loss_probability = 1.5;
+  EXPECT_THROW(Medium(bad_loss, 3, 0), std::invalid_argument);
+  CommsConfig bad_delay;
+  bad_delay.delay_steps = -1;
+  EXPECT_THROW(Medium(bad_delay, 3, 0), std::invalid_argument);
+  Medium ok(CommsConfig{}, 3, 0);
+  EXPECT_THROW(ok.inbox(3), std::out_of_range);
+}
+
+}  // namespace
+}  // namespace flocksim

@@ -1,0 +1,172 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "flocksim/batch.hpp"
+#include "flocksim/output.hpp"
+#include "flocksim/registry.hpp"
+#include "flocksim/simulation.hpp"
+#include "test_helpers.hpp"
+
+using namespace flocksim;
+
+namespace {
+
+// Small inline scenario: no obstacle, three robots close together, goal 60 m away.
+constexpr const char* kOpenWater = R"(
+name: open-water
+controller: leader_flocking
+time: {dt: 1.0, max_steps: 200}
+swarm:
+  count: 3
+  max_speed: 3.0
+  process_noise_sigma: 0.0
+  deployment:
+    positions: [[-2, 0, 0], [0, 2, 0], [0, 0, 0]]
+mission: {goal: [60, 0, 0]}
+)";
+
+std::string trajectory_of(const Scenario& s, std::uint64_t seed, const std::string& name) {
+  const auto dir = testing::fresh_dir(name);
+  const std::string path = (dir / "trajectory.csv").string();
+  TrajectoryWriter log(path);
+  run_once(s, seed, &log);
+  log.commit();
+  return testing::read_file(path);
+}
+
+}  // namespace
+
+TEST(Simulation, OpenWaterReachesGoalAndFollowersMatchLeaderWithOneStepDelay) {
+  const Scenario s = load_scenario_text(kOpenWater);
+  Simulation sim(s.model, 1, draw_deployment(s, 1));
+  const int leader = s.model.leader_id();
+  ASSERT_EQ(leader, 2);
+  Vec3 leader_prev = Vec3::Zero();
+  int checked = 0;
+  while (!sim.finished()) {
+    sim.step();
+    if (sim.step_index() >= 2 && sim.status(leader)[0] == 0.0 && sim.status(0)[0] == 0.0) {
+      // eq. (26): u_j(k+1) = u_j(k) + dt·s_N(k−1)·c_N(k−1).
+      EXPECT_NEAR((sim.velocities()[0] - leader_prev).norm(), 0.0, 1e-12) << "step " << sim.step_index();
+      ++checked;
+    }
+    leader_prev = sim.velocities()[leader];
+  }
+  EXPECT_GT(checked, 10);
+  EXPECT_EQ(sim.metrics().end, EndReason::Goal);
+  // 60 m at 3 m/s, within the 3 m tolerance: 19 or 20 steps plus the one-step start.
+  EXPECT_GE(sim.metrics().time_to_goal, 19.0);
+  EXPECT_LE(sim.metrics().time_to_goal, 21.0);
+  EXPECT_EQ(sim.metrics().collisions, 0);
+}
+
+TEST(Simulation, SameSeedGivesIdenticalTrajectoryFile) {
+  const Scenario s = load_scenario_file(testing::source_path("scenarios/kim2023/scenario1.yaml"));
+  const std::string a = trajectory_of(s, 11, "det_a");
+  const std::string b = trajectory_of(s, 11, "det_b");
+  const std::string c = trajectory_of(s, 12, "det_c");
+  ASSERT_GT(a.size(), 1000u);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+  EXPECT_EQ(a.find("nan"), std::string::npos);
+  EXPECT_EQ(a.find("inf"), std::string::npos);
+}
+
+TEST(Simulation, TrajectoryHasDocumentedColumnsAndOneRowPerRobotPerStep) {
+  const Scenario s = load_scenario_text(kOpenWater);
+  const std::string csv = trajectory_of(s, 3, "columns");
+  const std::string header = csv.substr(0, csv.find('\n'));
+  EXPECT_EQ(header, "step,time,robot,leader,x,y,z,vx,vy,vz,speed,clearance,gathering,mode,hops,parent,epoch");
+  const RunSummary r = run_once(s, 3);
+  const auto rows = std::count(csv.begin(), csv.end(), '\n') - 1;
+  EXPECT_EQ(rows, static_cast<long>(3 * (r.steps + 1)));
+}
+
+TEST(Simulation, StartingInsideAnObstacleIsACollisionThatEndsTheRun) {
+  Scenario s = load_scenario_text(kOpenWater);
+  s.model.world = World({Sphere{Vec3(-2, 0, 0), 1.0}}, {});
+  Simulation sim(s.model, 1, {Vec3(-2, 0, 0), Vec3(0, 2, 0), Vec3(0, 0, 0)});
+  EXPECT_TRUE(sim.finished());
+  EXPECT_EQ(sim.metrics().end, EndReason::Collision);
+  EXPECT_EQ(sim.metrics().collisions, 1);
+  EXPECT_LT(sim.metrics().min_clearance, 0.0);
+}
+
+TEST(Simulation, RejectsBadInitialPositions) {
+  const Scenario s = load_scenario_text(kOpenWater);
+  EXPECT_THROW(Simulation(s.model, 1, {Vec3(0, 0, 0)}), std::invalid_argument);
+  EXPECT_THROW(Simulation(s.model, 1, {Vec3(0, 0, 0), Vec3(NAN, 0, 0), Vec3(1, 0, 0)}), std::invalid_argument);
+}
+
+TEST(Simulation, SpeedIsSaturatedAtMaxSpeed) {
+  const Scenario s = load_scenario_file(testing::source_path("scenarios/kim2023/scenario1.yaml"));
+  Simulation sim(s.model, 5, draw_deployment(s, 5));
+  for (int k = 0; k < 150 && !sim.finished(); ++k) {
+    sim.step();
+    for (std::size_t i = 0; i < sim.velocities().size(); ++i)
+      ASSERT_LE(sim.velocities()[i].norm(), s.model.robots[i].max_speed + 1e-9);
+  }
+}
+
+// STYLE 11: one contract suite over every registered controller. A controller
+// is constructed from the registry and fed observations only; its commands must
+// be finite and its behaviour a function of the observation sequence alone.
+class ControllerContract : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(ControllerContract, FiniteAndDeterministicFromObservationsAlone) {
+  const Scenario s = load_scenario_file(testing::source_path("scenarios/kim2023/scenario1.yaml"));
+  const ControllerInfo* info = find_controller(GetParam());
+  ASSERT_NE(info, nullptr);
+  const int n = static_cast<int>(s.model.robots.size());
+  for (int robot : {0, n - 1}) {
+    auto a = info->create(s.model, robot, 99);
+    auto b = info->create(s.model, robot, 99);
+    Rng rng(robot + 1);
+    std::vector<double> sa(info->status_columns.size()), sb(sa.size());
+    for (int k = 0; k < 300; ++k) {
+      Observation obs;
+      obs.self = robot;
+      obs.step = k;
+      obs.time = k;
+      obs.dt = 1.0;
+      if (s.model.robots[robot].localised) obs.position = Vec3(rng.uniform(-50, 250), rng.uniform(-50, 250), 0);
+      const int m = static_cast<int>(rng.uniform() * 4);
+      for (int j = 0; j < m; ++j) {
+        const int id = (robot + 1 + j) % n;
+        Vec3 rel(rng.uniform(-12, 12), rng.uniform(-12, 12), rng.uniform(-12, 12));
+        obs.neighbours.push_back({id, rel, rel.norm()});
+      }
+      std::sort(obs.neighbours.begin(), obs.neighbours.end(), [](auto& x, auto& y) { return x.id < y.id; });
+      if (rng.uniform() < 0.3) obs.obstacle_echoes.push_back(Vec3(rng.uniform(-30, 30), rng.uniform(-30, 30), 0.0));
+      const Decision da = a->decide(obs);
+      const Decision db = b->decide(obs);
+      ASSERT_TRUE(is_finite(da.command.velocity)) << "step " << k;
+      EXPECT_EQ(da.command.velocity, db.command.velocity);
+      EXPECT_EQ(da.outbox.size(), db.outbox.size());
+      a->status(sa);
+      b->status(sb);
+      EXPECT_EQ(sa, sb);
+      for (double v : sa) EXPECT_TRUE(std::isfinite(v));
+    }
+  }
+}
+
+std::vector<std::string> registered_names() {
+  std::vector<std::string> names;
+  for (const auto& c : controller_registry()) names.push_back(c.name);
+  return names;
+}
+
+INSTANTIATE_TEST_SUITE_P(AllRegistered, ControllerContract, ::testing::ValuesIn(registered_names()));
+
+TEST(Registry, EveryControllerHasDescriptionAndStatusColumns) {
+  ASSERT_FALSE(controller_registry().empty());
+  for (const auto& c : controller_registry()) {
+    EXPECT_FALSE(c.description.empty()) << c.name;
+    EXPECT_FALSE(c.status_columns.empty()) << c.name;
+    EXPECT_EQ(find_controller(c.name), &c);
+  }
+  EXPECT_EQ(find_controller("no_such_controller"), nullptr);
+}

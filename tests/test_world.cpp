@@ -1,0 +1,218 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "flocksim/world.hpp"
+
+namespace flocksim {
+namespace {
+
+constexpr double kTol = 1e-12;
+
+void expect_vec_near(const Vec3& actual, const Vec3& expected, double tol = kTol) {
+  EXPECT_NEAR(actual.x(), expected.x(), tol);
+  EXPECT_NEAR(actual.y(), expected.y(), tol);
+  EXPECT_NEAR(actual.z(), expected.z(), tol);
+}
+
+World sphere_world() { return World({Sphere{Vec3(1, 2, 3), 2.0}}, {}); }
+World box_world() { return World({}, {Box{Vec3(0, 0, 0), Vec3(2, 4, 6)}}); }
+
+TEST(WorldSphere, ClosestOutside) {
+  const World w = sphere_world();
+  const BoundaryPoint bp = w.closest_on(0, Vec3(1, 2, 8));
+  expect_vec_near(bp.point, Vec3(1, 2, 5));
+  EXPECT_NEAR(bp.distance, 3.0, kTol);
+  EXPECT_EQ(bp.obstacle, 0);
+
+  // 3-4-5 offset: the point lies on the ray from the centre.
+  const BoundaryPoint diag = w.closest_on(0, Vec3(4, 6, 3));
+  expect_vec_near(diag.point, Vec3(1 + 2 * 0.6, 2 + 2 * 0.8, 3));
+  EXPECT_NEAR(diag.distance, 3.0, kTol);
+}
+
+TEST(WorldSphere, ClosestInsideIsNegative) {
+  const World w = sphere_world();
+  const BoundaryPoint bp = w.closest_on(0, Vec3(1, 2, 4));
+  expect_vec_near(bp.point, Vec3(1, 2, 5));
+  EXPECT_NEAR(bp.distance, -1.0, kTol);
+}
+
+TEST(WorldSphere, ClosestAtCentrePicksPlusXAndIsFinite) {
+  const World w = sphere_world();
+  const BoundaryPoint bp = w.closest_on(0, Vec3(1, 2, 3));
+  EXPECT_TRUE(is_finite(bp.point));
+  expect_vec_near(bp.point, Vec3(3, 2, 3));
+  EXPECT_NEAR(bp.distance, -2.0, kTol);
+}
+
+TEST(WorldBox, ClosestOutsideFaceEdgeCorner) {
+  const World w = box_world();
+  const BoundaryPoint face = w.closest_on(0, Vec3(1, 2, 9));
+  expect_vec_near(face.point, Vec3(1, 2, 6));
+  EXPECT_NEAR(face.distance, 3.0, kTol);
+
+  const BoundaryPoint edge = w.closest_on(0, Vec3(3, 5, 3));
+  expect_vec_near(edge.point, Vec3(2, 4, 3));
+  EXPECT_NEAR(edge.distance, std::sqrt(2.0), kTol);
+
+  const BoundaryPoint corner = w.closest_on(0, Vec3(-1, -2, -2));
+  expect_vec_near(corner.point, Vec3(0, 0, 0));
+  EXPECT_NEAR(corner.distance, 3.0, kTol);
+}
+
+TEST(WorldBox, ClosestInsideUsesNearestFace) {
+  const World w = box_world();
+  const BoundaryPoint low_x = w.closest_on(0, Vec3(0.5, 2, 3));
+  expect_vec_near(low_x.point, Vec3(0, 2, 3));
+  EXPECT_NEAR(low_x.distance, -0.5, kTol);
+
+  const BoundaryPoint high_z = w.closest_on(0, Vec3(1, 2, 5.8));
+  expect_vec_near(high_z.point, Vec3(1, 2, 6));
+  EXPECT_NEAR(high_z.distance, -0.2, 1e-12);
+
+  const BoundaryPoint high_y = w.closest_on(0, Vec3(1, 3.9, 3));
+  expect_vec_near(high_y.point, Vec3(1, 4, 3));
+  EXPECT_NEAR(high_y.distance, -0.1, 1e-12);
+
+  // The centre of the box: nearest faces are x = 0 and x = 2 at distance 1.
+  const BoundaryPoint centre = w.closest_on(0, Vec3(1, 2, 3));
+  EXPECT_NEAR(centre.distance, -1.0, kTol);
+  EXPECT_NEAR(std::abs(centre.point.x() - 1.0), 1.0, kTol);
+}
+
+TEST(WorldBox, SurfacePointHasZeroDistance) {
+  const World w = box_world();
+  const BoundaryPoint bp = w.closest_on(0, Vec3(2, 1, 1));
+  EXPECT_EQ(bp.distance, 0.0);
+  expect_vec_near(bp.point, Vec3(2, 1, 1));
+  EXPECT_TRUE(w.inside(Vec3(2, 1, 1)));
+}
+
+TEST(World, ObstacleIndexSpheresThenBoxes) {
+  const World w({Sphere{Vec3(10, 0, 0), 1.0}}, {Box{Vec3(-1, -1, -1), Vec3(1, 1, 1)}});
+  EXPECT_EQ(w.obstacle_count(), 2);
+  const BoundaryPoint s = w.closest_on(0, Vec3(0, 0, 0));
+  EXPECT_NEAR(s.distance, 9.0, kTol);
+  EXPECT_EQ(s.obstacle, 0);
+  const BoundaryPoint b = w.closest_on(1, Vec3(0, 0, 5));
+  EXPECT_NEAR(b.distance, 4.0, kTol);
+  EXPECT_EQ(b.obstacle, 1);
+  EXPECT_THROW(w.closest_on(2, Vec3(0, 0, 0)), std::out_of_range);
+  EXPECT_THROW(w.closest_on(-1, Vec3(0, 0, 0)), std::out_of_range);
+}
+
+TEST(World, ClosestOverAllObstacles) {
+  const World w({Sphere{Vec3(10, 0, 0), 1.0}}, {Box{Vec3(-1, -1, -1), Vec3(1, 1, 1)}});
+  const BoundaryPoint near_sphere = w.closest(Vec3(8, 0, 0));
+  EXPECT_EQ(near_sphere.obstacle, 0);
+  EXPECT_NEAR(near_sphere.distance, 1.0, kTol);
+  const BoundaryPoint near_box = w.closest(Vec3(3, 0, 0));
+  EXPECT_EQ(near_box.obstacle, 1);
+  EXPECT_NEAR(near_box.distance, 2.0, kTol);
+  expect_vec_near(near_box.point, Vec3(1, 0, 0));
+  EXPECT_NEAR(w.clearance(Vec3(0, 0, 0.5)), -0.5, kTol);
+}
+
+TEST(World, EmptyWorldReportsNone) {
+  const World w;
+  EXPECT_EQ(w.obstacle_count(), 0);
+  const BoundaryPoint bp = w.closest(Vec3(1, 2, 3));
+  EXPECT_EQ(bp.distance, kInfinity);
+  EXPECT_EQ(bp.obstacle, -1);
+  EXPECT_FALSE(w.inside(Vec3(0, 0, 0)));
+  EXPECT_FALSE(w.segment_blocked(Vec3(-1, 0, 0), Vec3(1, 0, 0)));
+  EXPECT_TRUE(w.closest_points_within(Vec3(0, 0, 0), 1e9).empty());
+}
+
+TEST(World, Inside) {
+  const World w({Sphere{Vec3(0, 0, 0), 1.0}}, {Box{Vec3(5, 5, 5), Vec3(6, 6, 6)}});
+  EXPECT_TRUE(w.inside(Vec3(0, 0, 0)));
+  EXPECT_TRUE(w.inside(Vec3(1, 0, 0)));  // on the surface counts
+  EXPECT_FALSE(w.inside(Vec3(1.0001, 0, 0)));
+  EXPECT_TRUE(w.inside(Vec3(5.5, 5.5, 5.5)));
+  EXPECT_TRUE(w.inside(Vec3(6, 6, 6)));
+  EXPECT_FALSE(w.inside(Vec3(6.0001, 5.5, 5.5)));
+  EXPECT_FALSE(w.inside(Vec3(3, 3, 3)));
+}
+
+TEST(World, RejectsInvalidGeometry) {
+  EXPECT_THROW(World({Sphere{Vec3(0, 0, 0), 0.0}}, {}), std::invalid_argument);
+  EXPECT_THROW(World({Sphere{Vec3(0, 0, 0), -1.0}}, {}), std::invalid_argument);
+  EXPECT_THROW(World({}, {Box{Vec3(0, 0, 0), Vec3(1, 0, 1)}}), std::invalid_argument);
+  EXPECT_THROW(World({}, {Box{Vec3(1, 1, 1), Vec3(0, 2, 2)}}), std::invalid_argument);
+}
+
+TEST(WorldSegment, SphereBlocking) {
+  const World w({Sphere{Vec3(0, 0, 0), 1.0}}, {});
+  EXPECT_TRUE(w.segment_blocked(Vec3(-5, 0, 0), Vec3(5, 0, 0)));
+  EXPECT_FALSE(w.segment_blocked(Vec3(-5, 1.5, 0), Vec3(5, 1.5, 0)));
+  // Nearly tangent on either side of the surface.
+  EXPECT_TRUE(w.segment_blocked(Vec3(-5, 0.999, 0), Vec3(5, 0.999, 0)));
+  EXPECT_FALSE(w.segment_blocked(Vec3(-5, 1.001, 0), Vec3(5, 1.001, 0)));
+  // Segment pointing at the sphere but ending short of it; then ending exactly on it.
+  EXPECT_FALSE(w.segment_blocked(Vec3(-5, 0, 0), Vec3(-1.5, 0, 0)));
+  EXPECT_TRUE(w.segment_blocked(Vec3(-5, 0, 0), Vec3(-1, 0, 0)));
+  // Both ends beyond the sphere on the same side of it.
+  EXPECT_FALSE(w.segment_blocked(Vec3(2, 0, 0), Vec3(5, 0, 0)));
+  // Fully inside.
+  EXPECT_TRUE(w.segment_blocked(Vec3(-0.1, 0, 0), Vec3(0.1, 0, 0)));
+}
+
+TEST(WorldSegment, BoxBlocking) {
+  const World w({}, {Box{Vec3(0, 0, 0), Vec3(1, 1, 1)}});
+  EXPECT_TRUE(w.segment_blocked(Vec3(-1, 0.5, 0.5), Vec3(2, 0.5, 0.5)));
+  EXPECT_FALSE(w.segment_blocked(Vec3(-1, 1.5, 0.5), Vec3(2, 1.5, 0.5)));
+  EXPECT_TRUE(w.segment_blocked(Vec3(-1, -1, 0.5), Vec3(2, 2, 0.5)));
+  // Grazing along the face y = 1 counts (closed obstacle); just above it does not.
+  EXPECT_TRUE(w.segment_blocked(Vec3(-1, 1, 0.5), Vec3(2, 1, 0.5)));
+  EXPECT_FALSE(w.segment_blocked(Vec3(-1, 1.0001, 0.5), Vec3(2, 1.0001, 0.5)));
+  // Ends before the box.
+  EXPECT_FALSE(w.segment_blocked(Vec3(-3, 0.5, 0.5), Vec3(-0.1, 0.5, 0.5)));
+  // Each axis slab is crossed, but at disjoint parameter intervals.
+  EXPECT_FALSE(w.segment_blocked(Vec3(-1, 0.5, 0.5), Vec3(0.5, 2, 0.5)));
+  // Passing the corner diagonally outside it.
+  EXPECT_FALSE(w.segment_blocked(Vec3(-1, 0.1, 0.5), Vec3(0.1, -1, 0.5)));
+  // Fully inside, and reversed direction.
+  EXPECT_TRUE(w.segment_blocked(Vec3(0.2, 0.2, 0.2), Vec3(0.8, 0.8, 0.8)));
+  EXPECT_TRUE(w.segment_blocked(Vec3(2, 0.5, 0.5), Vec3(-1, 0.5, 0.5)));
+}
+
+TEST(WorldSegment, DegenerateSegmentIsPointTest) {
+  const World w({Sphere{Vec3(0, 0, 0), 1.0}}, {Box{Vec3(5, 5, 5), Vec3(6, 6, 6)}});
+  EXPECT_TRUE(w.segment_blocked(Vec3(0.5, 0, 0), Vec3(0.5, 0, 0)));
+  EXPECT_FALSE(w.segment_blocked(Vec3(2, 0, 0), Vec3(2, 0, 0)));
+  EXPECT_TRUE(w.segment_blocked(Vec3(5.5, 5.5, 5.5), Vec3(5.5, 5.5, 5.5)));
+  EXPECT_FALSE(w.segment_blocked(Vec3(5.5, 5.5, 7), Vec3(5.5, 5.5, 7)));
+}
+
+TEST(World, ClosestPointsWithin) {
+  const World w({Sphere{Vec3(10, 0, 0), 1.0}, Sphere{Vec3(0, 20, 0), 2.0}},
+                {Box{Vec3(-1, -1, -1), Vec3(1, 1, 1)}});
+  const Vec3 p(0, 0, 0.5);  // inside the box
+  EXPECT_EQ(w.closest_points_within(p, 0.0).size(), 1u);  // negative distance counts
+  EXPECT_EQ(w.closest_points_within(p, 8.0).size(), 1u);
+  const auto two = w.closest_points_within(p, 9.5);
+  ASSERT_EQ(two.size(), 2u);
+  EXPECT_EQ(two[0].obstacle, 0);
+  EXPECT_EQ(two[1].obstacle, 2);
+  EXPECT_NEAR(two[1].distance, -0.5, kTol);
+  EXPECT_EQ(w.closest_points_within(p, 100.0).size(), 3u);
+  // Strictly less than range.
+  EXPECT_EQ(w.closest_points_within(Vec3(7, 0, 0), 2.0).size(), 0u);
+  EXPECT_EQ(w.closest_points_within(Vec3(7, 0, 0), 2.0001).size(), 1u);
+}
+
+TEST(Geometry, PointSegmentDistance) {
+  const Vec3 a(0, 0, 0), b(4, 0, 0);
+  EXPECT_NEAR(point_segment_distance(Vec3(2, 3, 0), a, b), 3.0, kTol);
+  EXPECT_NEAR(point_segment_distance(Vec3(-3, 4, 0), a, b), 5.0, kTol);
+  EXPECT_NEAR(point_segment_distance(Vec3(7, 0, 4), a, b), 5.0, kTol);
+  EXPECT_NEAR(point_segment_distance(Vec3(1, 0, 0), a, b), 0.0, kTol);
+  EXPECT_NEAR(point_segment_distance(Vec3(1, 2, 2), a, a), 3.0, kTol);
+  EXPECT_NEAR(point_segment_distance(Vec3(2, 3, 0), b, a), 3.0, kTol);
+}
+
+}  // namespace
+}  // namespace flocksim
