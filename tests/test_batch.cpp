@@ -36,7 +36,7 @@ TEST(Batch, RunSeedsAreDistinctAndStable) {
 }
 
 TEST(Batch, ResultsDoNotDependOnThreadCount) {
-  const Scenario scenario = load_scenario_file(testing::source_path("scenarios/kim2023/scenario2.yaml"));
+  const Scenario scenario = load_scenario_file(test_util::source_path("scenarios/kim2023/scenario2.yaml"));
   const McSummary one = run_batch(scenario, 8, 42, 1);
   const McSummary two = run_batch(scenario, 8, 42, 2);
   ASSERT_EQ(one.per_run.size(), two.per_run.size());
@@ -49,7 +49,7 @@ TEST(Batch, ResultsDoNotDependOnThreadCount) {
 }
 
 TEST(Batch, SummaryJsonHasTheDocumentedFields) {
-  const Scenario scenario = load_scenario_file(testing::source_path("scenarios/kim2023/scenario4.yaml"));
+  const Scenario scenario = load_scenario_file(test_util::source_path("scenarios/kim2023/scenario4.yaml"));
   const McSummary mc = run_batch(scenario, 3, 7, 2);
   const std::string json = mc_summary_json(mc);
   for (const char* key : {"\"runs\"", "\"successes\"", "\"success_rate\"", "\"success_ci95\"", "\"time_to_goal_s\"",

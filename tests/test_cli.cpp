@@ -7,15 +7,15 @@
 #include "test_helpers.hpp"
 
 namespace fs = std::filesystem;
-using flocksim::testing::run_cli;
+using flocksim::test_util::run_cli;
 
 namespace {
 
-const std::string kScenario2 = flocksim::testing::source_path("scenarios/kim2023/scenario2.yaml");
+const std::string kScenario2 = flocksim::test_util::source_path("scenarios/kim2023/scenario2.yaml");
 
 // The key a bad file's error message must name, from its "# expect: KEY" line.
 std::string expected_key(const fs::path& file) {
-  const std::string text = flocksim::testing::read_file(file.string());
+  const std::string text = flocksim::test_util::read_file(file.string());
   std::smatch m;
   if (std::regex_search(text, m, std::regex("# expect: *([^\\n]+)"))) return m[1];
   return {};
@@ -23,7 +23,7 @@ std::string expected_key(const fs::path& file) {
 
 std::vector<fs::path> bad_files() {
   std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(flocksim::testing::data_path("bad")))
+  for (const auto& e : fs::directory_iterator(flocksim::test_util::data_path("bad")))
     if (e.path().extension() == ".yaml") files.push_back(e.path());
   std::sort(files.begin(), files.end());
   return files;
@@ -49,7 +49,7 @@ TEST(Cli, ListShowsControllersAndShippedScenarios) {
 
 TEST(Cli, ValidateAcceptsEveryShippedScenario) {
   for (int i = 1; i <= 4; ++i) {
-    const auto r = run_cli("validate " + flocksim::testing::source_path("scenarios/kim2023/scenario" +
+    const auto r = run_cli("validate " + flocksim::test_util::source_path("scenarios/kim2023/scenario" +
                                                                         std::to_string(i) + ".yaml"));
     EXPECT_EQ(r.exit_code, 0) << r.output;
     EXPECT_NE(r.output.find("OK"), std::string::npos);
@@ -74,7 +74,7 @@ TEST(Cli, EveryBadInputGivesExitTwoNamingTheKeyAndLeavesNoResult) {
     EXPECT_NE(v.output.find(key), std::string::npos) << file << ": expected '" << key << "' in:\n" << v.output;
     EXPECT_NE(v.output.find(file.filename().string() + ":"), std::string::npos) << v.output;
 
-    const auto out = flocksim::testing::fresh_dir("bad_" + file.stem().string());
+    const auto out = flocksim::test_util::fresh_dir("bad_" + file.stem().string());
     const auto r = run_cli("run " + file.string() + " --out " + out.string());
     EXPECT_EQ(r.exit_code, 2) << file << "\n" << r.output;
     EXPECT_NE(r.output.find(key), std::string::npos) << r.output;
@@ -84,32 +84,32 @@ TEST(Cli, EveryBadInputGivesExitTwoNamingTheKeyAndLeavesNoResult) {
 }
 
 TEST(Cli, RunWritesTrajectoryAndSummaryWithTheDocumentedFields) {
-  const auto out = flocksim::testing::fresh_dir("cli_run");
+  const auto out = flocksim::test_util::fresh_dir("cli_run");
   const auto r = run_cli("run " + kScenario2 + " --seed 4 --out " + out.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
   ASSERT_TRUE(fs::exists(out / "trajectory.csv"));
   ASSERT_TRUE(fs::exists(out / "summary.json"));
   for (const auto& e : fs::directory_iterator(out))
     EXPECT_TRUE(e.path().filename() == "trajectory.csv" || e.path().filename() == "summary.json") << e.path();
-  const auto j = nlohmann::json::parse(flocksim::testing::read_file((out / "summary.json").string()));
+  const auto j = nlohmann::json::parse(flocksim::test_util::read_file((out / "summary.json").string()));
   for (const char* key : {"scenario", "seed", "success", "collisions", "steps", "time_to_goal_s", "min_clearance_m",
                           "gathered_fraction", "wall_time_s"})
     EXPECT_TRUE(j.contains(key)) << key;
   EXPECT_EQ(j["seed"].get<std::uint64_t>(), 4u);
   EXPECT_TRUE(j["success"].get<bool>());
   EXPECT_EQ(j["collisions"].get<int>(), 0);
-  const std::string csv = flocksim::testing::read_file((out / "trajectory.csv").string());
+  const std::string csv = flocksim::test_util::read_file((out / "trajectory.csv").string());
   EXPECT_EQ(csv.rfind("step,time,robot,leader,x,y,z,", 0), 0u);
   EXPECT_NE(csv.find(",gathering,"), std::string::npos);
 }
 
 TEST(Cli, McSummaryIsIndependentOfThreadsAndRunSeedsReproduce) {
-  const auto out1 = flocksim::testing::fresh_dir("cli_mc1");
-  const auto out2 = flocksim::testing::fresh_dir("cli_mc2");
+  const auto out1 = flocksim::test_util::fresh_dir("cli_mc1");
+  const auto out2 = flocksim::test_util::fresh_dir("cli_mc2");
   ASSERT_EQ(run_cli("mc " + kScenario2 + " --runs 6 --seed 9 --threads 1 --out " + out1.string()).exit_code, 0);
   ASSERT_EQ(run_cli("mc " + kScenario2 + " --runs 6 --seed 9 --threads 2 --out " + out2.string()).exit_code, 0);
-  auto a = nlohmann::json::parse(flocksim::testing::read_file((out1 / "mc_summary.json").string()));
-  auto b = nlohmann::json::parse(flocksim::testing::read_file((out2 / "mc_summary.json").string()));
+  auto a = nlohmann::json::parse(flocksim::test_util::read_file((out1 / "mc_summary.json").string()));
+  auto b = nlohmann::json::parse(flocksim::test_util::read_file((out2 / "mc_summary.json").string()));
   for (const char* key : {"runs", "successes", "success_rate", "success_ci95", "time_to_goal_s", "min_clearance_m",
                           "wall_time_s", "per_run"})
     EXPECT_TRUE(a.contains(key)) << key;
@@ -123,9 +123,9 @@ TEST(Cli, McSummaryIsIndependentOfThreadsAndRunSeedsReproduce) {
 
   // A per-run seed given to `run` reproduces that run exactly.
   const auto seed = a["per_run"][2]["seed"].get<std::uint64_t>();
-  const auto out3 = flocksim::testing::fresh_dir("cli_mc_rerun");
+  const auto out3 = flocksim::test_util::fresh_dir("cli_mc_rerun");
   ASSERT_EQ(run_cli("run " + kScenario2 + " --seed " + std::to_string(seed) + " --out " + out3.string()).exit_code, 0);
-  auto single = nlohmann::json::parse(flocksim::testing::read_file((out3 / "summary.json").string()));
+  auto single = nlohmann::json::parse(flocksim::test_util::read_file((out3 / "summary.json").string()));
   single.erase("wall_time_s");
   EXPECT_EQ(single, a["per_run"][2]);
 }

@@ -11,7 +11,7 @@ class KimScenario : public ::testing::TestWithParam<int> {};
 
 TEST_P(KimScenario, TwentyMonteCarloRunsAllReachTheGoalWithoutCollision) {
   const Scenario s =
-      load_scenario_file(testing::source_path("scenarios/kim2023/scenario" + std::to_string(GetParam()) + ".yaml"));
+      load_scenario_file(test_util::source_path("scenarios/kim2023/scenario" + std::to_string(GetParam()) + ".yaml"));
   ASSERT_DOUBLE_EQ(s.model.process_noise_sigma, 0.5);
   const McSummary mc = run_batch(s, 20, s.seed, 2);
   ASSERT_EQ(mc.runs, 20);
@@ -30,7 +30,7 @@ TEST_P(KimScenario, TwentyMonteCarloRunsAllReachTheGoalWithoutCollision) {
 TEST_P(KimScenario, LeaderCirclesAtLeastOneObstacle) {
   // The layouts are designed so that the leader must circle (SPEC B.7).
   const Scenario s =
-      load_scenario_file(testing::source_path("scenarios/kim2023/scenario" + std::to_string(GetParam()) + ".yaml"));
+      load_scenario_file(test_util::source_path("scenarios/kim2023/scenario" + std::to_string(GetParam()) + ".yaml"));
   Simulation sim(s.model, s.seed, draw_deployment(s, s.seed));
   const int leader = s.model.leader_id();
   bool circled = false;

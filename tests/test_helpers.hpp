@@ -10,7 +10,7 @@
 #include <sstream>
 #include <string>
 
-namespace flocksim::testing {
+namespace flocksim::test_util {
 
 inline std::string source_path(const std::string& rel) { return std::string(FLOCKSIM_SOURCE_DIR) + "/" + rel; }
 inline std::string data_path(const std::string& rel) { return std::string(FLOCKSIM_TEST_DATA) + "/" + rel; }
@@ -49,4 +49,4 @@ inline CommandResult run_cli(const std::string& args) {
   return r;
 }
 
-}  // namespace flocksim::testing
+}  // namespace flocksim::test_util

@@ -28,12 +28,12 @@ mission: {goal: [60, 0, 0]}
 )";
 
 std::string trajectory_of(const Scenario& s, std::uint64_t seed, const std::string& name) {
-  const auto dir = testing::fresh_dir(name);
+  const auto dir = test_util::fresh_dir(name);
   const std::string path = (dir / "trajectory.csv").string();
   TrajectoryWriter log(path);
   run_once(s, seed, &log);
   log.commit();
-  return testing::read_file(path);
+  return test_util::read_file(path);
 }
 
 }  // namespace
@@ -63,7 +63,7 @@ TEST(Simulation, OpenWaterReachesGoalAndFollowersMatchLeaderWithOneStepDelay) {
 }
 
 TEST(Simulation, SameSeedGivesIdenticalTrajectoryFile) {
-  const Scenario s = load_scenario_file(testing::source_path("scenarios/kim2023/scenario1.yaml"));
+  const Scenario s = load_scenario_file(test_util::source_path("scenarios/kim2023/scenario1.yaml"));
   const std::string a = trajectory_of(s, 11, "det_a");
   const std::string b = trajectory_of(s, 11, "det_b");
   const std::string c = trajectory_of(s, 12, "det_c");
@@ -101,7 +101,7 @@ TEST(Simulation, RejectsBadInitialPositions) {
 }
 
 TEST(Simulation, SpeedIsSaturatedAtMaxSpeed) {
-  const Scenario s = load_scenario_file(testing::source_path("scenarios/kim2023/scenario1.yaml"));
+  const Scenario s = load_scenario_file(test_util::source_path("scenarios/kim2023/scenario1.yaml"));
   Simulation sim(s.model, 5, draw_deployment(s, 5));
   for (int k = 0; k < 150 && !sim.finished(); ++k) {
     sim.step();
@@ -116,7 +116,7 @@ TEST(Simulation, SpeedIsSaturatedAtMaxSpeed) {
 class ControllerContract : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ControllerContract, FiniteAndDeterministicFromObservationsAlone) {
-  const Scenario s = load_scenario_file(testing::source_path("scenarios/kim2023/scenario1.yaml"));
+  const Scenario s = load_scenario_file(test_util::source_path("scenarios/kim2023/scenario1.yaml"));
   const ControllerInfo* info = find_controller(GetParam());
   ASSERT_NE(info, nullptr);
   const int n = static_cast<int>(s.model.robots.size());

@@ -108,6 +108,8 @@ class KimFollower final : public Controller {
   const std::set<int>& met() const { return met_; }
   /// Robot currently travelled to (Algorithm 2), -1 if none.
   int target() const { return target_; }
+  /// True once the tree of the current epoch is complete (Algorithm 2 may run).
+  bool tree_ready() const { return tree_ready_; }
 
  private:
   void reset_tree(int epoch);
@@ -134,6 +136,30 @@ class KimFollower final : public Controller {
   std::map<int, Heard> announces_;  // latest tree heartbeat per robot, this epoch
   std::set<int> met_;
   bool hops_changed_ = false;
+  std::set<int> children_;     // senders of fresh heartbeats naming this robot as parent
+  std::set<int> descendants_;  // from fresh heartbeats (convergecast); see update_tree_knowledge
+  int via_ = -1;               // robot met last on the path; its heartbeat gives the next hop's offset
+  Vec3 aim_{0, 0, 0};          // where the current target is (last sensed, dead-reckoned), relative, m
+  bool aim_valid_ = false;
+  Vec3 leader_estimate_{0, 0, 0};  // leader − self: sensed, else dead-reckoned, m
+  bool leader_estimate_valid_ = false;
+  Vec3 last_velocity_{0, 0, 0};    // own command of the previous step, m/s
+  int current_step_ = 0;
+  int min_hops_ = -1;          // lowest hop count held this epoch (-1: none yet)
+  int epoch_start_step_ = 0;   // step at which this robot joined the current epoch
+  int lost_steps_ = 0;         // consecutive steps a needed tree link was not sensed
+  int last_relayed_rebuild_epoch_ = -1;
+
+  void process_inbox(const Observation& obs, Decision& out);
+  void adopt_hops(int sender, int sender_hops, const Observation& obs);
+  void update_tree_knowledge(const Observation& obs);
+  void repair_parent(const Observation& obs);
+  void update_leader_estimate(const Observation& obs);
+  bool in_tree(int id, const Observation& obs) const;
+  bool detached(const Observation& obs) const;
+  Vec3 gathering_velocity(const Observation& obs, Decision& out);
+  Vec3 travel_velocity(const Observation& obs, bool& link_lost);
+  Vec3 approach(const Vec3& relative) const;
 };
 
 }  // namespace flocksim

@@ -1,1 +1,641 @@
-// (being written)
+// Method B — leader-based 3D flocking (Kim 2023). SPEC B.1–B.6; the protocol
+// as implemented (message flow, timeouts, degenerate cases) is described in
+// docs/method-b.md. Equation numbers "eq. (n)" are the paper's.
+#include "flocksim/leader_flocking.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <variant>
+
+#include <Eigen/Geometry>  // Vec3::cross (core.hpp brings only Eigen/Core)
+
+namespace flocksim {
+
+namespace {
+
+const Vec3 kUp(0.0, 0.0, 1.0);
+
+// Relative tolerance under which a cross product or a horizontal part counts as
+// zero: well above rounding noise, far below any geometry that matters (1 nm at 1 km).
+constexpr double kParallelTol = 1e-9;
+
+const NeighbourReading* find_neighbour(const std::vector<NeighbourReading>& neighbours, int id) {
+  // Observation::neighbours is sorted by ascending id.
+  auto it = std::lower_bound(neighbours.begin(), neighbours.end(), id,
+                             [](const NeighbourReading& n, int value) { return n.id < value; });
+  return (it != neighbours.end() && it->id == id) ? &*it : nullptr;
+}
+
+Message broadcast(Payload payload) {
+  Message m;
+  m.receiver = kBroadcast;
+  m.payload = std::move(payload);
+  return m;
+}
+
+bool fresh(int now, int heard_step, int expiry_steps) { return now - heard_step <= expiry_steps; }
+
+LeaderGuidance::Params guidance_params(const LeaderFlockingParams& p, const RobotSpec& self, double dt) {
+  LeaderGuidance::Params g;
+  g.max_speed = self.max_speed;
+  g.circling_speed = p.circling_speed > 0.0 ? p.circling_speed : self.max_speed;
+  g.dt = dt;
+  g.safety_margin = p.leader_range + p.epsilon;  // SM = L_R + ε (SPEC B.6)
+  g.escape_radius = p.eta * p.follower_range;    // η·F_R
+  // The clear-line test can only look as far as the sonar the robot really has.
+  g.sonar_range = self.sonar_range > 0.0 ? self.sonar_range : p.sonar_range;
+  return g;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------
+// Circling direction (SPEC B.6 item 2, eqs. (11)–(21)).
+
+Vec3 circling_direction(const Vec3& r_n, const Vec3& d) {
+  const double rn = r_n.norm();
+  // (c) No obstacle vector: nothing to be perpendicular to; go toward the goal.
+  if (!(rn > 1e-12)) return safe_normalized(d, kUp);
+
+  // Normal of the vertical plane through the leader and the goal, eq. (11).
+  Vec3 n(d.y(), -d.x(), 0.0);
+  if (!(n.norm() > kParallelTol * d.norm()) || !(n.norm() > 1e-12)) {
+    // (a) Goal straight above/below (or reached): every vertical plane contains
+    // it. Use the one that also contains r_N, so circling stays a 2D problem.
+    n = Vec3(r_n.y(), -r_n.x(), 0.0);
+    if (!(n.norm() > kParallelTol * rn)) n = Vec3(0.0, -1.0, 0.0);  // r_N vertical too: the x–z plane
+  }
+
+  // r_C = N × r_N / ‖N × r_N‖ is in the plane (⟂ N), ⟂ r_N, and satisfies
+  // N·(r_C × r_N) = ((N·r_N)² − ‖N‖²‖r_N‖²)/‖N × r_N‖ < 0, i.e. the paper's
+  // counter-clockwise choice of eqs. (17)–(21) without the division of eq. (15).
+  const Vec3 c = n.cross(r_n);
+  if (c.norm() > kParallelTol * n.norm() * rn) return c / c.norm();
+
+  // (b) r_N ∥ N: the closest obstacle point lies straight off the side of the
+  // plane, so every in-plane direction is ⟂ r_N. Continue toward the goal
+  // (the in-plane direction that makes progress), else straight up.
+  const Vec3 d_perp = d - (d.dot(r_n) / (rn * rn)) * r_n;
+  if (d_perp.norm() > kParallelTol * std::max(1.0, d.norm())) return d_perp.normalized();
+  const Vec3 up_perp = kUp - (kUp.dot(r_n) / (rn * rn)) * r_n;
+  if (up_perp.norm() > kParallelTol) return up_perp.normalized();
+  return safe_normalized(Vec3(d.x(), d.y(), 0.0), Vec3(1.0, 0.0, 0.0));
+}
+
+// ---------------------------------------------------------------------------
+// Leader guidance (SPEC B.6).
+
+bool LeaderGuidance::line_to_goal_clear(const Vec3& position, const Vec3& goal,
+                                        const std::vector<Vec3>& echoes) const {
+  // Segment u_N → D, clipped to what the sonar can vouch for; echoes are
+  // relative to the leader, so work in the leader's frame (segment from 0).
+  const Vec3 d = goal - position;
+  const double len = std::min(d.norm(), p_.sonar_range);
+  const Vec3 dir = safe_normalized(d, Vec3::Zero());
+  const double rc = circling_threshold();
+  for (const Vec3& e : echoes) {
+    const double t = std::clamp(e.dot(dir), 0.0, len);
+    if ((e - t * dir).norm() <= rc) return false;
+  }
+  return true;
+}
+
+Vec3 LeaderGuidance::update(const Vec3& position, const Vec3& goal, const std::vector<Vec3>& echoes) {
+  const Vec3 d = goal - position;
+  const double goal_distance = d.norm();
+
+  // r_N = u_N − C_No (eq. (6)); echoes are C − u_N, so r_N = −(nearest echo).
+  Vec3 r_n = Vec3::Zero();
+  double dist = kInfinity;
+  for (const Vec3& e : echoes) {
+    const double n = e.norm();
+    if (n < dist) {
+      dist = n;
+      r_n = -e;
+    }
+  }
+  const double rc = circling_threshold();
+  const double previous = previous_obstacle_distance_;
+  previous_obstacle_distance_ = dist;
+
+  // Emergency escape (SPEC B.6 item 4, eq. (24)) overrides everything.
+  if (dist < p_.escape_radius) {
+    mode_ = LeaderMotion::Escape;
+    return p_.max_speed * safe_normalized(r_n, -safe_normalized(d, kUp));
+  }
+
+  bool left_circle = false;
+  if (mode_ == LeaderMotion::Circle) {
+    // Exit (SPEC B.6 item 3): the followed boundary now faces away from the
+    // goal and we are closer than at k_o (eqs. (22)–(23)); or the way ahead is
+    // clear; or the obstacle is behind us and outside R_c (nothing left to circle).
+    const bool facing_away = r_n.dot(position - goal) < 0.0;               // eq. (22)
+    const bool closer = goal_distance < circle_start_goal_distance_;       // eq. (23)
+    const bool behind_and_far = dist >= rc && r_n.dot(d) > 0.0;
+    if ((facing_away && closer) || behind_and_far || line_to_goal_clear(position, goal, echoes)) {
+      mode_ = LeaderMotion::Seek;
+      left_circle = true;  // no re-entry in the same step: prevents Seek/Circle chatter
+    }
+  } else {
+    mode_ = LeaderMotion::Seek;  // Escape lasts one step; then decide afresh
+  }
+
+  if (mode_ == LeaderMotion::Seek && !left_circle && dist < rc) {
+    // k_o: ‖r_N(k_o − 1)‖ ≥ R_c and ‖r_N(k_o)‖ < R_c (eqs. (8)–(9)); or, after an
+    // escape or a circle exit, the goal direction points into the obstacle.
+    const bool first_drop = previous >= rc;
+    const bool blocked = r_n.dot(d) <= 0.0 && !line_to_goal_clear(position, goal, echoes);
+    if (first_drop || blocked) {
+      mode_ = LeaderMotion::Circle;
+      circle_start_goal_distance_ = goal_distance;  // ‖u_N(k_o) − D‖
+    }
+  }
+
+  if (mode_ == LeaderMotion::Circle) return p_.circling_speed * circling_direction(r_n, d);
+
+  // Goal seeking, eq. (7); the speed is capped so the leader stops on D
+  // instead of overshooting it (s = min(S_N, ‖d‖/dt)).
+  if (!(goal_distance > 1e-12)) return Vec3::Zero();
+  return std::min(p_.max_speed, goal_distance / p_.dt) * (d / goal_distance);
+}
+
+// ---------------------------------------------------------------------------
+// Leader u_N.
+
+KimLeader::KimLeader(const LeaderFlockingParams& params, const RobotSpec& self, int robot_count, const Vec3& goal,
+                     double dt)
+    : p_(params),
+      self_(self),
+      robot_count_(robot_count),
+      goal_(goal),
+      dt_(dt),
+      guidance_(guidance_params(p_, self_, dt_)) {}  // members above are initialised first
+
+void KimLeader::start_gathering(Decision& out, int step) {
+  ++epoch_;
+  gathering_ = true;
+  tree_ready_ = false;
+  announces_.clear();
+  descendants_.clear();
+  gather_start_step_ = step;
+  // Algorithm 1 line 4: the root sends hops(u_N) = 0 to its neighbours.
+  out.outbox.push_back(broadcast(HopsMsg{epoch_, 0}));
+}
+
+Decision KimLeader::decide(const Observation& obs) {
+  Decision out;
+  const int step = obs.step;
+
+  bool rebuild = false;
+  for (const Message& m : obs.inbox) {
+    if (const auto* a = std::get_if<TreeAnnounceMsg>(&m.payload)) {
+      if (a->epoch == epoch_) announces_[m.sender] = Heard{step, *a};
+    } else if (const auto* r = std::get_if<RebuildRequestMsg>(&m.payload)) {
+      if (gathering_ && r->epoch == epoch_) rebuild = true;  // Algorithm 2 line 10
+    }
+  }
+  if (rebuild) start_gathering(out, step);
+
+  // Distance to every follower of the roster, ∞ if not sensed.
+  std::vector<double> distance(static_cast<std::size_t>(std::max(robot_count_, 0)), kInfinity);
+  for (const NeighbourReading& n : obs.neighbours)
+    if (n.id >= 0 && n.id < robot_count_) distance[static_cast<std::size_t>(n.id)] = n.distance;
+  auto all_followers = [&](auto&& pred) {
+    for (int i = 0; i < robot_count_; ++i)
+      if (i != self_.id && !pred(distance[static_cast<std::size_t>(i)])) return false;
+    return true;
+  };
+
+  if (!gathering_) {
+    // eq. (3): someone beyond η·F_R + ε, or no longer a one-hop neighbour
+    // (neighbour links are bounded by F_R, SPEC B.2, so sensed within L_R is not enough).
+    const double far = p_.eta * p_.follower_range + p_.epsilon;
+    const bool all_close = all_followers([&](double r) { return r < p_.follower_range && r <= far; });
+    if (!all_close) start_gathering(out, step);
+  }
+
+  Vec3 velocity = Vec3::Zero();  // the leader stops while gathering (SPEC B.3)
+  const int n = robot_count_;
+  const int gather_timeout = p_.gather_timeout_steps > 0 ? p_.gather_timeout_steps : 20 * n + 60;
+  if (gathering_ && step - gather_start_step_ > gather_timeout)
+    start_gathering(out, step);  // Algorithm 2 is stuck (e.g. a lost rebuild request): rebuild T
+
+  if (gathering_) {
+    // Convergecast of Algorithm 1: the leader's descendants are its children
+    // (fresh heartbeats naming it as parent) and everything below them.
+    descendants_.clear();
+    for (const auto& [sender, heard] : announces_) {
+      if (heard.msg.parent != self_.id || !fresh(step, heard.step, p_.announce_expiry_steps)) continue;
+      descendants_.insert(sender);
+      for (int id : heard.msg.descendants)
+        if (id >= 0 && id < robot_count_ && id != self_.id) descendants_.insert(id);
+    }
+    const int tree_timeout = p_.tree_timeout_steps > 0 ? p_.tree_timeout_steps : 2 * n + 5;
+    if (!tree_ready_ && (static_cast<int>(descendants_.size()) == n - 1 || step - gather_start_step_ >= tree_timeout))
+      tree_ready_ = true;
+    if (tree_ready_) {
+      // Repeated every step (followers relay it too) so a lost copy only delays a robot.
+      out.outbox.push_back(broadcast(TreeReadyMsg{epoch_}));
+    } else if (step != gather_start_step_) {
+      // start_gathering already sent this step's copy; repeating hops = 0 keeps
+      // Algorithm 1 going if the first one was lost.
+      out.outbox.push_back(broadcast(HopsMsg{epoch_, 0}));
+    }
+
+    const double end_radius = p_.gather_end_factor * p_.eta * p_.follower_range;
+    if (all_followers([&](double r) { return r < end_radius; })) gathering_ = false;  // eq. (2): resume now
+  }
+
+  if (!gathering_ && obs.position) velocity = guidance_.update(*obs.position, goal_, obs.obstacle_echoes);
+
+  // Velocity matching: broadcast this step's own command (eq. (26)).
+  out.command.velocity = velocity;
+  out.outbox.push_back(broadcast(LeaderCommandMsg{step, velocity, gathering_, epoch_}));
+  return out;
+}
+
+void KimLeader::status(std::span<double> out) const {
+  const double values[5] = {gathering_ ? 1.0 : 0.0, gathering_ ? 3.0 : static_cast<double>(guidance_.mode()), 0.0,
+                            -1.0, static_cast<double>(epoch_)};
+  for (std::size_t i = 0; i < out.size() && i < 5; ++i) out[i] = values[i];
+}
+
+// ---------------------------------------------------------------------------
+// Follower u_i.
+
+KimFollower::KimFollower(const LeaderFlockingParams& params, const RobotSpec& self, int leader_id, double dt)
+    : p_(params),
+      self_(self),
+      leader_id_(leader_id),
+      dt_(dt),
+      meeting_distance_(params.meeting_distance > 0.0 ? params.meeting_distance : self.max_speed * dt) {}
+
+std::vector<int> KimFollower::children() const { return {children_.begin(), children_.end()}; }
+
+std::vector<int> KimFollower::descendants() const { return {descendants_.begin(), descendants_.end()}; }
+
+void KimFollower::reset_tree(int epoch) {
+  epoch_ = epoch;
+  epoch_start_step_ = current_step_;
+  hops_ = -1;
+  min_hops_ = -1;
+  parent_ = -1;
+  tree_ready_ = false;
+  rebuild_requested_ = false;
+  target_ = -1;
+  via_ = -1;
+  aim_valid_ = false;
+  lost_steps_ = 0;
+  hops_changed_ = false;
+  announces_.clear();
+  met_.clear();
+  children_.clear();
+  descendants_.clear();
+  mode_ = FollowerMode::Building;
+}
+
+void KimFollower::adopt_hops(int sender, int sender_hops, const Observation& obs) {
+  // Once Algorithm 2 runs the tree is frozen (children and travellers rely on
+  // it); only a robot that never got a parent may still join, as a leaf.
+  if (tree_ready_ && parent_ >= 0) return;
+  if (sender == self_.id || sender_hops < 0) return;
+  // Only a G-neighbour may become the parent (SPEC B.2): a follower's sensing
+  // range is F_R, so "sensed" is exactly "neighbour"; this rejects the leader's
+  // long-range (L_R) radio when it is not a neighbour.
+  if (!find_neighbour(obs.neighbours, sender)) return;
+  // eq. (4). After repair_parent dropped a parent (hops = ∞ again) only robots
+  // below our lowest hop count of this epoch qualify, or at it with a smaller
+  // id: every robot of our own subtree is labelled above that count, and the id
+  // order keeps two robots that lost their parents at the same time from
+  // adopting each other. A known descendant never qualifies.
+  bool better = false;
+  if (hops_ >= 0) {
+    better = sender_hops + 1 < hops_;
+  } else if (min_hops_ < 0) {
+    better = true;
+  } else {
+    better = !descendants_.count(sender) &&
+             (sender_hops < min_hops_ || (sender_hops == min_hops_ && sender < self_.id));
+  }
+  if (!better) return;
+  hops_ = sender_hops + 1;
+  parent_ = sender;
+  hops_changed_ = true;
+  min_hops_ = min_hops_ < 0 ? hops_ : std::min(min_hops_, hops_);
+}
+
+void KimFollower::process_inbox(const Observation& obs, Decision& out) {
+  for (const Message& m : obs.inbox) {
+    if (const auto* c = std::get_if<LeaderCommandMsg>(&m.payload)) {
+      if (c->seq <= last_relayed_command_) continue;  // older or already seen (relayed copies)
+      last_relayed_command_ = c->seq;
+      last_command_step_ = c->seq;
+      last_leader_velocity_ = c->velocity;
+      if (c->gathering) {
+        if (c->epoch > epoch_) reset_tree(c->epoch);
+      } else if (c->epoch >= epoch_) {
+        // Gathering over (SPEC B.5: robots still en route switch to velocity
+        // matching). A newer epoch means a whole gathering went by unheard.
+        if (c->epoch > epoch_) reset_tree(c->epoch);
+        mode_ = FollowerMode::Flocking;
+      }
+      // Flood the command once so robots out of the leader's direct reach get
+      // it, one hop (one step) later per relay.
+      out.outbox.push_back(broadcast(*c));
+    } else if (const auto* h = std::get_if<HopsMsg>(&m.payload)) {
+      if (h->epoch > epoch_) reset_tree(h->epoch);
+      if (h->epoch == epoch_) adopt_hops(m.sender, h->hops, obs);
+    } else if (const auto* a = std::get_if<TreeAnnounceMsg>(&m.payload)) {
+      if (a->epoch > epoch_) reset_tree(a->epoch);
+      if (a->epoch == epoch_) {
+        // Stored whoever the named parent is: a traveller learns its next hop
+        // from the heartbeat of the robot it has just met.
+        announces_[m.sender] = Heard{obs.step, *a};
+        // The heartbeat carries the sender's hop count: applying eq. (4) to it
+        // repairs a lost HopsMsg (never from our own child).
+        if (a->parent != self_.id) adopt_hops(m.sender, a->hops, obs);
+      }
+    } else if (const auto* r = std::get_if<TreeReadyMsg>(&m.payload)) {
+      if (r->epoch > epoch_) reset_tree(r->epoch);  // late joiner: the tree exists already
+      if (r->epoch == epoch_) tree_ready_ = true;
+    } else if (const auto* q = std::get_if<RebuildRequestMsg>(&m.payload)) {
+      // Flooded toward the leader, once per epoch per robot.
+      if (q->epoch >= epoch_ && q->epoch > last_relayed_rebuild_epoch_) {
+        last_relayed_rebuild_epoch_ = q->epoch;
+        out.outbox.push_back(broadcast(*q));
+      }
+    }
+  }
+}
+
+void KimFollower::update_tree_knowledge(const Observation& obs) {
+  std::set<int> live;
+  children_.clear();
+  for (const auto& [sender, heard] : announces_) {
+    if (heard.msg.parent != self_.id || !fresh(obs.step, heard.step, p_.announce_expiry_steps)) continue;
+    children_.insert(sender);
+    live.insert(sender);
+    live.insert(heard.msg.descendants.begin(), heard.msg.descendants.end());
+  }
+  live.erase(self_.id);
+  live.erase(leader_id_);
+  if (tree_ready_) {
+    // Once Algorithm 2 runs, a descendant stays one while a fresh heartbeat
+    // from within our subtree still vouches for it, even when its own chain to
+    // us is momentarily silent (a lost message, or it moved out of its
+    // parent's radio range on its way to us) — unless it now announces a
+    // parent outside our subtree.
+    std::set<int> vouched;
+    for (const auto& [sender, heard] : announces_) {
+      if (!fresh(obs.step, heard.step, p_.announce_expiry_steps)) continue;
+      if (!descendants_.count(sender) && !live.count(sender)) continue;
+      vouched.insert(sender);
+      vouched.insert(heard.msg.descendants.begin(), heard.msg.descendants.end());
+    }
+    for (int d : descendants_) {
+      if (live.count(d) || !vouched.count(d)) continue;
+      const auto it = announces_.find(d);
+      const bool elsewhere = it != announces_.end() && fresh(obs.step, it->second.step, p_.announce_expiry_steps) &&
+                             it->second.msg.parent != self_.id && !descendants_.count(it->second.msg.parent);
+      if (!elsewhere) live.insert(d);
+    }
+  }
+  descendants_ = std::move(live);
+  for (const NeighbourReading& n : obs.neighbours)
+    if (n.distance <= meeting_distance_ && descendants_.count(n.id)) met_.insert(n.id);
+}
+
+Vec3 KimFollower::approach(const Vec3& relative) const {
+  // SPEC B.5: c = rel/‖rel‖, s = min(S_i, ‖rel‖/dt) — arrive exactly when close.
+  const double dist = relative.norm();
+  if (!(dist > 1e-12)) return Vec3::Zero();
+  return std::min(self_.max_speed, dist / dt_) * (relative / dist);
+}
+
+Vec3 KimFollower::travel_velocity(const Observation& obs, bool& link_lost) {
+  const bool was_holding = mode_ == FollowerMode::Holding;
+  mode_ = FollowerMode::Travelling;
+  if (target_ < 0) {
+    target_ = parent_;  // the path p_1 = p(u), p_2 = p(p_1), … (SPEC B.5)
+    via_ = -1;          // aim_ already holds where the parent was last sensed
+  }
+  Vec3 velocity = Vec3::Zero();
+  bool aimed = false;
+  // Walk along the path while the current hop is already met; bounded by the
+  // path length (the number of robots we have heard from).
+  for (std::size_t guard = 0; target_ >= 0 && guard <= announces_.size() + 1; ++guard) {
+    const NeighbourReading* t = find_neighbour(obs.neighbours, target_);
+    if (t && target_ == leader_id_) {
+      aim_ = t->relative_position;
+      aimed = true;
+      aim_valid_ = true;
+      if (t->distance <= meeting_distance_) {
+        mode_ = FollowerMode::Holding;  // reached p_end = u_N: hold there
+        return Vec3::Zero();
+      }
+      // Station keeping: noise pushed us off, or still on the way.
+      if (was_holding) mode_ = FollowerMode::Holding;
+      break;
+    }
+    if (t) {
+      if (t->distance <= meeting_distance_) {
+        // Met p_j: its heartbeat names p_{j+1}.
+        const auto it = announces_.find(target_);
+        const int next = it != announces_.end() ? it->second.msg.parent : -1;
+        if (next >= 0 && next != self_.id && next != target_) {
+          via_ = target_;
+          target_ = next;
+          continue;
+        }
+      }
+      // Not met yet, or the next hop is not known yet: keep closing in.
+      aim_ = t->relative_position;
+      aimed = true;
+      break;
+    }
+    // p_{j+1} not sensed: aim at it through the robot just met, which senses
+    // its own parent and reports the offset in its heartbeat.
+    if (via_ >= 0) {
+      const NeighbourReading* v = find_neighbour(obs.neighbours, via_);
+      const auto it = announces_.find(via_);
+      if (v && it != announces_.end() && it->second.msg.parent == target_ && it->second.msg.parent_offset_valid) {
+        aim_ = v->relative_position + it->second.msg.parent_offset;
+        aimed = true;
+      }
+    }
+    // The leader's position is tracked even when unseen (update_leader_estimate).
+    if (!aimed && target_ == leader_id_ && leader_estimate_valid_) {
+      aim_ = leader_estimate_;
+      aim_valid_ = true;
+    }
+    break;
+  }
+  if (aimed) {
+    aim_valid_ = true;
+  } else {
+    // Neither the target nor the way to it is sensed: a broken link. Keep
+    // going to where the target was last seen (dead-reckoned with our own
+    // commands; noise is unknown) — standing still would let the process noise
+    // random-walk us out of everyone's range.
+    link_lost = true;
+    if (!aim_valid_) return Vec3::Zero();
+  }
+  velocity = approach(aim_);
+  aim_ -= dt_ * velocity;
+  return velocity;
+}
+
+void KimFollower::repair_parent(const Observation& obs) {
+  // While T is still being built the graph keeps changing under process noise.
+  // A parent that is no longer a G-neighbour cannot carry our convergecast to
+  // the leader, so drop it and re-apply eq. (4) to the current neighbours' hop
+  // counts (their heartbeats carry them). Our own children and descendants are
+  // skipped, and adopt_hops only accepts robots labelled below our lowest hop
+  // count (or at it, with a smaller id), so no loop can form through our subtree.
+  // A parent that shows up among our own descendants means a loop formed from
+  // stale hop counts: break it the same way.
+  if (tree_ready_ || parent_ < 0) return;
+  if (find_neighbour(obs.neighbours, parent_) && !descendants_.count(parent_)) return;
+  const int old_hops = hops_;
+  hops_ = -1;
+  parent_ = -1;
+  if (find_neighbour(obs.neighbours, leader_id_)) adopt_hops(leader_id_, 0, obs);
+  for (const auto& [sender, heard] : announces_) {
+    if (!fresh(obs.step, heard.step, p_.announce_expiry_steps) || heard.msg.parent == self_.id) continue;
+    adopt_hops(sender, heard.msg.hops, obs);
+  }
+  hops_changed_ = hops_ >= 0 && hops_ != old_hops;
+}
+
+Vec3 KimFollower::gathering_velocity(const Observation& obs, Decision& out) {
+  repair_parent(obs);
+  // A robot without a parent that senses the leader joins it directly: the
+  // root's hop count is 0 by definition (eq. 4 with hops(u_N) = 0).
+  if (parent_ < 0 && find_neighbour(obs.neighbours, leader_id_)) adopt_hops(leader_id_, 0, obs);
+  update_tree_knowledge(obs);
+
+  // Algorithm 1 line 9: forward a decreased hop count.
+  if (hops_changed_) {
+    out.outbox.push_back(broadcast(HopsMsg{epoch_, hops_}));
+    hops_changed_ = false;
+  }
+  // Tree heartbeat: registers with the parent, convergecasts the subtree and
+  // tells travellers where the next hop is.
+  TreeAnnounceMsg beat;
+  beat.epoch = epoch_;
+  beat.hops = hops_;
+  beat.parent = parent_;
+  if (const NeighbourReading* p = parent_ >= 0 ? find_neighbour(obs.neighbours, parent_) : nullptr) {
+    beat.parent_offset = p->relative_position;
+    beat.parent_offset_valid = true;
+  }
+  beat.descendants.assign(descendants_.begin(), descendants_.end());
+  if (beat.parent_offset_valid && target_ < 0) {
+    // Not travelling yet (standing still): remember where the parent is, so a
+    // link that breaks before we set off still leaves a place to head for.
+    aim_ = beat.parent_offset;
+    aim_valid_ = true;
+  }
+  out.outbox.push_back(broadcast(std::move(beat)));
+
+  if (!tree_ready_) {
+    // Algorithm 2 line 1: the tree is built while all agents stop. The one
+    // exception is a robot cut off from the tree (with its subtree, if any):
+    // it has no path to the leader to preserve, and standing still would
+    // leave it to the process noise, so it heads for the leader's estimated
+    // position.
+    mode_ = FollowerMode::Building;
+    lost_steps_ = 0;
+    if (leader_estimate_valid_ && detached(obs)) return approach(leader_estimate_);
+    return Vec3::Zero();
+  }
+  out.outbox.push_back(broadcast(TreeReadyMsg{epoch_}));  // keep the flood alive under loss
+
+  bool link_lost = false;
+  Vec3 velocity = Vec3::Zero();
+  const bool all_met = std::includes(met_.begin(), met_.end(), descendants_.begin(), descendants_.end());
+  if (!all_met) {
+    // Algorithm 2 lines 6–7: a non-leaf moves only once all descendants met it.
+    mode_ = FollowerMode::Waiting;
+    // Line 10: a broken link — the parent we shall travel to is gone (or is
+    // one of our own descendants: a loop, nobody would ever move).
+    link_lost = parent_ < 0 || !find_neighbour(obs.neighbours, parent_) || descendants_.count(parent_) > 0;
+  } else {
+    velocity = travel_velocity(obs, link_lost);
+  }
+  // Cut off from the tree altogether (no parent, e.g. a late joiner): head for
+  // the leader's estimated position rather than drift.
+  if (link_lost && leader_estimate_valid_ && detached(obs)) velocity = approach(leader_estimate_);
+
+  if (!link_lost) {
+    lost_steps_ = 0;
+    return velocity;
+  }
+  // After a short grace (noise makes links near F_R flicker) ask the leader to
+  // rebuild T, once per epoch.
+  ++lost_steps_;
+  if (lost_steps_ >= std::max(1, p_.announce_expiry_steps) && !rebuild_requested_) {
+    rebuild_requested_ = true;
+    last_relayed_rebuild_epoch_ = std::max(last_relayed_rebuild_epoch_, epoch_);
+    out.outbox.push_back(broadcast(RebuildRequestMsg{epoch_, self_.id}));
+  }
+  return velocity;
+}
+
+bool KimFollower::in_tree(int id, const Observation& obs) const {
+  if (id == leader_id_) return true;
+  const auto it = announces_.find(id);
+  return it != announces_.end() && it->second.msg.hops >= 0 &&
+         fresh(obs.step, it->second.step, p_.announce_expiry_steps);
+}
+
+void KimFollower::update_leader_estimate(const Observation& obs) {
+  if (const NeighbourReading* l = find_neighbour(obs.neighbours, leader_id_)) {
+    leader_estimate_ = l->relative_position;  // sensed: exact
+    leader_estimate_valid_ = true;
+    return;
+  }
+  // Not sensed: dead-reckon the relative position with both robots' known
+  // motion over the last step — the leader's broadcast command (eq. 26 makes it
+  // known one step late, which is exactly the step to integrate) minus our own
+  // command. Only the process noise is unaccounted for.
+  const bool recent = obs.step - last_command_step_ <= p_.command_timeout_steps + 1;
+  const Vec3 leader_velocity = recent ? last_leader_velocity_ : Vec3::Zero();
+  leader_estimate_ += dt_ * (leader_velocity - last_velocity_);
+}
+
+bool KimFollower::detached(const Observation& obs) const {
+  // In no tree and with no way into one: no parent, and no robot in sight that
+  // belongs to the tree other than through us (our own subtree does not count),
+  // for longer than Algorithm 1 needs to reach any robot connected to the
+  // leader (N steps, one hop per step).
+  if (parent_ >= 0) return false;
+  for (const NeighbourReading& n : obs.neighbours)
+    if (in_tree(n.id, obs) && !descendants_.count(n.id) && !children_.count(n.id)) return false;
+  return obs.neighbours.empty() || obs.step - epoch_start_step_ > leader_id_ + 1;
+}
+
+Decision KimFollower::decide(const Observation& obs) {
+  Decision out;
+  current_step_ = obs.step;
+  process_inbox(obs, out);
+  update_leader_estimate(obs);
+  if (mode_ == FollowerMode::Flocking) {
+    // eq. (26): apply the leader's command of step k − 1 (read now); keep the
+    // last one through short outages, then stop rather than run away blind.
+    const bool recent = obs.step - last_command_step_ <= p_.command_timeout_steps + 1;
+    out.command.velocity = recent ? last_leader_velocity_ : Vec3::Zero();
+  } else {
+    out.command.velocity = gathering_velocity(obs, out);
+  }
+  last_velocity_ = out.command.velocity;
+  return out;
+}
+
+void KimFollower::status(std::span<double> out) const {
+  const double values[5] = {mode_ != FollowerMode::Flocking ? 1.0 : 0.0, static_cast<double>(mode_),
+                            static_cast<double>(hops_), static_cast<double>(parent_), static_cast<double>(epoch_)};
+  for (std::size_t i = 0; i < out.size() && i < 5; ++i) out[i] = values[i];
+}
+
+}  // namespace flocksim

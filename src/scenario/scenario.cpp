@@ -139,16 +139,22 @@ std::string format_vec(const Vec3& v) {
   return fmt::format("[{}, {}, {}]", format_number(v.x()), format_number(v.y()), format_number(v.z()));
 }
 
+/// A scalar as quoted in messages, shortened so one bad value cannot flood them.
+std::string quote(const std::string& text) {
+  constexpr std::size_t kMaxShown = 60;
+  return text.size() <= kMaxShown ? fmt::format("'{}'", text) : fmt::format("'{}...'", text.substr(0, kMaxShown - 3));
+}
+
 /// What a node holds, for "expected X, got Y" messages.
 std::string describe(const YAML::Node& node) {
   switch (node.Type()) {
     case YAML::NodeType::Scalar:
-      return node.Tag() == "!" ? fmt::format("the quoted string '{}'", node.Scalar())
-                               : fmt::format("'{}'", node.Scalar());
+      return node.Tag() == "!" ? "the quoted string " + quote(node.Scalar()) : quote(node.Scalar());
     case YAML::NodeType::Sequence:
+      if (node.size() == 0) return "an empty list";
       return fmt::format("a list of {} item{}", node.size(), node.size() == 1 ? "" : "s");
     case YAML::NodeType::Map:
-      return "a map";
+      return node.size() == 0 ? "an empty map" : "a map";
     case YAML::NodeType::Null:
     case YAML::NodeType::Undefined:
       break;
@@ -160,11 +166,15 @@ std::string describe(const YAML::Node& node) {
 /// is a type error rather than silently a number.
 bool plain_scalar(const YAML::Node& node) { return node.IsScalar() && node.Tag() != "!"; }
 
+/// A decimal number; one beyond double's range comes back as ±inf (or the
+/// underflowed value) so the caller can say "finite" rather than "number".
 std::optional<double> parse_double(std::string_view text) {
   if (!text.empty() && text.front() == '+') text.remove_prefix(1);
   double value = 0.0;
   const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (ec != std::errc() || end != text.data() + text.size() || text.empty()) return std::nullopt;
+  if (text.empty() || end != text.data() + text.size()) return std::nullopt;
+  if (ec == std::errc::result_out_of_range) return std::strtod(std::string(text).c_str(), nullptr);
+  if (ec != std::errc()) return std::nullopt;
   return value;
 }
 
@@ -197,6 +207,7 @@ struct Field {
 /// One map level of the document, with its keys checked against the schema.
 struct Section {
   std::string path;
+  bool ok = true;  ///< false if the value was not a map (already reported): its missing keys are not re-reported
   struct Entry {
     YAML::Node key;
     YAML::Node value;
@@ -211,6 +222,44 @@ struct Section {
 };
 
 constexpr long long kMaxRobots = 1'000'000;
+
+/// The keys of every map section, so each level is checked against one list
+/// and a key written in the wrong section can be pointed to its right place.
+const std::vector<std::pair<std::string, std::vector<std::string>>>& schema() {
+  static const std::vector<std::pair<std::string, std::vector<std::string>>> sections = {
+      {"", {"name", "description", "controller", "seed", "time", "world", "swarm", "comms", "mission",
+            "leader_flocking"}},
+      {"time", {"dt", "max_steps"}},
+      {"world", {"obstacles"}},
+      {"world.obstacles[]", {"sphere", "box"}},
+      {"world.obstacles[].sphere", {"center", "radius"}},
+      {"world.obstacles[].box", {"min", "max"}},
+      {"swarm", {"count", "max_speed", "leader_max_speed", "body_radius", "process_noise_sigma", "deployment"}},
+      {"swarm.deployment", {"leader", "follower_half_width", "max_redraws", "positions"}},
+      {"comms", {"delay_steps", "loss_probability"}},
+      {"mission", {"goal", "goal_tolerance"}},
+      {"leader_flocking",
+       {"follower_range", "leader_range", "eta", "epsilon", "sonar_range", "meeting_distance", "circling_speed",
+        "gather_end_factor", "command_timeout_steps", "announce_expiry_steps", "tree_timeout_steps",
+        "gather_timeout_steps"}},
+  };
+  return sections;
+}
+
+const std::vector<std::string>& keys_of(std::string_view section) {
+  for (const auto& [path, keys] : schema())
+    if (path == section) return keys;
+  static const std::vector<std::string> none;
+  return none;
+}
+
+/// Where a key of this name is valid ("leader_flocking.follower_range"), or "".
+std::string home_of(std::string_view key) {
+  std::vector<std::string> homes;
+  for (const auto& [path, keys] : schema())
+    if (std::find(keys.begin(), keys.end(), key) != keys.end()) homes.push_back(child(path, key));
+  return join(homes);
+}
 
 // ---------------------------------------------------------------------------
 // The loader
@@ -282,10 +331,11 @@ class Loader {
   /// its keys and reports keys that are not in `keys`, duplicated, or not names.
   Section open(const YAML::Node& node, const YAML::Mark& where, const std::string& path,
                const std::vector<std::string>& keys) {
-    Section section{path, {}};
+    Section section{path, true, {}};
     if (!node.IsDefined() || node.IsNull()) return section;
     if (!node.IsMap()) {
       add(where, path, fmt::format("expected a map with keys {}, got {}", join(keys), describe(node)));
+      section.ok = false;
       return section;
     }
     for (auto it = node.begin(); it != node.end(); ++it) {
@@ -297,10 +347,14 @@ class Loader {
       const std::string name = key.Scalar();
       const std::string key_path = child(path, name);
       if (std::find(keys.begin(), keys.end(), name) == keys.end()) {
-        const auto hint = suggest(name, keys);
-        add(key.Mark(), key_path,
-            hint ? fmt::format("unknown key '{}' (did you mean '{}'?)", name, *hint)
-                 : fmt::format("unknown key '{}' (expected one of: {})", name, join(keys)));
+        std::string message = fmt::format("unknown key '{}'", name);
+        if (const auto hint = suggest(name, keys))
+          message += fmt::format(" (did you mean '{}'?)", *hint);
+        else if (const auto home = home_of(name); !home.empty())
+          message += fmt::format(" (it belongs in another section: {})", home);
+        else
+          message += fmt::format(" (expected one of: {})", join(keys));
+        add(key.Mark(), key_path, std::move(message));
         continue;
       }
       if (const Section::Entry* first = section.find(name)) {
@@ -317,7 +371,7 @@ class Loader {
   Section open(const Section& parent, std::string_view key, const std::vector<std::string>& keys) {
     const std::string path = child(parent.path, key);
     if (const Section::Entry* e = parent.find(key)) return open(e->value, value_mark(*e), path, keys);
-    return Section{path, {}};
+    return Section{path, true, {}};
   }
 
   // --- scalar fields -----------------------------------------------------
@@ -448,8 +502,8 @@ class Loader {
   void load_world(const Section& top);
   void load_positions(const Section& deployment, int count, bool count_ok, double body_radius,
                       bool body_radius_ok);
-  /// Reports `p` at `f` when it is inside, or within `body_radius` of, an obstacle.
-  void check_clear(Field<Vec3>& f, std::string_view what, double body_radius, bool body_radius_ok);
+  /// Reports the point `f` when it is inside, or within `body_radius` of, an obstacle.
+  void check_clear(Field<Vec3>& f, double body_radius, bool body_radius_ok);
   std::string obstacle_name(int world_index) const {
     const auto i = static_cast<std::size_t>(world_index);
     return i < obstacle_paths_.size() ? obstacle_paths_[i] : fmt::format("obstacle {}", world_index);
@@ -460,22 +514,22 @@ class Loader {
   std::vector<std::string> obstacle_paths_;  ///< key path of each World obstacle (spheres first, then boxes)
 };
 
-void Loader::check_clear(Field<Vec3>& f, std::string_view what, double body_radius, bool body_radius_ok) {
+void Loader::check_clear(Field<Vec3>& f, double body_radius, bool body_radius_ok) {
   if (!f.ok) return;
   const World& world = scenario_.model.world;
   const BoundaryPoint nearest = world.closest(f.value);
   if (nearest.obstacle < 0) return;
   const double radius = body_radius_ok ? body_radius : 0.0;
   if (nearest.distance <= 0.0) {
-    fail(f, fmt::format("{} is inside obstacle {}", what, obstacle_name(nearest.obstacle)));
+    fail(f, fmt::format("is inside obstacle {}", obstacle_name(nearest.obstacle)));
   } else if (nearest.distance <= radius) {
-    fail(f, fmt::format("{} is within body_radius {} m of obstacle {} (clearance {} m)", what,
-                        format_number(radius), obstacle_name(nearest.obstacle), format_number(nearest.distance)));
+    fail(f, fmt::format("is within body_radius {} m of obstacle {} (clearance {} m)", format_number(radius),
+                        obstacle_name(nearest.obstacle), format_number(nearest.distance)));
   }
 }
 
 void Loader::load_world(const Section& top) {
-  const Section world = open(top, "world", {"obstacles"});
+  const Section world = open(top, "world", keys_of("world"));
   const Section::Entry* list = world.find("obstacles");
   std::vector<Sphere> spheres;
   std::vector<Box> boxes;
@@ -497,24 +551,28 @@ void Loader::load_world(const Section& top) {
                           item.IsMap() ? fmt::format("a map with {} keys", item.size()) : describe(item)));
           continue;
         }
-        const Section shape = open(item, item_mark, item_path, {"sphere", "box"});
+        const Section shape = open(item, item_mark, item_path, keys_of("world.obstacles[]"));
         if (shape.find("sphere")) {
-          const Section s = open(shape, "sphere", {"center", "radius"});
+          const Section s = open(shape, "sphere", keys_of("world.obstacles[].sphere"));
           Field<Vec3> center = vector(s, "center", Vec3::Zero());
           Field<double> radius = number(s, "radius", 0.0);
-          if (!center.given) report(center, "required key missing (sphere centre [x, y, z], m)");
-          if (!radius.given) report(radius, "required key missing (sphere radius, m, > 0)");
+          if (!center.given && s.ok) report(center, "required key missing (sphere centre [x, y, z], m)");
+          if (!radius.given && s.ok) report(radius, "required key missing (sphere radius, m, > 0)");
+          center.ok = center.ok && center.given;
+          radius.ok = radius.ok && radius.given;
           check(radius, radius.value > 0.0, "must be > 0");
           if (center.ok && radius.ok) {
             spheres.push_back(Sphere{center.value, radius.value});
             sphere_paths.push_back(item_path);
           }
         } else if (shape.find("box")) {
-          const Section b = open(shape, "box", {"min", "max"});
+          const Section b = open(shape, "box", keys_of("world.obstacles[].box"));
           Field<Vec3> lo = vector(b, "min", Vec3::Zero());
           Field<Vec3> hi = vector(b, "max", Vec3::Zero());
-          if (!lo.given) report(lo, "required key missing (lower corner [x, y, z], m)");
-          if (!hi.given) report(hi, "required key missing (upper corner [x, y, z], m)");
+          if (!lo.given && b.ok) report(lo, "required key missing (lower corner [x, y, z], m)");
+          if (!hi.given && b.ok) report(hi, "required key missing (upper corner [x, y, z], m)");
+          lo.ok = lo.ok && lo.given;
+          hi.ok = hi.ok && hi.given;
           if (lo.ok && hi.ok) {
             check(hi, (hi.value.array() > lo.value.array()).all(),
                   fmt::format("must be > min {} on every axis", format_vec(lo.value)));
@@ -573,7 +631,7 @@ void Loader::load_positions(const Section& deployment, int count, bool count_ok,
     }
     f.value = *v;
     f.text = format_vec(*v);
-    check_clear(f, fmt::format("robot {} start", i), body_radius, body_radius_ok);
+    check_clear(f, body_radius, body_radius_ok);
     positions.push_back(*v);
   }
   if (ok) scenario_.model.deployment.positions = std::move(positions);
@@ -581,8 +639,7 @@ void Loader::load_positions(const Section& deployment, int count, bool count_ok,
 
 void Loader::load(const YAML::Node& root) {
   Model& model = scenario_.model;
-  const std::vector<std::string> top_keys = {"name",  "description", "controller", "seed",    "time",
-                                             "world", "swarm",       "comms",      "mission", "leader_flocking"};
+  const std::vector<std::string>& top_keys = keys_of("");
   if (!root.IsMap()) {
     add(root.Mark(), "",
         fmt::format("the document must be a map of scenario keys ({}), got {}", join(top_keys), describe(root)));
@@ -628,7 +685,7 @@ void Loader::load(const YAML::Node& root) {
   }
 
   // --- time ----------------------------------------------------------------
-  const Section time = open(top, "time", {"dt", "max_steps"});
+  const Section time = open(top, "time", keys_of("time"));
   Field<double> dt = number(time, "dt", 1.0);
   check(dt, dt.value > 0.0, "must be > 0");
   Field<long long> max_steps = integer(time, "max_steps", 1000, 1);
@@ -639,10 +696,7 @@ void Loader::load(const YAML::Node& root) {
   load_world(top);
 
   // --- leader_flocking (read early: follower_range sets several defaults) ---
-  const Section lf = open(top, "leader_flocking",
-                          {"follower_range", "leader_range", "eta", "epsilon", "sonar_range", "meeting_distance",
-                           "circling_speed", "gather_end_factor", "command_timeout_steps", "announce_expiry_steps",
-                           "tree_timeout_steps", "gather_timeout_steps"});
+  const Section lf = open(top, "leader_flocking", keys_of("leader_flocking"));
   const LeaderFlockingParams lf_defaults;
   Field<double> follower_range = number(lf, "follower_range", lf_defaults.follower_range);
   check(follower_range, follower_range.value > 0.0, "must be > 0");
@@ -667,13 +721,11 @@ void Loader::load(const YAML::Node& root) {
   Field<long long> gather_timeout = integer(lf, "gather_timeout_steps", lf_defaults.gather_timeout_steps, 0);
 
   // --- swarm ---------------------------------------------------------------
-  const Section swarm = open(top, "swarm",
-                             {"count", "max_speed", "leader_max_speed", "body_radius", "process_noise_sigma",
-                              "deployment"});
+  const Section swarm = open(top, "swarm", keys_of("swarm"));
   Field<long long> count = integer(swarm, "count", 0, 2, kMaxRobots);
   if (!count.given) {
     count.ok = false;
-    add_at("swarm.count", "required key missing (number of robots N, >= 2)");
+    if (swarm.ok) add_at("swarm.count", "required key missing (number of robots N, >= 2)");
   }
   Field<double> max_speed = number(swarm, "max_speed", 3.0);
   check(max_speed, max_speed.value > 0.0, "must be > 0");
@@ -692,8 +744,7 @@ void Loader::load(const YAML::Node& root) {
   if (leader_range.ok && epsilon.ok && leader_max_speed.ok && dt.ok) {
     const double threshold = leader_range.value + epsilon.value + leader_max_speed.value * dt.value;
     check(sonar_range, sonar_range.value > threshold,
-          fmt::format("must be > leader_range + epsilon + leader_max_speed*dt = {} (SPEC B.2)",
-                      format_number(threshold)));
+          fmt::format("must be > leader_range + epsilon + leader_max_speed*dt = {}", format_number(threshold)));
   }
   derive(meeting_distance, max_speed.value * dt.value, max_speed.ok && dt.ok);
   check(meeting_distance, meeting_distance.value > 0.0, "must be > 0");
@@ -718,13 +769,13 @@ void Loader::load(const YAML::Node& root) {
   params.gather_timeout_steps = static_cast<int>(gather_timeout.value);
 
   // --- deployment ----------------------------------------------------------
-  const Section deployment = open(swarm, "deployment", {"leader", "follower_half_width", "max_redraws", "positions"});
+  const Section deployment = open(swarm, "deployment", keys_of("swarm.deployment"));
   Field<Vec3> leader_start = vector(deployment, "leader", Vec3::Zero());
   Field<double> half_width = number(deployment, "follower_half_width", 0.0);
   derive(half_width, follower_range.value / 2.0, follower_range.ok);
   check(half_width, half_width.value > 0.0, "must be > 0");
   Field<long long> max_redraws = integer(deployment, "max_redraws", 1000, 1);
-  check_clear(leader_start, "the leader start", body_radius.value, body_radius.ok);
+  check_clear(leader_start, body_radius.value, body_radius.ok);
   load_positions(deployment, static_cast<int>(count.value), count.ok, body_radius.value, body_radius.ok);
   model.deployment.leader_position = leader_start.value;
   model.deployment.follower_half_width = half_width.value;
@@ -741,7 +792,7 @@ void Loader::load(const YAML::Node& root) {
   }
 
   // --- comms ---------------------------------------------------------------
-  const Section comms = open(top, "comms", {"delay_steps", "loss_probability"});
+  const Section comms = open(top, "comms", keys_of("comms"));
   Field<long long> delay = integer(comms, "delay_steps", 0, 0);
   Field<double> loss = number(comms, "loss_probability", 0.0);
   check(loss, loss.value >= 0.0 && loss.value <= 1.0, "must be in [0, 1]");
@@ -749,11 +800,11 @@ void Loader::load(const YAML::Node& root) {
   model.comms.loss_probability = loss.value;
 
   // --- mission -------------------------------------------------------------
-  const Section mission = open(top, "mission", {"goal", "goal_tolerance"});
+  const Section mission = open(top, "mission", keys_of("mission"));
   Field<Vec3> goal = vector(mission, "goal", Vec3::Zero());
-  if (!goal.given && controller.ok && controller.value == "leader_flocking")
+  if (!goal.given && mission.ok && controller.ok && controller.value == "leader_flocking")
     add_at("mission.goal", "required when controller is leader_flocking (the leader's goal D, [x, y, z] in m)");
-  check_clear(goal, "the goal", body_radius.value, body_radius.ok);
+  check_clear(goal, body_radius.value, body_radius.ok);
   if (goal.given && goal.ok) model.mission.goal = goal.value;
   Field<double> tolerance = number(mission, "goal_tolerance", 0.0);
   derive(tolerance, leader_max_speed.value * dt.value, leader_max_speed.ok && dt.ok);

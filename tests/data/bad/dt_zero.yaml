@@ -1,0 +1,7 @@
+# expect: time.dt
+time:
+  dt: 0
+swarm:
+  count: 4
+mission:
+  goal: [200, 200, 200]

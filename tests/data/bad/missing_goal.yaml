@@ -1,0 +1,4 @@
+# expect: mission.goal
+controller: leader_flocking
+swarm:
+  count: 4

@@ -1,0 +1,3 @@
+# expect: the document must be a map
+- swarm
+- mission

@@ -1,0 +1,5 @@
+# expect: mission.goal
+swarm:
+  count: 4
+mission:
+  goal: 200

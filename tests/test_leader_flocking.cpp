@@ -1,0 +1,689 @@
+// Method B controllers (SPEC B.3–B.6): circling geometry, leader guidance,
+// velocity matching, Algorithm 1 by messages, Algorithm 2 invariants, rebuild.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <map>
+#include <set>
+#include <vector>
+
+#include <Eigen/Geometry>  // Vec3::cross (core.hpp brings only Eigen/Core)
+
+#include "flocksim/leader_flocking.hpp"
+#include "kim_harness.hpp"
+
+namespace flocksim {
+namespace {
+
+using test::KimHarness;
+
+LeaderFlockingParams paper_params() {
+  LeaderFlockingParams p;  // SPEC B.7: F_R = 10, L_R = 20, η = 1, ε = 1, sonar 40
+  return p;
+}
+
+Vec3 random_vec(Rng& rng, double half) { return {rng.uniform(-half, half), rng.uniform(-half, half), rng.uniform(-half, half)}; }
+
+// ---------------------------------------------------------------------------
+// circling_direction (SPEC B.6 item 2)
+
+void expect_unit_finite(const Vec3& v) {
+  ASSERT_TRUE(is_finite(v));
+  EXPECT_NEAR(v.norm(), 1.0, 1e-12);
+}
+
+TEST(CirclingDirection, RandomInputsSatisfyThePlaneAndOrientationConditions) {
+  Rng rng(7);
+  for (int trial = 0; trial < 5000; ++trial) {
+    const Vec3 r_n = random_vec(rng, 40.0);
+    const Vec3 d = random_vec(rng, 300.0);
+    const Vec3 n(d.y(), -d.x(), 0.0);
+    const Vec3 rc = circling_direction(r_n, d);
+    expect_unit_finite(rc);
+    EXPECT_NEAR(rc.dot(n) / n.norm(), 0.0, 1e-9) << "r_C must lie in the vertical plane through u_N and D";
+    EXPECT_NEAR(rc.dot(r_n) / r_n.norm(), 0.0, 1e-9) << "r_C must be perpendicular to r_N";
+    EXPECT_LT(n.dot(rc.cross(r_n)), 0.0) << "counter-clockwise choice N·(r_C × r_N) < 0";
+    // The division-free SPEC form (r_N[3]d₁, r_N[3]d₂, −(d₁r_N[1] + d₂r_N[2])).
+    const Vec3 spec(r_n.z() * d.x(), r_n.z() * d.y(), -(d.x() * r_n.x() + d.y() * r_n.y()));
+    EXPECT_NEAR(std::abs(rc.dot(spec.normalized())), 1.0, 1e-9);
+  }
+}
+
+TEST(CirclingDirection, HeadOnObstacleTurnsWithinThePlane) {
+  // Goal along +x, obstacle dead ahead: r_N = −x. N = (0, −1, 0) and
+  // N × r_N = (0, 0, −1): the leader dives under the obstacle.
+  const Vec3 rc = circling_direction(Vec3(-20, 0, 0), Vec3(100, 0, 0));
+  EXPECT_NEAR((rc - Vec3(0, 0, -1)).norm(), 0.0, 1e-12);
+}
+
+TEST(CirclingDirection, DegenerateCasesAreFiniteAndUnit) {
+  Rng rng(11);
+  // (a) goal straight above / below / at the leader: the plane through r_N's
+  // horizontal part is used, so r_C is still ⟂ r_N and in that plane.
+  for (const Vec3& d : {Vec3(0, 0, 150), Vec3(0, 0, -80), Vec3(0, 0, 0), Vec3(1e-14, -1e-14, 50)}) {
+    for (int t = 0; t < 200; ++t) {
+      const Vec3 r_n = random_vec(rng, 30.0);
+      const Vec3 rc = circling_direction(r_n, d);
+      expect_unit_finite(rc);
+      EXPECT_NEAR(rc.dot(r_n) / r_n.norm(), 0.0, 1e-9);
+      const Vec3 n(r_n.y(), -r_n.x(), 0.0);
+      EXPECT_NEAR(rc.dot(n) / n.norm(), 0.0, 1e-9);
+    }
+    // r_N vertical as well: x–z plane.
+    const Vec3 rc = circling_direction(Vec3(0, 0, 12), d);
+    expect_unit_finite(rc);
+    EXPECT_NEAR(rc.z(), 0.0, 1e-12);
+  }
+  // (b) r_N ∥ N: the obstacle is beside the plane; continue toward the goal.
+  {
+    const Vec3 d(100, 0, 30);
+    const Vec3 rc = circling_direction(Vec3(0, 15, 0), d);
+    expect_unit_finite(rc);
+    EXPECT_NEAR((rc - d.normalized()).norm(), 0.0, 1e-12);
+    expect_unit_finite(circling_direction(Vec3(0, -15, 0), Vec3(50, 0, 0)));
+  }
+  // (c) r_N = 0: toward the goal, or straight up when the goal is reached too.
+  EXPECT_NEAR((circling_direction(Vec3::Zero(), Vec3(0, 30, 40)) - Vec3(0, 0.6, 0.8)).norm(), 0.0, 1e-12);
+  expect_unit_finite(circling_direction(Vec3::Zero(), Vec3::Zero()));
+  // The paper's special case r_N[3] = 0 (its eq. (15) divides by it): r_C is
+  // vertical, and still ⟂ r_N with the counter-clockwise orientation.
+  for (int t = 0; t < 500; ++t) {
+    Vec3 r_n = random_vec(rng, 30.0);
+    r_n.z() = 0.0;
+    const Vec3 d = random_vec(rng, 200.0);
+    const Vec3 rc = circling_direction(r_n, d);
+    expect_unit_finite(rc);
+    EXPECT_NEAR(std::abs(rc.z()), 1.0, 1e-9);
+    EXPECT_LT(Vec3(d.y(), -d.x(), 0).dot(rc.cross(r_n)), 0.0);
+  }
+}
+
+// ---------------------------------------------------------------------------
+// LeaderGuidance (SPEC B.6)
+
+LeaderGuidance::Params guidance_params() {
+  LeaderGuidance::Params g;  // S_N = 3, SM = L_R + ε = 21, R_c = 24, η·F_R = 10, sonar 40
+  return g;
+}
+
+struct Sphere {
+  Vec3 centre;
+  double radius;
+};
+
+// Ideal sonar: the closest boundary point of each sphere within range,
+// relative to the robot, nearest first.
+std::vector<Vec3> sonar(const Vec3& p, const std::vector<Sphere>& spheres, double range) {
+  std::vector<Vec3> echoes;
+  for (const Sphere& s : spheres) {
+    const Vec3 to_robot = p - s.centre;
+    if (to_robot.norm() - s.radius > range) continue;
+    echoes.push_back(s.centre + s.radius * to_robot.normalized() - p);
+  }
+  std::sort(echoes.begin(), echoes.end(), [](const Vec3& a, const Vec3& b) { return a.norm() < b.norm(); });
+  return echoes;
+}
+
+TEST(LeaderGuidance, SeeksTheGoalAtFullSpeedWithoutObstacles) {
+  LeaderGuidance g(guidance_params());
+  const Vec3 v = g.update(Vec3(0, 0, 0), Vec3(200, 200, 200), {});
+  EXPECT_EQ(g.mode(), LeaderMotion::Seek);
+  EXPECT_NEAR((v - 3.0 * Vec3(1, 1, 1).normalized()).norm(), 0.0, 1e-12);
+  // Close to the goal the speed is capped at ‖d‖/dt so the leader stops on D.
+  const Vec3 v2 = g.update(Vec3(199, 200, 200), Vec3(200, 200, 200), {});
+  EXPECT_NEAR((v2 - Vec3(1, 0, 0)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(g.update(Vec3(200, 200, 200), Vec3(200, 200, 200), {}).norm(), 0.0, 1e-15);
+}
+
+TEST(LeaderGuidance, EscapesAlongRnWhenTooClose) {
+  LeaderGuidance g(guidance_params());
+  // Obstacle point 5 m away (< η·F_R = 10) along +y: flee along −y at S_N.
+  const Vec3 v = g.update(Vec3(0, 0, 0), Vec3(100, 0, 0), {Vec3(0, 5, 0), Vec3(30, 0, 0)});
+  EXPECT_EQ(g.mode(), LeaderMotion::Escape);
+  EXPECT_NEAR((v - Vec3(0, -3, 0)).norm(), 0.0, 1e-12);
+}
+
+// Drives the guidance in closed loop around spheres and checks the mode
+// sequence, the circling geometry, the clearance and arrival.
+void fly_around(const std::vector<Sphere>& spheres, const Vec3& goal) {
+  const LeaderGuidance::Params gp = guidance_params();
+  LeaderGuidance g(gp);
+  const double rc = g.circling_threshold();
+  ASSERT_DOUBLE_EQ(rc, 24.0);
+  Vec3 p(0, 0, 0);
+  double previous = kInfinity;
+  double min_clearance = kInfinity;
+  std::vector<LeaderMotion> sequence;
+  bool reached = false;
+  for (int k = 0; k < 600 && !reached; ++k) {
+    const std::vector<Vec3> echoes = sonar(p, spheres, gp.sonar_range);
+    const double dist = echoes.empty() ? kInfinity : echoes.front().norm();
+    const LeaderMotion before = g.mode();
+    const Vec3 v = g.update(p, goal, echoes);
+    ASSERT_TRUE(is_finite(v));
+    EXPECT_LE(v.norm(), gp.max_speed + 1e-12);
+    if (sequence.empty() || sequence.back() != g.mode()) sequence.push_back(g.mode());
+    EXPECT_NE(g.mode(), LeaderMotion::Escape) << "a sphere must be circled, not escaped from";
+    if (g.mode() == LeaderMotion::Circle) {
+      if (before == LeaderMotion::Seek) {
+        EXPECT_LT(dist, rc);
+        EXPECT_GE(previous, rc) << "circling starts at the step k_o of the first drop below R_c";
+      }
+      const Vec3 r_n = -echoes.front();
+      const Vec3 d = goal - p;
+      const Vec3 n(d.y(), -d.x(), 0.0);
+      EXPECT_NEAR(v.norm(), gp.circling_speed, 1e-9);
+      EXPECT_NEAR(v.dot(r_n) / (v.norm() * r_n.norm()), 0.0, 1e-9) << "circling is perpendicular to r_N";
+      EXPECT_NEAR(v.dot(n) / (v.norm() * n.norm()), 0.0, 1e-9) << "circling stays in the vertical plane";
+    }
+    if (g.mode() == LeaderMotion::Seek && dist >= rc) {
+      EXPECT_NEAR((v - std::min(gp.max_speed, (goal - p).norm()) * (goal - p).normalized()).norm(), 0.0, 1e-9);
+    }
+    previous = dist;
+    p += gp.dt * v;
+    for (const Sphere& s : spheres) min_clearance = std::min(min_clearance, (p - s.centre).norm() - s.radius);
+    reached = (goal - p).norm() <= gp.max_speed * gp.dt;
+  }
+  EXPECT_TRUE(reached) << "leader ended at " << p.transpose();
+  EXPECT_GE(min_clearance, gp.escape_radius) << "the leader keeps at least η·F_R from the obstacle";
+  ASSERT_GE(sequence.size(), 3u);
+  EXPECT_EQ(sequence[0], LeaderMotion::Seek);
+  EXPECT_EQ(sequence[1], LeaderMotion::Circle);
+  EXPECT_EQ(sequence.back(), LeaderMotion::Seek);
+}
+
+TEST(LeaderGuidance, CirclesASphereStraightAheadAndReachesTheGoal) {
+  fly_around({{Vec3(100, 100, 100), 30.0}}, Vec3(200, 200, 200));
+}
+
+TEST(LeaderGuidance, CirclesAnOffCentreSphere) {
+  // Closest point off the vertical plane: r_N has a component along N.
+  fly_around({{Vec3(95, 105, 98), 25.0}}, Vec3(200, 200, 200));
+}
+
+TEST(LeaderGuidance, CirclesOnAHorizontalRoute) {
+  fly_around({{Vec3(120, 0, 4), 35.0}}, Vec3(250, 0, 0));
+}
+
+// ---------------------------------------------------------------------------
+// Velocity matching (eq. (26))
+
+TEST(VelocityMatching, FollowerAppliesTheLeadersPreviousCommand) {
+  const LeaderFlockingParams p = paper_params();
+  // Everyone within η·F_R of the leader: no gathering, pure flocking.
+  KimHarness h(p, {Vec3(3, 0, 0), Vec3(0, -4, 1), Vec3(-2, 2, -3), Vec3(0, 0, 0)}, Vec3(300, 0, 0));
+  h.integrate = true;
+  std::vector<std::vector<Vec3>> history;
+  for (int k = 0; k < 30; ++k) {
+    h.round();
+    history.push_back(h.commands());
+    ASSERT_FALSE(h.leader().gathering());
+  }
+  const int leader = h.leader_id();
+  EXPECT_NEAR(history[0][0].norm(), 0.0, 1e-15) << "nothing received before the first command";
+  for (int k = 1; k < 30; ++k) {
+    for (int i = 0; i < leader; ++i) {
+      EXPECT_EQ(h.follower(i).mode(), FollowerMode::Flocking);
+      EXPECT_NEAR((history[static_cast<std::size_t>(k)][static_cast<std::size_t>(i)] -
+                   history[static_cast<std::size_t>(k - 1)][static_cast<std::size_t>(leader)])
+                      .norm(),
+                  0.0, 1e-15)
+          << "step " << k << " follower " << i;
+    }
+  }
+  EXPECT_GT(history.back()[static_cast<std::size_t>(leader)].norm(), 2.9);
+}
+
+TEST(VelocityMatching, FollowerStopsAfterTheCommandTimeout) {
+  LeaderFlockingParams p = paper_params();
+  p.command_timeout_steps = 3;
+  RobotSpec spec;
+  spec.id = 0;
+  KimFollower f(p, spec, 1, 1.0);
+  const Vec3 leader_velocity(1.0, -2.0, 0.5);
+  std::vector<Message> inbox(1);
+  inbox[0].sender = 1;
+  auto observe = [&](int step, bool with_command) {
+    Observation obs;
+    obs.self = 0;
+    obs.step = step;
+    obs.time = step;
+    obs.neighbours.push_back({1, Vec3(2, 0, 0), 2.0});
+    inbox[0].payload = LeaderCommandMsg{step - 1, leader_velocity, false, 0};
+    if (with_command) obs.inbox = inbox;
+    return obs;
+  };
+  for (int k = 1; k <= 5; ++k) EXPECT_EQ(f.decide(observe(k, true)).command.velocity, leader_velocity);
+  // Last command issued at step 4. It is kept while k − 4 ≤ timeout + 1.
+  for (int k = 6; k <= 8; ++k) EXPECT_EQ(f.decide(observe(k, false)).command.velocity, leader_velocity) << k;
+  for (int k = 9; k <= 12; ++k) EXPECT_EQ(f.decide(observe(k, false)).command.velocity, Vec3::Zero()) << k;
+  // A fresh command revives it.
+  EXPECT_EQ(f.decide(observe(13, true)).command.velocity, leader_velocity);
+}
+
+TEST(VelocityMatching, EveryNewCommandIsRelayedOnce) {
+  RobotSpec spec;
+  spec.id = 0;
+  KimFollower f(paper_params(), spec, 2, 1.0);
+  std::vector<Message> inbox(3);
+  inbox[0].sender = 2;
+  inbox[0].payload = LeaderCommandMsg{7, Vec3(1, 0, 0), false, 0};
+  inbox[1].sender = 1;
+  inbox[1].payload = LeaderCommandMsg{6, Vec3(0, 1, 0), false, 0};  // older relayed copy: ignored
+  inbox[2].sender = 1;
+  inbox[2].payload = LeaderCommandMsg{7, Vec3(1, 0, 0), false, 0};  // duplicate: ignored
+  Observation obs;
+  obs.self = 0;
+  obs.step = 8;
+  obs.inbox = inbox;
+  const Decision d = f.decide(obs);
+  EXPECT_EQ(d.command.velocity, Vec3(1, 0, 0));
+  ASSERT_EQ(d.outbox.size(), 1u);
+  const auto* relayed = std::get_if<LeaderCommandMsg>(&d.outbox[0].payload);
+  ASSERT_NE(relayed, nullptr);
+  EXPECT_EQ(relayed->seq, 7);
+  EXPECT_EQ(d.outbox[0].receiver, kBroadcast);
+}
+
+// ---------------------------------------------------------------------------
+// Algorithm 1 by messages == BFS
+
+using Adjacency = std::vector<std::vector<int>>;
+
+Adjacency neighbour_graph(const std::vector<Vec3>& pos, double range) {
+  Adjacency adj(pos.size());
+  for (std::size_t i = 0; i < pos.size(); ++i)
+    for (std::size_t j = 0; j < pos.size(); ++j)
+      if (i != j && (pos[i] - pos[j]).norm() < range) adj[i].push_back(static_cast<int>(j));
+  return adj;
+}
+
+std::vector<int> bfs_hops(const Adjacency& adj, int root) {
+  std::vector<int> hops(adj.size(), -1);
+  std::deque<int> queue{root};
+  hops[static_cast<std::size_t>(root)] = 0;
+  while (!queue.empty()) {
+    const int u = queue.front();
+    queue.pop_front();
+    for (int v : adj[static_cast<std::size_t>(u)])
+      if (hops[static_cast<std::size_t>(v)] < 0) {
+        hops[static_cast<std::size_t>(v)] = hops[static_cast<std::size_t>(u)] + 1;
+        queue.push_back(v);
+      }
+  }
+  return hops;
+}
+
+// True descendant sets from parent pointers (parent[leader] = −1).
+std::vector<std::set<int>> descendants_from_parents(const std::vector<int>& parent) {
+  std::vector<std::set<int>> out(parent.size());
+  for (std::size_t v = 0; v < parent.size(); ++v)
+    for (int a = parent[v], guard = 0; a >= 0 && guard <= static_cast<int>(parent.size());
+         a = parent[static_cast<std::size_t>(a)], ++guard)
+      out[static_cast<std::size_t>(a)].insert(static_cast<int>(v));
+  return out;
+}
+
+TEST(DistributedBfs, MessagesReproduceBfsHopsParentsAndDescendants) {
+  const LeaderFlockingParams p = paper_params();
+  Rng rng(2023);
+  int accepted = 0;
+  int max_depth = 0;
+  for (int attempt = 0; accepted < 320 && attempt < 100000; ++attempt) {
+    const int n = 3 + static_cast<int>(rng.uniform() * 28.0);  // 3..30
+    const double half = rng.uniform(6.0, 6.0 + 2.0 * std::cbrt(static_cast<double>(n)) * 4.0);
+    std::vector<Vec3> pos;
+    for (int i = 0; i < n; ++i) pos.push_back(random_vec(rng, half));
+    const Adjacency adj = neighbour_graph(pos, p.follower_range);
+    const int leader = n - 1;
+    const std::vector<int> hops = bfs_hops(adj, leader);
+    if (std::count(hops.begin(), hops.end(), -1) > 0) continue;  // initialNetworkAssumption
+    if (*std::max_element(hops.begin(), hops.end()) < 2) continue;  // eq. (3) must trigger
+    ++accepted;
+    max_depth = std::max(max_depth, *std::max_element(hops.begin(), hops.end()));
+
+    KimHarness h(p, pos, Vec3(500, 500, 500));  // positions frozen: integrate = false
+    int rounds = 0;
+    while (!h.leader().tree_ready() && rounds < 4 * n + 20) {
+      h.round();
+      ++rounds;
+      ASSERT_TRUE(h.leader().gathering());
+      ASSERT_EQ(h.leader().epoch(), 1);
+    }
+    ASSERT_TRUE(h.leader().tree_ready()) << "n = " << n;
+    ASSERT_EQ(static_cast<int>(h.leader().descendants().size()), n - 1)
+        << "the tree must be complete, not released by the timeout";
+
+    std::vector<int> parent(static_cast<std::size_t>(n), -1);
+    for (int i = 0; i < leader; ++i) {
+      const KimFollower& f = h.follower(i);
+      EXPECT_EQ(f.epoch(), 1);
+      ASSERT_EQ(f.hops(), hops[static_cast<std::size_t>(i)]) << "follower " << i << " of " << n;
+      const int par = f.parent();
+      ASSERT_GE(par, 0);
+      EXPECT_LT((pos[static_cast<std::size_t>(par)] - pos[static_cast<std::size_t>(i)]).norm(), p.follower_range)
+          << "the parent is a G-neighbour";
+      EXPECT_EQ(hops[static_cast<std::size_t>(par)], f.hops() - 1);
+      parent[static_cast<std::size_t>(i)] = par;
+    }
+    const std::vector<std::set<int>> truth = descendants_from_parents(parent);
+    for (int i = 0; i < leader; ++i) {
+      const std::vector<int> got = h.follower(i).descendants();
+      EXPECT_EQ(std::set<int>(got.begin(), got.end()), truth[static_cast<std::size_t>(i)]) << "follower " << i;
+      std::set<int> kids;
+      for (int j = 0; j < leader; ++j)
+        if (parent[static_cast<std::size_t>(j)] == i) kids.insert(j);
+      const std::vector<int> children = h.follower(i).children();
+      EXPECT_EQ(std::set<int>(children.begin(), children.end()), kids);
+    }
+    EXPECT_EQ(h.leader().descendants(), truth[static_cast<std::size_t>(leader)]);
+  }
+  EXPECT_GE(accepted, 300);
+  EXPECT_GE(max_depth, 4) << "the sample must contain deep trees";
+}
+
+// ---------------------------------------------------------------------------
+// Algorithm 2 (gathering) invariants
+
+struct GatheringOutcome {
+  bool ended = false;
+  int rounds = 0;
+  int end_epoch = 0;  ///< leader epoch when eq. (2) ended the gathering (1 = no rebuild)
+};
+
+// Runs until the leader ends a gathering, checking at every round that no
+// non-leaf follower moves before all its descendants have met it; then checks
+// eq. (2) on the snapshot the leader ended it on, and that everyone is back to
+// velocity matching a round later.
+GatheringOutcome run_gathering(KimHarness& h, const LeaderFlockingParams& p, int max_rounds,
+                               bool lossless = true) {
+  GatheringOutcome out;
+  const int leader = h.leader_id();
+  bool was_gathering = false;
+  for (int k = 0; k < max_rounds; ++k) {
+    const std::vector<Vec3> snapshot = h.positions();
+    h.round();
+    ++out.rounds;
+    for (int i = 0; i < leader; ++i) {
+      const KimFollower& f = h.follower(i);
+      if (f.mode() == FollowerMode::Flocking) continue;
+      const std::vector<int> desc = f.descendants();
+      const bool all_met = std::includes(f.met().begin(), f.met().end(), desc.begin(), desc.end());
+      if (!all_met) {
+        EXPECT_EQ(h.commands()[static_cast<std::size_t>(i)], Vec3::Zero())
+            << "round " << k << ": follower " << i << " moves before all its descendants met it";
+      }
+    }
+    if (h.leader().gathering()) was_gathering = true;
+    if (was_gathering && !h.leader().gathering()) {
+      const Vec3& lp = snapshot[static_cast<std::size_t>(leader)];
+      for (int i = 0; i < leader; ++i)
+        EXPECT_LT((snapshot[static_cast<std::size_t>(i)] - lp).norm(), p.eta * p.follower_range) << "eq. (2), " << i;
+      out.end_epoch = h.leader().epoch();
+      h.round();
+      if (lossless) {
+        for (int i = 0; i < leader; ++i) EXPECT_EQ(h.follower(i).mode(), FollowerMode::Flocking) << i;
+      }
+      out.ended = true;
+      return out;
+    }
+  }
+  return out;
+}
+
+std::vector<Vec3> chain_deployment() {
+  // Leader (id 5) at the origin; a chain along x and two side branches.
+  //   L — 0 — 1 — 2 — 3,  0 — 4 (off axis)
+  return {Vec3(7, 0, 0), Vec3(14, 1, 0), Vec3(21, 0, 1), Vec3(28, -1, 0), Vec3(9, 7, 0), Vec3(0, 0, 0)};
+}
+
+TEST(Gathering, ChainGathersWithoutMovingNonLeavesEarly) {
+  const LeaderFlockingParams p = paper_params();
+  KimHarness h(p, chain_deployment(), Vec3(300, 0, 0));
+  h.integrate = true;
+  const GatheringOutcome g = run_gathering(h, p, 300);
+  EXPECT_TRUE(g.ended);
+  EXPECT_EQ(g.end_epoch, 1) << "no rebuild in a static, noise-free world";
+}
+
+TEST(Gathering, ChainGathersUnderSmallNoise) {
+  const LeaderFlockingParams p = paper_params();
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    KimHarness h(p, chain_deployment(), Vec3(300, 0, 0));
+    h.integrate = true;
+    h.noise_sigma = 0.1;
+    h.seed(seed);
+    EXPECT_TRUE(run_gathering(h, p, 400).ended) << "seed " << seed;
+  }
+}
+
+TEST(Gathering, RandomDeploymentsGather) {
+  const LeaderFlockingParams p = paper_params();
+  Rng rng(99);
+  int runs = 0;
+  for (int attempt = 0; runs < 60 && attempt < 20000; ++attempt) {
+    const int n = 3 + static_cast<int>(rng.uniform() * 13.0);
+    std::vector<Vec3> pos;
+    for (int i = 0; i < n; ++i) pos.push_back(random_vec(rng, 14.0));
+    const std::vector<int> hops = bfs_hops(neighbour_graph(pos, p.follower_range), n - 1);
+    if (std::count(hops.begin(), hops.end(), -1) > 0) continue;
+    if (*std::max_element(hops.begin(), hops.end()) < 2) continue;
+    ++runs;
+    KimHarness h(p, pos, Vec3(400, 0, 0));
+    h.integrate = true;
+    const GatheringOutcome g = run_gathering(h, p, 400);
+    EXPECT_TRUE(g.ended) << "run " << runs << ", n = " << n;
+    EXPECT_EQ(g.end_epoch, 1) << "no rebuild in a static, noise-free world";
+  }
+  EXPECT_EQ(runs, 60);
+}
+
+TEST(Gathering, TighterEndRadiusIsHonoured) {
+  LeaderFlockingParams p = paper_params();
+  p.gather_end_factor = 0.5;
+  KimHarness h(p, chain_deployment(), Vec3(300, 0, 0));
+  h.integrate = true;
+  bool was_gathering = false;
+  for (int k = 0; k < 300; ++k) {
+    const std::vector<Vec3> snapshot = h.positions();
+    h.round();
+    if (h.leader().gathering()) was_gathering = true;
+    if (was_gathering && !h.leader().gathering()) {
+      for (int i = 0; i < h.leader_id(); ++i)
+        EXPECT_LT((snapshot[static_cast<std::size_t>(i)] - snapshot.back()).norm(), 5.0 + 1e-9);
+      return;
+    }
+  }
+  FAIL() << "gathering did not end";
+}
+
+TEST(Gathering, LeaderStopsWhileGatheringAndReportsStatus) {
+  const LeaderFlockingParams p = paper_params();
+  KimHarness h(p, chain_deployment(), Vec3(300, 0, 0));
+  h.round();
+  ASSERT_TRUE(h.leader().gathering());
+  EXPECT_EQ(h.commands().back(), Vec3::Zero());
+  double st[5];
+  h.leader().status(st);
+  EXPECT_EQ(st[0], 1.0);
+  EXPECT_EQ(st[1], 3.0);
+  EXPECT_EQ(st[2], 0.0);
+  EXPECT_EQ(st[3], -1.0);
+  EXPECT_EQ(st[4], 1.0);
+  for (int k = 0; k < 5; ++k) h.round();
+  h.follower(3).status(st);  // depth 4 on the chain
+  EXPECT_EQ(st[0], 1.0);
+  EXPECT_EQ(st[2], 4.0);
+  EXPECT_EQ(st[3], 2.0);
+  EXPECT_EQ(st[4], 1.0);
+}
+
+TEST(Gathering, CompletesUnderMessageLoss) {
+  const LeaderFlockingParams p = paper_params();
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    KimHarness h(p, chain_deployment(), Vec3(300, 0, 0));
+    h.integrate = true;
+    h.loss_probability = 0.2;
+    h.seed(seed);
+    EXPECT_TRUE(run_gathering(h, p, 1500, /*lossless=*/false).ended) << "seed " << seed;
+  }
+}
+
+// ---------------------------------------------------------------------------
+// Tree rebuild (Algorithm 2 line 10)
+
+TEST(TreeRebuild, BrokenParentLinkTriggersANewEpochWithCorrectHops) {
+  const LeaderFlockingParams p = paper_params();
+  // L (3) at the origin, relays A (0) and C (1), B (2) two hops away via either.
+  KimHarness h(p, {Vec3(8, 0, 0), Vec3(0, 8, 0), Vec3(8, 8, 0), Vec3(0, 0, 0)}, Vec3(300, 0, 0));
+  for (int k = 0; k < 30 && !(h.leader().tree_ready() && h.follower(2).mode() == FollowerMode::Travelling); ++k)
+    h.round();
+  ASSERT_TRUE(h.leader().tree_ready());
+  ASSERT_EQ(h.leader().epoch(), 1);
+  ASSERT_EQ(h.follower(2).mode(), FollowerMode::Travelling) << "the leaf B travels toward its parent";
+  ASSERT_EQ(h.follower(2).hops(), 2);
+  const int relay = h.follower(2).parent();
+  ASSERT_TRUE(relay == 0 || relay == 1);
+  const int other = 1 - relay;
+  EXPECT_EQ(h.follower(relay).mode(), FollowerMode::Waiting) << "the relay waits for its descendant B";
+
+  // The relay is pushed away: still the leader's neighbour, no longer B's.
+  h.positions()[static_cast<std::size_t>(relay)] = relay == 0 ? Vec3(-8, 0, 0) : Vec3(0, -8, 0);
+  bool request_reached_leader = false;
+  for (int k = 0; k < 20 && h.leader().epoch() == 1; ++k) {
+    for (const Message& m : h.inboxes()[3])
+      if (const auto* r = std::get_if<RebuildRequestMsg>(&m.payload))
+        request_reached_leader |= r->epoch == 1 && r->origin == 2;
+    h.round();
+  }
+  EXPECT_TRUE(request_reached_leader) << "B's request is relayed to the leader by the remaining relay";
+  ASSERT_EQ(h.leader().epoch(), 2);
+  EXPECT_TRUE(h.leader().gathering());
+
+  for (int k = 0; k < 30 && !h.leader().tree_ready(); ++k) h.round();
+  ASSERT_TRUE(h.leader().tree_ready());
+  EXPECT_EQ(h.leader().descendants(), (std::set<int>{0, 1, 2}));
+  EXPECT_EQ(h.follower(2).epoch(), 2);
+  EXPECT_EQ(h.follower(2).hops(), 2);
+  EXPECT_EQ(h.follower(2).parent(), other);
+  EXPECT_EQ(h.follower(relay).hops(), 1);
+  EXPECT_EQ(h.follower(relay).parent(), 3);
+  EXPECT_EQ(h.follower(other).hops(), 1);
+  EXPECT_EQ(h.follower(other).parent(), 3);
+  EXPECT_EQ(h.follower(other).descendants(), (std::vector<int>{2}));
+  EXPECT_TRUE(h.follower(relay).descendants().empty());
+}
+
+TEST(TreeRebuild, LeaderRebuildsWhenGatheringTimesOut) {
+  LeaderFlockingParams p = paper_params();
+  p.gather_timeout_steps = 15;
+  // Follower 1 is silenced: it never announces, so the tree is released by the
+  // tree timeout without it, and gathering can never end (it stays away).
+  KimHarness h(p, {Vec3(8, 0, 0), Vec3(16, 0, 0), Vec3(0, 0, 0)}, Vec3(300, 0, 0));
+  h.muted = {1};
+  for (int k = 0; k < 17; ++k) h.round();
+  EXPECT_EQ(h.leader().epoch(), 2);
+  EXPECT_TRUE(h.leader().gathering());
+}
+
+// ---------------------------------------------------------------------------
+// Robustness to a changing graph (docs/method-b.md, "Additions")
+
+TEST(Robustness, ParentLostWhileBuildingIsReplacedWithoutLoops) {
+  const LeaderFlockingParams p = paper_params();
+  // L (3), relays A (0) and C (1), B (2) two hops away via either; A leaves
+  // B's range after B adopted it but before the tree is complete.
+  KimHarness h(p, {Vec3(8, 0, 0), Vec3(0, 8, 0), Vec3(8, 8, 0), Vec3(0, 0, 0)}, Vec3(300, 0, 0));
+  for (int k = 0; k < 3; ++k) h.round();
+  ASSERT_FALSE(h.leader().tree_ready());
+  ASSERT_EQ(h.follower(2).hops(), 2);
+  const int relay = h.follower(2).parent();
+  const int other = 1 - relay;
+  h.positions()[static_cast<std::size_t>(relay)] = relay == 0 ? Vec3(-8, 0, 0) : Vec3(0, -8, 0);
+  for (int k = 0; k < 20 && !h.leader().tree_ready(); ++k) h.round();
+  ASSERT_TRUE(h.leader().tree_ready());
+  EXPECT_EQ(h.leader().descendants(), (std::set<int>{0, 1, 2})) << "complete, not released by the timeout";
+  EXPECT_EQ(h.leader().epoch(), 1) << "repaired inside Algorithm 1, no rebuild needed";
+  EXPECT_EQ(h.follower(2).parent(), other);
+  EXPECT_EQ(h.follower(2).hops(), 2);
+  EXPECT_EQ(h.follower(other).descendants(), (std::vector<int>{2}));
+  // The old relay cannot hear B any more; B drops out of its set once B's last
+  // heartbeat naming it expires, and nobody asks for a rebuild.
+  for (int k = 0; k <= p.announce_expiry_steps; ++k) h.round();
+  EXPECT_TRUE(h.follower(relay).descendants().empty());
+  EXPECT_NE(h.follower(relay).mode(), FollowerMode::Waiting);
+  for (int k = 0; k < 10; ++k) h.round();
+  EXPECT_EQ(h.leader().epoch(), 1);
+}
+
+TEST(Robustness, CutOffFollowerHeadsBackToWhereItLastSawTheSwarm) {
+  const LeaderFlockingParams p = paper_params();
+  KimHarness h(p, {Vec3(6, 0, 0), Vec3(-3, 2, 0), Vec3(0, 0, 0)}, Vec3(0, 0, 300));
+  h.integrate = true;
+  for (int k = 0; k < 5; ++k) h.round();
+  ASSERT_FALSE(h.leader().gathering());
+  // Follower 0 is swept 6 m away (out of everyone's F_R): eq. (3) fires and
+  // it finds itself in Building with nobody in sight.
+  const Vec3 before = h.positions()[0] - h.positions()[2];
+  h.positions()[0] += Vec3(6, 0, 0);
+  bool moved_back = false;
+  for (int k = 0; k < 30; ++k) {
+    h.round();
+    if (h.follower(0).mode() == FollowerMode::Building && h.commands()[0].norm() > 0.0) {
+      EXPECT_LT(h.commands()[0].dot(before), 0.0) << "it moves back toward the leader";
+      moved_back = true;
+    }
+    if (moved_back && !h.leader().gathering()) break;
+  }
+  EXPECT_TRUE(moved_back);
+  EXPECT_LT((h.positions()[0] - h.positions()[2]).norm(), p.follower_range);
+}
+
+TEST(Robustness, TravellerKeepsGoingWhenItsTargetDisappears) {
+  const LeaderFlockingParams p = paper_params();
+  // Chain L (2) — A (0) — B (1): B travels to A.
+  KimHarness h(p, {Vec3(8, 0, 0), Vec3(16, 0, 0), Vec3(0, 0, 0)}, Vec3(300, 0, 0));
+  for (int k = 0; k < 30 && h.follower(1).mode() != FollowerMode::Travelling; ++k) h.round();
+  ASSERT_EQ(h.follower(1).mode(), FollowerMode::Travelling);
+  h.muted = {0};
+  h.positions()[0] = Vec3(8, 40, 0);  // A vanishes from B's sensors
+  h.round();
+  const Vec3 v = h.commands()[1];
+  EXPECT_NEAR((v - Vec3(-3, 0, 0)).norm(), 0.0, 1e-9) << "dead-reckoned toward A's last sensed position";
+}
+
+TEST(Robustness, PaperNoiseMonteCarloInFreeSpaceReachesTheGoal) {
+  // SPEC B.7 settings (σ = 0.5 m per step, followers uniform in ±F_R/2,
+  // redrawn until G is connected), no obstacles: every run must bring the
+  // whole swarm to D.
+  const LeaderFlockingParams p = paper_params();
+  const Vec3 goal(200, 200, 200);
+  Rng rng(2024);
+  for (int n : {3, 5, 10}) {
+    for (int run = 0; run < 20; ++run) {
+      std::vector<Vec3> pos;
+      do {
+        pos.clear();
+        for (int i = 0; i < n - 1; ++i) pos.push_back(random_vec(rng, p.follower_range / 2));
+        pos.push_back(Vec3::Zero());
+        const std::vector<int> hops = bfs_hops(neighbour_graph(pos, p.follower_range), n - 1);
+        if (std::count(hops.begin(), hops.end(), -1) == 0) break;
+      } while (true);
+      KimHarness h(p, pos, goal);
+      h.integrate = true;
+      h.noise_sigma = 0.5;
+      h.seed(1000 + static_cast<std::uint64_t>(run));
+      int k = 0;
+      for (; k < 2000 && (h.positions().back() - goal).norm() > 3.0; ++k) h.round();
+      EXPECT_LT(k, 2000) << "n = " << n << ", run " << run;
+      // The leader only moves while eq. (3) is quiet, so arriving under way
+      // means every follower was a one-hop neighbour on the last step.
+      EXPECT_FALSE(h.leader().gathering()) << "n = " << n << ", run " << run;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace flocksim
