@@ -37,6 +37,9 @@ add_library(flocksim
   src/world/simulation.cpp
   src/controllers/registry.cpp
   src/controllers/leader_flocking.cpp
+  src/controllers/sa_flocking.cpp
+  src/controllers/sa_flocking_math.cpp
+  src/world/unicycle.cpp
   src/scenario/scenario.cpp
   src/scenario/deployment.cpp
   src/batch/batch.cpp

@@ -5,9 +5,11 @@ include(GoogleTest)
 set(FLOCKSIM_TEST_SUITES
   test_core
   test_world
+  test_world2d
   test_sensing
   test_scenario
   test_leader_flocking
+  test_sa_flocking
   test_simulation
   test_batch
   test_end_to_end

@@ -188,6 +188,25 @@ TEST(Sensing, SonarTiesBrokenByObstacleIndex) {
   EXPECT_TRUE(out[1].isApprox(Vec3(-4, 0, 0)));
 }
 
+TEST(Sensing, IdealObstacleSensorIsSonarAndSees2dObstacles) {
+  // A circle and a unit square (both prisms) and a sphere: exact closest points, nearest first.
+  const World world({Sphere{Vec3(0, 0, 9), 1.0}}, {},
+                    {Circle{Eigen::Vector2d(-4, 0), 1.0}},
+                    {rectangle(Eigen::Vector2d(0, 2.5), 1.0, 1.0, 0.0)});
+  const Vec3 self(0, 0, 0.5);
+  std::vector<Vec3> ideal = {Vec3(9, 9, 9)};
+  std::vector<Vec3> sonar;
+  sense_ideal_obstacles(self, 10.0, world, ideal);
+  sense_sonar(self, 10.0, world, sonar);
+  ASSERT_EQ(ideal.size(), 3u);
+  EXPECT_EQ(ideal, sonar);
+  EXPECT_TRUE(ideal[0].isApprox(Vec3(0, 2, 0)));   // square face y = 2, at the robot's height
+  EXPECT_TRUE(ideal[1].isApprox(Vec3(-3, 0, 0)));  // circle
+  EXPECT_TRUE(ideal[2].isApprox(Vec3(0, 0, 7.5)));  // sphere
+  sense_ideal_obstacles(self, 2.5, world, ideal);
+  ASSERT_EQ(ideal.size(), 1u);
+}
+
 TEST(Sensing, GraphConnectedChain) {
   std::vector<Vec3> chain;
   for (int i = 0; i < 6; ++i) chain.emplace_back(4.0 * i, 0, 0);

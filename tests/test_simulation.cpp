@@ -78,7 +78,7 @@ TEST(Simulation, TrajectoryHasDocumentedColumnsAndOneRowPerRobotPerStep) {
   const Scenario s = load_scenario_text(kOpenWater);
   const std::string csv = trajectory_of(s, 3, "columns");
   const std::string header = csv.substr(0, csv.find('\n'));
-  EXPECT_EQ(header, "step,time,robot,leader,x,y,z,vx,vy,vz,speed,clearance,gathering,mode,hops,parent,epoch");
+  EXPECT_EQ(header, "step,time,robot,leader,x,y,z,heading,vx,vy,vz,speed,clearance,gathering,mode,hops,parent,epoch");
   const RunSummary r = run_once(s, 3);
   const auto rows = std::count(csv.begin(), csv.end(), '\n') - 1;
   EXPECT_EQ(rows, static_cast<long>(3 * (r.steps + 1)));

@@ -27,6 +27,8 @@ struct Observation {
   double time = 0.0;      ///< k·dt, s
   double dt = 1.0;        ///< control period, s
   std::optional<Vec3> position;  ///< own position, only if the robot can localise itself, m
+  std::optional<double> heading; ///< own heading θ (odometry), rad, unicycle robots only
+  double speed = 0.0;            ///< own forward speed from wheel odometry (last step), m/s
   std::vector<NeighbourReading> neighbours;  ///< robots sensed (range + line of sight), by ascending id
   std::vector<Vec3> obstacle_echoes;         ///< sonar returns relative to self (obstacle point − self), m
   std::span<const Message> inbox;            ///< messages delivered this step
@@ -34,7 +36,9 @@ struct Observation {
 
 /// Motion command for one control period.
 struct Command {
-  Vec3 velocity{0, 0, 0};  ///< holonomic velocity s·c, m/s
+  Vec3 velocity{0, 0, 0};     ///< holonomic robots: velocity s·c, m/s
+  double forward_speed = 0.0; ///< unicycle robots: v, m/s (wheel-saturated by the simulator)
+  double turn_rate = 0.0;     ///< unicycle robots: ω, rad/s (wheel-saturated by the simulator)
 };
 
 /// What a controller returns each step.

@@ -47,8 +47,16 @@ struct RebuildRequestMsg {
   int origin = -1;  ///< id of the follower that detected the break
 };
 
+/// Periodic state sharing (Method A, SPEC A.2): the sender's own pose and speed.
+struct StateShareMsg {
+  Vec3 position{0, 0, 0};  ///< sender position, m
+  double heading = 0.0;    ///< sender heading, rad
+  double speed = 0.0;      ///< sender forward speed, m/s
+  double time = 0.0;       ///< time the state was measured, s
+};
+
 /// Any message body the medium can carry.
-using Payload = std::variant<LeaderCommandMsg, HopsMsg, TreeAnnounceMsg, TreeReadyMsg, RebuildRequestMsg>;
+using Payload = std::variant<LeaderCommandMsg, HopsMsg, TreeAnnounceMsg, TreeReadyMsg, RebuildRequestMsg, StateShareMsg>;
 
 /// One message. The medium fills `sender`; receivers see it unchanged.
 struct Message {

@@ -6,9 +6,25 @@
 #include <vector>
 
 #include "flocksim/core.hpp"
+#include "flocksim/sa_flocking.hpp"
 #include "flocksim/world.hpp"
 
 namespace flocksim {
+
+/// How a robot moves under its Command.
+enum class Kinematics {
+  Holonomic,  ///< Command::velocity applied directly (Method B's spherical UUVs)
+  Unicycle,   ///< differential drive: Command::forward_speed/turn_rate, exact arcs (SPEC A.1)
+};
+
+/// Sonar ring geometry in the robot frame (SPEC A.2; AmigoBot by default).
+struct SonarRingSpec {
+  std::vector<double> bearings_rad;  ///< sonar axes relative to the heading, rad
+  double cone_rad = 0.5235987755982988;  ///< full cone width of each sonar, rad (30°)
+  int rays_per_sonar = 7;            ///< rays fanned over each cone, >= 1
+  double min_range = 0.1;            ///< closer returns are discarded, m
+  double max_range = 5.0;            ///< farther returns are discarded, m
+};
 
 /// Physical and sensing parameters of one robot.
 struct RobotSpec {
@@ -20,6 +36,11 @@ struct RobotSpec {
   double comm_range = 10.0;    ///< radio range, m, > 0 (needs line of sight)
   double sonar_range = 0.0;    ///< obstacle sonar range, m, 0 = no sonar
   double body_radius = 0.5;    ///< collision radius, m, >= 0
+  Kinematics kinematics = Kinematics::Holonomic;
+  double wheel_base = 0.28;        ///< unicycle wheel separation L, m, > 0
+  double wheel_max_speed = 0.75;   ///< unicycle wheel speed limit, m/s, > 0
+  bool use_sonar_ring = false;     ///< obstacle sensing by the sonar ring instead of closest points
+  SonarRingSpec sonar_ring;        ///< ring geometry when use_sonar_ring
 };
 
 /// Message medium settings (SPEC B.2): delivery after 1 + delay_steps steps.
@@ -34,6 +55,8 @@ struct Deployment {
   double follower_half_width = 5.0;   ///< followers uniform in leader ± this cube, m, > 0
   int max_redraws = 1000;             ///< attempts to find a connected, collision-free draw, >= 1
   std::vector<Vec3> positions;        ///< explicit positions for every robot (overrides drawing) if non-empty
+  std::vector<double> headings;       ///< initial headings θ, rad (unicycle robots), empty = all 0
+  double initial_speed = 0.0;         ///< initial forward speed of unicycle robots, m/s, >= 0
 };
 
 /// Mission given to the robot(s) that know it (the leader in Method B).
@@ -58,6 +81,23 @@ struct LeaderFlockingParams {
   int gather_timeout_steps = 0;   ///< leader rebuilds the tree if gathering lasts longer; 0 = 20N + 60
 };
 
+/// Parameters of SA flocking (Method A, SPEC A.2–A.5).
+struct SaFlockingParams {
+  SaParams search;                  ///< potentials and Algorithm 1 (sa_flocking.hpp)
+  double share_period = 1.0;        ///< T_share: robots broadcast their state this often, s, > 0
+  double k_w = 1.0;                 ///< heading gain of eq. (15), 1/s, > 0
+  double k_v = 0.003;               ///< distance gain of eq. (17), 1/s, >= 0 (the paper's value carries over: docs/method-a.md)
+  double v_max = 0.05;              ///< speed saturation of eq. (17), m/s, > 0
+  double rho_min = 0.05;            ///< below this distance to r* the heading is kept, m, > 0 (Step/2)
+  bool speed_cos_scaled = false;    ///< improvement: scale the k_v term by max(0, cos θ_e) (SPEC A.6)
+  double obstacle_cluster_gap = 0.3;  ///< sonar points closer than this are one obstacle, m, > 0
+  bool c_agent = false;             ///< group objective on (SPEC A.5); off for the paper reproduction
+  double c_agent_speed = 0.0;       ///< v_r, m/s, >= 0
+  double c_agent_heading = 0.0;     ///< direction when no waypoints are given, rad
+  Eigen::Vector2d c_agent_start{0, 0};            ///< c-agent position at t = 0, m
+  std::vector<Eigen::Vector2d> c_agent_waypoints; ///< visited in order at v_r, m
+};
+
 /// The compiled, immutable description of a run (MuJoCo's mjModel in spirit).
 struct Model {
   std::string name;                    ///< scenario name
@@ -71,6 +111,7 @@ struct Model {
   Deployment deployment;
   Mission mission;
   LeaderFlockingParams leader_flocking;
+  SaFlockingParams sa_flocking;
 
   /// Index of the leader robot, or -1.
   int leader_id() const;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <numbers>
 #include <span>
 #include <vector>
 
@@ -18,8 +19,34 @@ void sense_neighbours(int i, double range, const std::vector<Vec3>& positions, c
                       const SpatialGrid& grid, std::vector<int>& scratch, std::vector<NeighbourReading>& out);
 
 /// Active sonar: the closest boundary point of every obstacle within `range`,
-/// relative to `position`, nearest first (so out[0] is C_No − u_N).
+/// relative to `position`, nearest first (so out[0] is C_No − u_N). This is also
+/// the "ideal" obstacle sensor of SPEC A.2 (see sense_ideal_obstacles).
 void sense_sonar(const Vec3& position, double range, const World& world, std::vector<Vec3>& out);
+
+/// SPEC A.2 ideal obstacle sensor: exactly sense_sonar (closest boundary point of
+/// every obstacle with distance < `range`, m, relative to `position`, nearest first).
+void sense_ideal_obstacles(const Vec3& position, double range, const World& world, std::vector<Vec3>& out);
+
+/// A ring of sonars in the xy-plane (SPEC A.2): the model's RobotSpec::sonar_ring type.
+using SonarRing = SonarRingSpec;
+
+/// The AmigoBot's 8 sonars: bearings 90°, 41°, 15°, −15°, −41°, −90° (front) and
+/// −145°, 145° (rear), in that order, as radians; 30° cones, 7 rays, 0.1–5.0 m.
+SonarRing amigobot_sonar_ring();
+
+/// Throws std::invalid_argument, naming the field, if `ring` breaks a bound
+/// documented on SonarRing or has a non-finite bearing.
+void validate_sonar_ring(const SonarRing& ring);
+
+/// Sonar ring reading of a robot at `position` (m) facing `heading_rad` (rad from
+/// +x, CCW): sonar s casts ring.rays_per_sonar horizontal rays at heading +
+/// bearing_s + offsets evenly spaced over [−cone/2, +cone/2] (just the axis for
+/// one ray) and keeps the nearest hit (the first ray on ties); if that distance
+/// is within [min_range, max_range] it appends one point, hit − position (m,
+/// z = 0). Readings are in sonar order; a silent sonar appends nothing. Throws
+/// std::invalid_argument for an invalid ring or a non-finite position or heading.
+void sense_sonar_ring(const Vec3& position, double heading_rad, const SonarRing& ring, const World& world,
+                      std::vector<Vec3>& out);
 
 /// True if the graph with an edge wherever ‖p_i − p_j‖ < link_range and the
 /// segment p_i–p_j is unobstructed is connected (the initialNetworkAssumption).

@@ -61,6 +61,8 @@ class Simulation {
   const std::vector<Vec3>& positions() const { return positions_; }
   /// Velocities applied in the last step (command after saturation), m/s.
   const std::vector<Vec3>& velocities() const { return velocities_; }
+  /// Headings θ, rad: the pose angle of unicycle robots, the direction of motion otherwise.
+  const std::vector<double>& headings() const { return headings_; }
   const RunMetrics& metrics() const { return metrics_; }
   /// Names of the controller status columns (same for every robot).
   const std::vector<std::string>& status_columns() const { return status_columns_; }
@@ -82,6 +84,8 @@ class Simulation {
   int step_ = 0;
   std::vector<Vec3> positions_;
   std::vector<Vec3> velocities_;
+  std::vector<double> headings_;
+  std::vector<double> speeds_;  // forward speed of the last step (odometry), m/s
   std::vector<std::unique_ptr<Controller>> controllers_;
   std::vector<Rng> noise_rngs_;
   std::unique_ptr<Medium> medium_;

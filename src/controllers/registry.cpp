@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "flocksim/leader_flocking.hpp"
+#include "flocksim/sa_flocking_controller.hpp"
 
 namespace flocksim {
 
@@ -27,6 +28,11 @@ std::unique_ptr<Controller> make_leader_flocking(const Model& model, int robot, 
   return std::make_unique<KimFollower>(model.leader_flocking, self, model.leader_id(), model.dt);
 }
 
+std::unique_ptr<Controller> make_sa_flocking(const Model& model, int robot, std::uint64_t seed) {
+  return std::make_unique<SaFlockingController>(model.sa_flocking, model.robots.at(static_cast<std::size_t>(robot)),
+                                                model.dt, seed);
+}
+
 }  // namespace
 
 const std::vector<ControllerInfo>& controller_registry() {
@@ -34,6 +40,9 @@ const std::vector<ControllerInfo>& controller_registry() {
       {"leader_flocking",
        "Method B (Kim 2023): 3D leader-based flocking, velocity matching + distributed BFS-tree gathering",
        {"gathering", "mode", "hops", "parent", "epoch"}, make_leader_flocking},
+      {"sa_flocking",
+       "Method A (Cheng & Wang 2020): 2D SA flocking of differential-drive robots with sonar-sensed obstacles",
+       {"V_alpha", "V_beta", "target_x", "target_y", "neighbours"}, make_sa_flocking},
   };
   return registry;
 }

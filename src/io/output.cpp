@@ -92,7 +92,7 @@ TrajectoryWriter::~TrajectoryWriter() {
 void TrajectoryWriter::write(const Simulation& sim) {
   buffer_.clear();
   if (!header_written_) {
-    buffer_ += "step,time,robot,leader,x,y,z,vx,vy,vz,speed,clearance";
+    buffer_ += "step,time,robot,leader,x,y,z,heading,vx,vy,vz,speed,clearance";
     for (const auto& c : sim.status_columns()) buffer_ += "," + c;
     buffer_ += '\n';
     header_written_ = true;
@@ -103,8 +103,9 @@ void TrajectoryWriter::write(const Simulation& sim) {
     const Vec3& p = sim.positions()[i];
     const Vec3& v = sim.velocities()[i];
     const double clearance = world.clearance(p) - robots[i].body_radius;
-    fmt::format_to(std::back_inserter(buffer_), "{},{:.3f},{},{},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},", sim.step_index(),
-                   sim.time(), i, robots[i].leader ? 1 : 0, p.x(), p.y(), p.z(), v.x(), v.y(), v.z(), v.norm());
+    fmt::format_to(std::back_inserter(buffer_), "{},{:.3f},{},{},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},",
+                   sim.step_index(), sim.time(), i, robots[i].leader ? 1 : 0, p.x(), p.y(), p.z(), sim.headings()[i],
+                   v.x(), v.y(), v.z(), v.norm());
     // No obstacle at all: clearance is unbounded, logged as empty.
     if (std::isfinite(clearance)) fmt::format_to(std::back_inserter(buffer_), "{:.6f}", clearance);
     for (double s : sim.status(static_cast<int>(i))) fmt::format_to(std::back_inserter(buffer_), ",{:g}", s);

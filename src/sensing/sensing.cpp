@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
 
 namespace flocksim {
 
@@ -40,6 +43,79 @@ void sense_sonar(const Vec3& position, double range, const World& world, std::ve
     return a.distance != b.distance ? a.distance < b.distance : a.obstacle < b.obstacle;
   });
   for (const BoundaryPoint& bp : hits) out.push_back(bp.point - position);
+}
+
+void sense_ideal_obstacles(const Vec3& position, double range, const World& world, std::vector<Vec3>& out) {
+  sense_sonar(position, range, world, out);
+}
+
+SonarRing amigobot_sonar_ring() {
+  constexpr double kDeg = std::numbers::pi / 180.0;
+  SonarRing ring;
+  ring.bearings_rad = {90 * kDeg, 41 * kDeg, 15 * kDeg, -15 * kDeg, -41 * kDeg, -90 * kDeg, -145 * kDeg, 145 * kDeg};
+  ring.cone_rad = 30 * kDeg;
+  ring.rays_per_sonar = 7;
+  ring.min_range = 0.1;
+  ring.max_range = 5.0;
+  return ring;
+}
+
+namespace {
+
+void validate_ring(const SonarRing& ring) {
+  for (std::size_t i = 0; i < ring.bearings_rad.size(); ++i) {
+    if (!std::isfinite(ring.bearings_rad[i])) {
+      throw std::invalid_argument("sonar ring: bearing " + std::to_string(i) + " is not finite");
+    }
+  }
+  if (!(ring.cone_rad >= 0.0 && ring.cone_rad <= 2.0 * std::numbers::pi)) {
+    throw std::invalid_argument("sonar ring: cone_rad must be in [0, 2*pi]");
+  }
+  if (ring.rays_per_sonar < 1) throw std::invalid_argument("sonar ring: rays_per_sonar must be >= 1");
+  if (!(ring.min_range >= 0.0) || !std::isfinite(ring.min_range)) {
+    throw std::invalid_argument("sonar ring: min_range must be finite and >= 0");
+  }
+  if (!std::isfinite(ring.max_range) || !(ring.max_range >= ring.min_range)) {
+    throw std::invalid_argument("sonar ring: max_range must be finite and >= min_range");
+  }
+}
+
+void sense_ring(const Vec3& position, double heading_rad, const SonarRing& ring, const World& world,
+                std::vector<Vec3>& out) {
+  out.clear();
+  validate_ring(ring);
+  if (!is_finite(position) || !std::isfinite(heading_rad)) {
+    throw std::invalid_argument("sense_sonar_ring: position and heading must be finite");
+  }
+  const int rays = ring.rays_per_sonar;
+  for (const double bearing : ring.bearings_rad) {
+    double nearest = kInfinity;
+    Vec3 nearest_dir = Vec3::Zero();
+    for (int k = 0; k < rays; ++k) {
+      const double offset = rays == 1 ? 0.0 : ring.cone_rad * (static_cast<double>(k) / (rays - 1) - 0.5);
+      const double angle = heading_rad + bearing + offset;
+      const Vec3 dir(std::cos(angle), std::sin(angle), 0.0);
+      // Searching only up to the nearest hit so far keeps later rays cheap; a tie
+      // is not "<", so the first ray keeps it.
+      const double t = world.ray_cast(position, dir, std::min(nearest, ring.max_range));
+      if (t < nearest) {
+        nearest = t;
+        nearest_dir = dir;
+      }
+    }
+    // A real sonar is blind inside min_range, so a too-close echo is no reading
+    // (not a reading clamped to min_range).
+    if (nearest >= ring.min_range && nearest <= ring.max_range) out.push_back(nearest * nearest_dir);
+  }
+}
+
+}  // namespace
+
+void validate_sonar_ring(const SonarRing& ring) { validate_ring(ring); }
+
+void sense_sonar_ring(const Vec3& position, double heading_rad, const SonarRing& ring, const World& world,
+                      std::vector<Vec3>& out) {
+  sense_ring(position, heading_rad, ring, world, out);
 }
 
 bool neighbour_graph_connected(const std::vector<Vec3>& positions, double link_range, const World& world) {

@@ -7,6 +7,7 @@
 #include "flocksim/registry.hpp"
 #include "flocksim/scenario.hpp"
 #include "flocksim/sensing.hpp"
+#include "flocksim/unicycle.hpp"
 
 namespace flocksim {
 
@@ -44,6 +45,15 @@ void Simulation::init(std::vector<Vec3> initial_positions) {
 
   positions_ = std::move(initial_positions);
   velocities_.assign(n, Vec3::Zero());
+  headings_.assign(n, 0.0);
+  speeds_.assign(n, 0.0);
+  for (int i = 0; i < n; ++i) {
+    if (i < static_cast<int>(model_.deployment.headings.size())) headings_[i] = model_.deployment.headings[i];
+    if (model_.robots[i].kinematics == Kinematics::Unicycle) {
+      speeds_[i] = model_.deployment.initial_speed;
+      velocities_[i] = speeds_[i] * Vec3(std::cos(headings_[i]), std::sin(headings_[i]), 0.0);
+    }
+  }
   status_columns_ = info->status_columns;
   status_.assign(static_cast<std::size_t>(n) * status_columns_.size(), 0.0);
   in_contact_.assign(n, false);
@@ -83,8 +93,12 @@ void Simulation::sense(int i, Observation& obs) const {
   obs.time = time();
   obs.dt = model_.dt;
   obs.position = spec.localised ? std::optional<Vec3>(positions_[i]) : std::nullopt;
+  obs.heading = spec.kinematics == Kinematics::Unicycle ? std::optional<double>(headings_[i]) : std::nullopt;
+  obs.speed = speeds_[i];
   sense_neighbours(i, spec.sensing_range, positions_, model_.world, grid_, scratch_, obs.neighbours);
-  if (spec.sonar_range > 0.0)
+  if (spec.use_sonar_ring)
+    sense_sonar_ring(positions_[i], headings_[i], spec.sonar_ring, model_.world, obs.obstacle_echoes);
+  else if (spec.sonar_range > 0.0)
     sense_sonar(positions_[i], spec.sonar_range, model_.world, obs.obstacle_echoes);
   else
     obs.obstacle_echoes.clear();
@@ -111,21 +125,40 @@ void Simulation::step() {
   // 4. Integrate u(k+1) = u(k) + dt·s·c + n, n ~ N(0, σ²I) (eqs. 1, 25).
   const double sigma = model_.process_noise_sigma;
   for (int i = 0; i < n; ++i) {
-    Vec3 v = decisions_[i].command.velocity;
-    if (!is_finite(v))
-      throw std::logic_error("controller of robot " + std::to_string(i) + " returned a non-finite velocity at step " +
-                             std::to_string(step_));
-    const double speed = v.norm();
-    const double limit = model_.robots[i].max_speed;
-    if (speed > limit) v *= limit / speed;  // actuator saturation
-    velocities_[i] = v;
+    const RobotSpec& spec = model_.robots[i];
+    const Command& cmd = decisions_[i].command;
     Vec3 noise = Vec3::Zero();
     if (sigma > 0.0) {
       Rng& rng = noise_rngs_[i];
       const double nx = rng.normal(), ny = rng.normal(), nz = rng.normal();
-      noise = sigma * Vec3(nx, ny, nz);
+      noise = sigma * Vec3(nx, ny, spec.kinematics == Kinematics::Unicycle ? 0.0 : nz);
     }
-    positions_[i] += model_.dt * v + noise;
+    if (spec.kinematics == Kinematics::Unicycle) {
+      if (!std::isfinite(cmd.forward_speed) || !std::isfinite(cmd.turn_rate))
+        throw std::logic_error("controller of robot " + std::to_string(i) + " returned a non-finite command at step " +
+                               std::to_string(step_));
+      // Saturate the wheels, recompute (v, ω) from them, then move along the exact arc (SPEC A.1).
+      const UnicycleParams wheels{spec.wheel_base, spec.wheel_max_speed, spec.body_radius};
+      WheelCommand w = saturate_wheels(std::clamp(cmd.forward_speed, -spec.max_speed, spec.max_speed),
+                                       cmd.turn_rate, wheels);
+      const UnicyclePose pose =
+          integrate_arc({positions_[i].x(), positions_[i].y(), headings_[i]}, w.v, w.omega, model_.dt);
+      velocities_[i] = w.v * Vec3(std::cos(pose.theta), std::sin(pose.theta), 0.0);
+      speeds_[i] = w.v;
+      headings_[i] = pose.theta;
+      positions_[i] = Vec3(pose.x, pose.y, positions_[i].z()) + noise;
+    } else {
+      Vec3 v = cmd.velocity;
+      if (!is_finite(v))
+        throw std::logic_error("controller of robot " + std::to_string(i) +
+                               " returned a non-finite velocity at step " + std::to_string(step_));
+      const double speed = v.norm();
+      if (speed > spec.max_speed) v *= spec.max_speed / speed;  // actuator saturation
+      velocities_[i] = v;
+      speeds_[i] = v.norm();
+      if (speeds_[i] > 1e-12) headings_[i] = std::atan2(v.y(), v.x());
+      positions_[i] += model_.dt * v + noise;
+    }
     controllers_[i]->status(std::span<double>(status_).subspan(i * status_columns_.size(), status_columns_.size()));
   }
 

@@ -1,0 +1,103 @@
+#include "flocksim/sa_flocking_controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace flocksim {
+
+Eigen::Vector2d c_agent_position(const SaFlockingParams& p, double t) {
+  double travelled = std::max(0.0, p.c_agent_speed * t);
+  Eigen::Vector2d at = p.c_agent_start;
+  for (const Eigen::Vector2d& w : p.c_agent_waypoints) {
+    const double leg = (w - at).norm();
+    if (travelled <= leg) return leg > 0.0 ? Eigen::Vector2d(at + (w - at) * (travelled / leg)) : at;
+    travelled -= leg;
+    at = w;
+  }
+  if (!p.c_agent_waypoints.empty()) return at;  // parked on the last waypoint
+  return at + travelled * Eigen::Vector2d(std::cos(p.c_agent_heading), std::sin(p.c_agent_heading));
+}
+
+SaFlockingController::SaFlockingController(const SaFlockingParams& params, const RobotSpec& self, double dt,
+                                           std::uint64_t seed)
+    : p_(params),
+      self_(self),
+      dt_(dt),
+      share_every_steps_(std::max(1, static_cast<int>(std::lround(params.share_period / dt)))),
+      rng_(seed) {}
+
+std::vector<std::vector<Eigen::Vector2d>> SaFlockingController::cluster_points(
+    const std::vector<Eigen::Vector2d>& points, double gap) {
+  const std::size_t n = points.size();
+  std::vector<int> label(n, -1);
+  int next = 0;
+  for (std::size_t s = 0; s < n; ++s) {
+    if (label[s] >= 0) continue;
+    label[s] = next;
+    std::vector<std::size_t> stack{s};
+    while (!stack.empty()) {
+      const std::size_t u = stack.back();
+      stack.pop_back();
+      for (std::size_t v = 0; v < n; ++v)
+        if (label[v] < 0 && (points[u] - points[v]).norm() <= gap) {
+          label[v] = next;
+          stack.push_back(v);
+        }
+    }
+    ++next;
+  }
+  std::vector<std::vector<Eigen::Vector2d>> groups(static_cast<std::size_t>(next));
+  for (std::size_t i = 0; i < n; ++i) groups[static_cast<std::size_t>(label[i])].push_back(points[i]);
+  return groups;
+}
+
+Decision SaFlockingController::decide(const Observation& obs) {
+  Decision out;
+  // Robots of Method A localise themselves (they share their positions, SPEC A.2).
+  const Vec3 self3 = obs.position.value_or(Vec3::Zero());
+  const Eigen::Vector2d self(self3.x(), self3.y());
+  const double theta = obs.heading.value_or(0.0);
+
+  for (const Message& m : obs.inbox)
+    if (const auto* s = std::get_if<StateShareMsg>(&m.payload)) {
+      auto it = heard_.find(m.sender);
+      if (it == heard_.end() || it->second.time <= s->time) heard_[m.sender] = *s;
+    }
+  if (obs.step % share_every_steps_ == 0)
+    out.outbox.push_back({-1, kBroadcast, StateShareMsg{self3, theta, obs.speed, obs.time}});
+
+  // The neighbour set A_i: every robot whose shared state has arrived (stale by up to T_share).
+  PotentialInputs inputs;
+  double speed_sum = 0.0;
+  for (const auto& [id, s] : heard_) {
+    inputs.neighbours.emplace_back(s.position.x(), s.position.y());
+    speed_sum += s.speed;
+  }
+  std::vector<Eigen::Vector2d> points;
+  points.reserve(obs.obstacle_echoes.size());
+  for (const Vec3& e : obs.obstacle_echoes) points.emplace_back(self.x() + e.x(), self.y() + e.y());
+  inputs.obstacle_point_groups = cluster_points(points, p_.obstacle_cluster_gap);
+  if (p_.c_agent) inputs.c_agent = c_agent_position(p_, obs.time);
+
+  potential_ = evaluate_potential(self, inputs, p_.search);
+  target_ = anneal(self, inputs, p_.search, rng_);  // Algorithm 1
+
+  const UnicyclePose pose{self.x(), self.y(), theta};
+  const double mean_speed = heard_.empty() ? obs.speed : speed_sum / static_cast<double>(heard_.size());
+  const double heading_error = wrap_angle(theta - std::atan2(target_.y() - self.y(), target_.x() - self.x()));
+  out.command.turn_rate = heading_law(pose, obs.speed, target_, p_.k_w, p_.rho_min);            // eq. (15)
+  out.command.forward_speed = speed_law(mean_speed, (self - target_).norm(), p_.k_v, p_.v_max,  // eq. (17)
+                                        heading_error, p_.speed_cos_scaled);
+  return out;
+}
+
+void SaFlockingController::status(std::span<double> out) const {
+  out[0] = potential_.alpha;
+  out[1] = potential_.beta;
+  out[2] = target_.x();
+  out[3] = target_.y();
+  out[4] = static_cast<double>(heard_.size());
+}
+
+}  // namespace flocksim

@@ -1,0 +1,190 @@
+#include "flocksim/sa_flocking.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+namespace flocksim {
+
+namespace {
+
+[[noreturn]] void bad(const std::string& what, double value) {
+  std::ostringstream message;
+  message << what << ", got " << value;
+  throw std::invalid_argument(message.str());
+}
+
+bool finite_positive(double x) { return std::isfinite(x) && x > 0.0; }
+
+// Distance as the potentials evaluate it: NaN and negative distances are caller
+// bugs; the clamps keep d²/r², 1/r and (r − d)² finite.
+double potential_distance(double r, const char* who) {
+  if (std::isnan(r) || r < 0.0) bad(std::string(who) + ": distance r must be >= 0", r);
+  return std::clamp(r, kMinPotentialDistance, kMaxPotentialDistance);
+}
+
+}  // namespace
+
+void validate_sa_params(const SaParams& p) {
+  if (!finite_positive(p.desired_spacing)) bad("SaParams.desired_spacing must be finite and > 0", p.desired_spacing);
+  if (!finite_positive(p.obstacle_range)) bad("SaParams.obstacle_range must be finite and > 0", p.obstacle_range);
+  if (!finite_positive(p.t0)) bad("SaParams.t0 must be finite and > 0", p.t0);
+  if (!finite_positive(p.t_min)) bad("SaParams.t_min must be finite and > 0", p.t_min);
+  if (!(p.alpha > 0.0 && p.alpha < 1.0)) bad("SaParams.alpha must be in (0, 1)", p.alpha);
+  if (p.iterations < 1) bad("SaParams.iterations must be >= 1", p.iterations);
+  if (!finite_positive(p.step)) bad("SaParams.step must be finite and > 0", p.step);
+  if (!std::isfinite(p.k_c) || p.k_c < 0.0) bad("SaParams.k_c must be finite and >= 0", p.k_c);
+}
+
+double inter_robot_potential(double r, double d_r) {
+  if (!finite_positive(d_r)) bad("inter_robot_potential: d_r must be finite and > 0", d_r);
+  const double rr = potential_distance(r, "inter_robot_potential");
+  const double ratio = d_r / rr;
+  const double s = rr - d_r;
+  const double u = s * s;  // (r − d_r)², at most 1e200 after the distance clamp
+  // eq. (5). ln r² is formed as 2 ln r so that a tiny r cannot underflow r² to 0.
+  double exp_term;
+  if (u <= kMaxPotentialExponent) {
+    exp_term = std::exp(u);
+  } else {
+    // exp would overflow at u ≈ 709.8. A constant cap would make V flat there and
+    // hide every other term; this continuation keeps the value and slope of exp at
+    // u_max, still grows with r (so a far robot is still pulled back) and stays
+    // below e^600·(1 + 461) ≈ 1.7e263, so sums over any realistic A_i stay finite.
+    exp_term = std::exp(kMaxPotentialExponent) * (1.0 + std::log1p(u - kMaxPotentialExponent));
+  }
+  return ratio * ratio + 2.0 * std::log(rr) + exp_term;
+}
+
+double obstacle_potential(double r, double d_s) {
+  if (!finite_positive(d_s)) bad("obstacle_potential: d_s must be finite and > 0", d_s);
+  const double rr = potential_distance(r, "obstacle_potential");
+  if (rr >= d_s) return 0.0;
+  const double g = 1.0 / rr - 1.0 / d_s;  // eq. (8)
+  return g * g;
+}
+
+PotentialValue evaluate_potential(const Eigen::Vector2d& p, const PotentialInputs& inputs, const SaParams& params) {
+  PotentialValue v;
+  // eq. (6): sum of eq. (5) over the neighbour set, distances from the candidate p.
+  for (const Eigen::Vector2d& rj : inputs.neighbours)
+    v.alpha += inter_robot_potential((p - rj).norm(), params.desired_spacing);
+  // eq. (7) at p: the β-agent of obstacle k is its sensed point nearest to p; eq. (9) sums eq. (8).
+  for (const auto& group : inputs.obstacle_point_groups) {
+    if (group.empty()) continue;
+    double nearest_sq = kInfinity;
+    for (const Eigen::Vector2d& q : group) nearest_sq = std::min(nearest_sq, (p - q).squaredNorm());
+    v.beta += obstacle_potential(std::sqrt(nearest_sq), params.obstacle_range);
+  }
+  v.total = v.alpha + v.beta;  // eq. (10)
+  // Optional group objective (SPEC A.5): attraction to the virtual c-agent.
+  if (inputs.c_agent && params.k_c > 0.0) v.total += params.k_c * (p - *inputs.c_agent).squaredNorm();
+  return v;
+}
+
+AnnealResult anneal_detailed(const Eigen::Vector2d& start, const PotentialInputs& inputs, const SaParams& params,
+                             Rng& rng) {
+  validate_sa_params(params);
+  if (!std::isfinite(start.x()) || !std::isfinite(start.y()))
+    throw std::invalid_argument("anneal: start position must be finite");
+
+  const bool paper_proposal = params.proposal == SaParams::Proposal::Paper;
+  const bool paper_best = params.best == SaParams::Best::Paper;
+
+  AnnealResult out;
+  // Lines 3–4: r_best ← r_i, r̃ ← r_i (the search starts where the robot is, not at random).
+  Eigen::Vector2d current = start;
+  double current_energy = evaluate_potential(start, inputs, params).total;
+  out.start_energy = current_energy;
+  out.best = start;
+  out.best_energy = current_energy;
+
+  // Line 5, read as "while T > T_min" (SPEC A.4): Table 1 gives 17 levels.
+  for (double temperature = params.t0; temperature > params.t_min; temperature *= params.alpha) {
+    ++out.temperature_levels;
+    for (int n = 0; n < params.iterations; ++n) {
+      // eq. (13): r_new = r̃ + Step·[ρ1, ρ2]ᵀ; ρ1 is drawn before ρ2.
+      const double rho1 = paper_proposal ? rng.uniform() : rng.uniform(-1.0, 1.0);
+      const double rho2 = paper_proposal ? rng.uniform() : rng.uniform(-1.0, 1.0);
+      const Eigen::Vector2d candidate = current + params.step * Eigen::Vector2d(rho1, rho2);
+      const double candidate_energy = evaluate_potential(candidate, inputs, params).total;
+      ++out.evaluations;
+
+      // Energies are finite by construction; should one ever not be, a NaN is
+      // never taken and two infinities are compared, never subtracted.
+      if (std::isnan(candidate_energy) || (std::isinf(candidate_energy) && candidate_energy == current_energy)) {
+        ++out.rejected;
+        continue;
+      }
+      if (candidate_energy < current_energy) {
+        // Lines 8–10: a downhill move (ΔE < 0, eq. (12)) is always taken.
+        current = candidate;
+        current_energy = candidate_energy;
+        ++out.downhill_moves;
+        // Line 10 stores r̃ on every downhill move; true-best only on a new minimum.
+        // (Uphill and rejected proposals can never be a new minimum: they are ≥ V(r̃) ≥ min.)
+        if (paper_best || current_energy < out.best_energy) {
+          out.best = current;
+          out.best_energy = current_energy;
+        }
+        continue;
+      }
+      // Lines 11–12: Metropolis acceptance of an uphill (or level) move.
+      const double delta = candidate_energy - current_energy;  // eq. (12), ≥ 0 here
+      if (std::exp(-delta / temperature) > rng.uniform()) {
+        current = candidate;
+        current_energy = candidate_energy;
+        ++out.uphill_accepted;
+      } else {
+        ++out.rejected;
+      }
+    }
+  }
+  out.chain_end = current;
+  return out;  // line 14: r*_i ← r_best
+}
+
+Eigen::Vector2d anneal(const Eigen::Vector2d& start, const PotentialInputs& inputs, const SaParams& params, Rng& rng,
+                       int* evaluations) {
+  const AnnealResult result = anneal_detailed(start, inputs, params, rng);
+  if (evaluations != nullptr) *evaluations = result.evaluations;
+  return result.best;
+}
+
+double heading_law(const UnicyclePose& pose, double v, const Eigen::Vector2d& target, double k_w, double rho_min) {
+  if (!std::isfinite(k_w) || k_w < 0.0) bad("heading_law: k_w must be finite and >= 0", k_w);
+  if (!finite_positive(rho_min)) bad("heading_law: rho_min must be finite and > 0", rho_min);
+  const double dx = pose.x - target.x();
+  const double dy = pose.y - target.y();
+  const double rho_sq = dx * dx + dy * dy;
+  // At the target the bearing θ* is undefined and eq. (14) divides by ρ² → 0:
+  // keep the heading. The negated test also catches a NaN distance.
+  if (!(std::sqrt(rho_sq) >= rho_min)) return 0.0;
+  const double bearing = std::atan2(-dy, -dx);  // θ* = atan2(y* − y, x* − x)
+  const double dbearing_dx = -dy / rho_sq;      // eq. (14)
+  const double dbearing_dy = dx / rho_sq;       // eq. (14)
+  // eq. (15): the feed-forward is θ̇* along the robot's own motion (ẋ = v cos θ,
+  // ẏ = v sin θ, SPEC A.5), so that θ̇_e = −k_w θ_e for a fixed target.
+  return -k_w * wrap_angle(pose.theta - bearing) +
+         v * (dbearing_dx * std::cos(pose.theta) + dbearing_dy * std::sin(pose.theta));
+}
+
+double speed_law(double mean_neighbour_speed, double distance_to_target, double k_v, double v_max,
+                 double heading_error, bool cos_scaled) {
+  if (!std::isfinite(mean_neighbour_speed)) bad("speed_law: mean_neighbour_speed must be finite", mean_neighbour_speed);
+  if (!std::isfinite(distance_to_target) || distance_to_target < 0.0)
+    bad("speed_law: distance_to_target must be finite and >= 0", distance_to_target);
+  if (!std::isfinite(k_v) || k_v < 0.0) bad("speed_law: k_v must be finite and >= 0", k_v);
+  if (!std::isfinite(v_max) || v_max < 0.0) bad("speed_law: v_max must be finite and >= 0", v_max);
+  if (cos_scaled && !std::isfinite(heading_error)) bad("speed_law: heading_error must be finite", heading_error);
+  // eq. (17): consensus on the neighbours' speeds plus a pull growing with ‖δr_i‖.
+  double pull = k_v * distance_to_target;
+  // SPEC A.6 option: no extra speed while facing away from r*, so a robot turns
+  // before it accelerates instead of running past its target.
+  if (cos_scaled) pull *= std::max(0.0, std::cos(heading_error));
+  return std::clamp(mean_neighbour_speed + pull, 0.0, v_max);
+}
+
+}  // namespace flocksim
