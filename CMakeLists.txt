@@ -62,6 +62,7 @@ target_compile_definitions(flocksim PRIVATE
 add_executable(flocksim_cli apps/flocksim/main.cpp)
 set_target_properties(flocksim_cli PROPERTIES OUTPUT_NAME flocksim)
 target_link_libraries(flocksim_cli PRIVATE flocksim CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+target_compile_definitions(flocksim_cli PRIVATE FLOCKSIM_PYTHON_DIR="${CMAKE_CURRENT_SOURCE_DIR}/python")
 target_compile_options(flocksim_cli PRIVATE -Wall -Wextra -Wpedantic
   $<$<BOOL:${FLOCKSIM_WARNINGS_AS_ERRORS}>:-Werror>)
 

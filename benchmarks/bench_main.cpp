@@ -4,6 +4,7 @@
 #include <string>
 
 #include "flocksim/batch.hpp"
+#include "flocksim/sa_flocking.hpp"
 
 namespace {
 
@@ -41,6 +42,37 @@ void BM_KimBatch20(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_KimBatch20)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+const flocksim::Scenario& cheng(const std::string& name) {
+  static flocksim::Scenario mobilesim =
+      flocksim::load_scenario_file(std::string(FLOCKSIM_SOURCE_DIR) + "/scenarios/cheng2020/mobilesim.yaml");
+  static flocksim::Scenario migration =
+      flocksim::load_scenario_file(std::string(FLOCKSIM_SOURCE_DIR) + "/scenarios/cheng2020/migration.yaml");
+  return name == "mobilesim" ? mobilesim : migration;
+}
+
+// Method A: one robot's Algorithm 1 for one period (340 evaluations of V_i with
+// the paper's Table 1), from the paper's start: four neighbours, one obstacle.
+void BM_SaSearchOnePeriod(benchmark::State& state) {
+  const auto& params = cheng("mobilesim").model.sa_flocking.search;
+  flocksim::PotentialInputs inputs;
+  inputs.neighbours = {{0, 1}, {0, 0}, {0, -1}, {0, -2}};
+  inputs.obstacle_point_groups = {{{0.8, 2.3}, {0.85, 2.4}}};
+  flocksim::Rng rng(1);
+  for (auto _ : state) {
+    const Eigen::Vector2d p = flocksim::anneal({0, 2}, inputs, params, rng);
+    benchmark::DoNotOptimize(p);
+  }
+}
+BENCHMARK(BM_SaSearchOnePeriod)->Unit(benchmark::kMicrosecond);
+
+// Method A: the whole mobilesim.yaml run (5 robots, 350 periods, sonar ring).
+void BM_MobilesimRun(benchmark::State& state) {
+  const auto& s = cheng("mobilesim");
+  std::uint64_t seed = 1;
+  for (auto _ : state) benchmark::DoNotOptimize(flocksim::run_once(s, seed++).success);
+}
+BENCHMARK(BM_MobilesimRun)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

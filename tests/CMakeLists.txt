@@ -14,6 +14,7 @@ set(FLOCKSIM_TEST_SUITES
   test_batch
   test_end_to_end
   test_cli
+  test_method_a
 )
 foreach(suite IN LISTS FLOCKSIM_TEST_SUITES)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}.cpp)

@@ -116,7 +116,10 @@ TEST(Simulation, SpeedIsSaturatedAtMaxSpeed) {
 class ControllerContract : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(ControllerContract, FiniteAndDeterministicFromObservationsAlone) {
-  const Scenario s = load_scenario_file(test_util::source_path("scenarios/kim2023/scenario1.yaml"));
+  // Each controller is driven with the robots of a scenario written for it.
+  const std::string file = GetParam() == "sa_flocking" ? "scenarios/cheng2020/mobilesim.yaml"
+                                                       : "scenarios/kim2023/scenario1.yaml";
+  const Scenario s = load_scenario_file(test_util::source_path(file));
   const ControllerInfo* info = find_controller(GetParam());
   ASSERT_NE(info, nullptr);
   const int n = static_cast<int>(s.model.robots.size());
@@ -132,6 +135,10 @@ TEST_P(ControllerContract, FiniteAndDeterministicFromObservationsAlone) {
       obs.time = k;
       obs.dt = 1.0;
       if (s.model.robots[robot].localised) obs.position = Vec3(rng.uniform(-50, 250), rng.uniform(-50, 250), 0);
+      if (s.model.robots[robot].kinematics == Kinematics::Unicycle) {
+        obs.heading = rng.uniform(-3.14, 3.14);
+        obs.speed = rng.uniform(0.0, 0.05);
+      }
       const int m = static_cast<int>(rng.uniform() * 4);
       for (int j = 0; j < m; ++j) {
         const int id = (robot + 1 + j) % n;
@@ -143,7 +150,10 @@ TEST_P(ControllerContract, FiniteAndDeterministicFromObservationsAlone) {
       const Decision da = a->decide(obs);
       const Decision db = b->decide(obs);
       ASSERT_TRUE(is_finite(da.command.velocity)) << "step " << k;
+      ASSERT_TRUE(std::isfinite(da.command.forward_speed) && std::isfinite(da.command.turn_rate)) << "step " << k;
       EXPECT_EQ(da.command.velocity, db.command.velocity);
+      EXPECT_EQ(da.command.forward_speed, db.command.forward_speed);
+      EXPECT_EQ(da.command.turn_rate, db.command.turn_rate);
       EXPECT_EQ(da.outbox.size(), db.outbox.size());
       a->status(sa);
       b->status(sb);

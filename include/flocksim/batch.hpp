@@ -30,8 +30,20 @@ struct RunSummary {
   double gathering_fraction = 0.0;      ///< fraction of steps the leader ran Algorithm 2
   double disconnected_fraction = 0.0;   ///< fraction of steps with G disconnected
   long long messages = 0;               ///< messages delivered
+  int robot_contacts = 0;               ///< robot–robot contact onsets
+  // Method A figures (SPEC A.6), filled for sa_flocking runs only:
+  bool has_flock_metrics = false;
+  std::vector<double> initial_v_alpha;  ///< V_α^i on the initial state, all other robots as neighbours
+  std::vector<double> final_v_alpha;    ///< same on the final state
+  double heading_spread_deg_final = 0.0;  ///< largest pairwise heading difference at the end, deg
+  double speed_spread_final = 0.0;        ///< max − min forward speed at the end, m/s
+  double mean_speed_final = 0.0;          ///< mean forward speed at the end, m/s
+  double spacing_error_final = 0.0;       ///< mean |‖r_ij‖ − d_r| to the nearest neighbour at the end, m
   double wall_time = 0.0;               ///< s
 };
+
+/// V_α^i of eq. (6) for every robot at `positions`, with all other robots as neighbours (SPEC A.3).
+std::vector<double> flock_v_alpha(const std::vector<Vec3>& positions, double desired_spacing);
 
 /// Runs one simulation of `scenario` with `seed`; logs every step to `log` if given.
 RunSummary run_once(const Scenario& scenario, std::uint64_t seed, TrajectoryWriter* log = nullptr);

@@ -90,6 +90,9 @@ struct SaFlockingParams {
   double v_max = 0.05;              ///< speed saturation of eq. (17), m/s, > 0
   double rho_min = 0.05;            ///< below this distance to r* the heading is kept, m, > 0 (Step/2)
   bool speed_cos_scaled = false;    ///< improvement: scale the k_v term by max(0, cos θ_e) (SPEC A.6)
+  bool speed_regulate = false;      ///< improvement: v = v_ref + k_regulate·‖δr‖·cos θ_e in [0, v_max] (v_ref = v_r with a c-agent, else the neighbours' mean)
+  double k_regulate = 0.5;          ///< gain of the regulating speed law, 1/s, >= 0
+  bool idle_heading_consensus = false;  ///< improvement: when ‖δr‖ < rho_min turn toward the neighbours' mean heading instead of keeping the heading
   double obstacle_cluster_gap = 0.3;  ///< sonar points closer than this are one obstacle, m, > 0
   bool c_agent = false;             ///< group objective on (SPEC A.5); off for the paper reproduction
   double c_agent_speed = 0.0;       ///< v_r, m/s, >= 0

@@ -36,6 +36,9 @@ struct SaParams {
   Proposal proposal = Proposal::Symmetric;  ///< proposal distribution (paper reproduction: Paper)
   Best best = Best::TrueBest;               ///< returned point (paper reproduction: Paper)
   double k_c = 0.0;  ///< c-agent attraction gain of the k_c·‖p − r_c‖² term, 1/m², >= 0; 0 = off
+  /// Subtracted from every robot–obstacle distance before eq. (8), m, >= 0: 0 measures from the
+  /// robot's centre (the paper); the body radius measures from its surface (obstacle_distance: surface).
+  double obstacle_surface_offset = 0.0;
 };
 
 /// Throws std::invalid_argument naming the field and its value when `params` is out of range.

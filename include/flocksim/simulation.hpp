@@ -29,6 +29,7 @@ struct RunMetrics {
   double min_clearance = kInfinity;    ///< min over robots and steps of surface-to-surface distance, m
   double clearance_sum = 0.0;          ///< Σ over steps of the per-step min clearance (for the mean)
   double min_interrobot = kInfinity;   ///< min centre distance between two robots, m
+  int robot_contacts = 0;              ///< robot–robot contact onsets (bodies overlapping)
   int gathered_steps = 0;              ///< steps where eq. (2) held (ground truth)
   int gathering_steps = 0;             ///< steps where the leader ran Algorithm 2
   double time_to_goal = -1.0;          ///< s, -1 if the goal was not reached
@@ -94,6 +95,7 @@ class Simulation {
   std::vector<std::string> status_columns_;
   std::vector<double> status_;  // N × columns
   std::vector<bool> in_contact_;
+  std::vector<std::pair<int, int>> pair_contacts_;  // robot pairs in contact after the last step, sorted
   RunMetrics metrics_;
   // Scratch buffers reused every step to keep the hot path allocation-free.
   std::vector<Observation> observations_;

@@ -6,15 +6,61 @@
 #include <exception>
 #include <mutex>
 #include <numeric>
+#include <numbers>
 #include <thread>
 
 #include "flocksim/output.hpp"
+#include "flocksim/sa_flocking.hpp"
+#include "flocksim/unicycle.hpp"
 
 namespace flocksim {
+
+std::vector<double> flock_v_alpha(const std::vector<Vec3>& positions, double desired_spacing) {
+  std::vector<double> v(positions.size(), 0.0);
+  for (std::size_t i = 0; i < positions.size(); ++i)
+    for (std::size_t j = 0; j < positions.size(); ++j)
+      if (i != j) v[i] += inter_robot_potential((positions[i] - positions[j]).norm(), desired_spacing);
+  return v;
+}
+
+namespace {
+
+// Method A's end-of-run figures, measured on the true state (not on what the robots believe).
+void fill_flock_metrics(const Simulation& sim, RunSummary& s) {
+  const auto& pos = sim.positions();
+  const double d_r = sim.model().sa_flocking.search.desired_spacing;
+  s.has_flock_metrics = true;
+  s.final_v_alpha = flock_v_alpha(pos, d_r);
+  const auto& headings = sim.headings();
+  double spread = 0.0, vmin = kInfinity, vmax = -kInfinity, vsum = 0.0, spacing = 0.0;
+  for (std::size_t i = 0; i < pos.size(); ++i) {
+    for (std::size_t j = i + 1; j < pos.size(); ++j)
+      spread = std::max(spread, std::abs(wrap_angle(headings[i] - headings[j])));
+    const double v = sim.velocities()[i].norm();
+    vmin = std::min(vmin, v);
+    vmax = std::max(vmax, v);
+    vsum += v;
+    double nearest = kInfinity;
+    for (std::size_t j = 0; j < pos.size(); ++j)
+      if (j != i) nearest = std::min(nearest, (pos[i] - pos[j]).norm());
+    if (std::isfinite(nearest)) spacing += std::abs(nearest - d_r);
+  }
+  const double n = static_cast<double>(std::max<std::size_t>(1, pos.size()));
+  s.heading_spread_deg_final = spread * 180.0 / std::numbers::pi;
+  s.speed_spread_final = pos.empty() ? 0.0 : vmax - vmin;
+  s.mean_speed_final = vsum / n;
+  s.spacing_error_final = spacing / n;
+}
+
+}  // namespace
 
 RunSummary run_once(const Scenario& scenario, std::uint64_t seed, TrajectoryWriter* log) {
   const auto t0 = std::chrono::steady_clock::now();
   Simulation sim(scenario.model, seed, draw_deployment(scenario, seed));
+  const bool flock_metrics = scenario.model.controller == "sa_flocking";
+  std::vector<double> initial_v_alpha;
+  if (flock_metrics)
+    initial_v_alpha = flock_v_alpha(sim.positions(), scenario.model.sa_flocking.search.desired_spacing);
   if (log) log->write(sim);
   while (!sim.finished()) {
     sim.step();
@@ -27,7 +73,15 @@ RunSummary run_once(const Scenario& scenario, std::uint64_t seed, TrajectoryWrit
   s.scenario = scenario.model.name;
   s.seed = seed;
   s.end_reason = to_string(m.end);
-  s.success = m.end == EndReason::Goal && m.collisions == 0;
+  // With a goal, success is reaching it; without one (Method A), completing the
+  // run with no contact of any kind.
+  s.success = scenario.model.mission.goal ? m.end == EndReason::Goal && m.collisions == 0
+                                          : m.end == EndReason::TimeLimit && m.collisions == 0 && m.robot_contacts == 0;
+  s.robot_contacts = m.robot_contacts;
+  if (flock_metrics) {
+    fill_flock_metrics(sim, s);
+    s.initial_v_alpha = std::move(initial_v_alpha);
+  }
   s.collisions = m.collisions;
   s.steps = m.steps;
   if (m.time_to_goal >= 0.0) s.time_to_goal = m.time_to_goal;

@@ -87,8 +87,26 @@ Decision SaFlockingController::decide(const Observation& obs) {
   const double mean_speed = heard_.empty() ? obs.speed : speed_sum / static_cast<double>(heard_.size());
   const double heading_error = wrap_angle(theta - std::atan2(target_.y() - self.y(), target_.x() - self.x()));
   out.command.turn_rate = heading_law(pose, obs.speed, target_, p_.k_w, p_.rho_min);            // eq. (15)
-  out.command.forward_speed = speed_law(mean_speed, (self - target_).norm(), p_.k_v, p_.v_max,  // eq. (17)
-                                        heading_error, p_.speed_cos_scaled);
+  if (p_.idle_heading_consensus && (self - target_).norm() < p_.rho_min && !heard_.empty()) {
+    // No better point was found, so eq. (15) has no direction to follow; rather
+    // than keep a stale heading, align with the shared headings of the flock.
+    double c = 0.0, s = 0.0;
+    for (const auto& [id, h] : heard_) {
+      c += std::cos(h.heading);
+      s += std::sin(h.heading);
+    }
+    if (std::hypot(c, s) > 1e-9) out.command.turn_rate = -p_.k_w * wrap_angle(theta - std::atan2(s, c));
+  }
+  if (p_.speed_regulate) {
+    // eq. (17) can only raise speeds; this variant tracks a reference and slows
+    // down when r* lies behind, so the flock can settle around a moving c-agent.
+    const double v_ref = p_.c_agent ? p_.c_agent_speed : mean_speed;
+    out.command.forward_speed =
+        std::clamp(v_ref + p_.k_regulate * (self - target_).norm() * std::cos(heading_error), 0.0, p_.v_max);
+  } else {
+    out.command.forward_speed = speed_law(mean_speed, (self - target_).norm(), p_.k_v, p_.v_max,  // eq. (17)
+                                          heading_error, p_.speed_cos_scaled);
+  }
   return out;
 }
 

@@ -30,6 +30,8 @@ double potential_distance(double r, const char* who) {
 void validate_sa_params(const SaParams& p) {
   if (!finite_positive(p.desired_spacing)) bad("SaParams.desired_spacing must be finite and > 0", p.desired_spacing);
   if (!finite_positive(p.obstacle_range)) bad("SaParams.obstacle_range must be finite and > 0", p.obstacle_range);
+  if (!(p.obstacle_surface_offset >= 0.0) || !std::isfinite(p.obstacle_surface_offset))
+    bad("SaParams.obstacle_surface_offset must be finite and >= 0", p.obstacle_surface_offset);
   if (!finite_positive(p.t0)) bad("SaParams.t0 must be finite and > 0", p.t0);
   if (!finite_positive(p.t_min)) bad("SaParams.t_min must be finite and > 0", p.t_min);
   if (!(p.alpha > 0.0 && p.alpha < 1.0)) bad("SaParams.alpha must be in (0, 1)", p.alpha);
@@ -76,7 +78,8 @@ PotentialValue evaluate_potential(const Eigen::Vector2d& p, const PotentialInput
     if (group.empty()) continue;
     double nearest_sq = kInfinity;
     for (const Eigen::Vector2d& q : group) nearest_sq = std::min(nearest_sq, (p - q).squaredNorm());
-    v.beta += obstacle_potential(std::sqrt(nearest_sq), params.obstacle_range);
+    v.beta += obstacle_potential(std::max(0.0, std::sqrt(nearest_sq) - params.obstacle_surface_offset),
+                                 params.obstacle_range);
   }
   v.total = v.alpha + v.beta;  // eq. (10)
   // Optional group objective (SPEC A.5): attraction to the virtual c-agent.

@@ -36,6 +36,15 @@ ordered_json to_json(const RunSummary& s) {
   j["gathering_fraction"] = s.gathering_fraction;
   j["disconnected_fraction"] = s.disconnected_fraction;
   j["messages_delivered"] = s.messages;
+  j["robot_contacts"] = s.robot_contacts;
+  if (s.has_flock_metrics) {
+    j["initial_V_alpha"] = s.initial_v_alpha;
+    j["final_V_alpha"] = s.final_v_alpha;
+    j["heading_spread_deg_final"] = s.heading_spread_deg_final;
+    j["speed_spread_final_mps"] = s.speed_spread_final;
+    j["mean_speed_final_mps"] = s.mean_speed_final;
+    j["spacing_error_final_m"] = s.spacing_error_final;
+  }
   j["wall_time_s"] = s.wall_time;
   return j;
 }

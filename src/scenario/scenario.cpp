@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
+#include <numbers>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -25,6 +26,8 @@
 #include <vector>
 
 #include "flocksim/registry.hpp"
+#include "flocksim/sensing.hpp"
+#include "flocksim/unicycle.hpp"
 
 namespace flocksim {
 
@@ -228,14 +231,28 @@ constexpr long long kMaxRobots = 1'000'000;
 const std::vector<std::pair<std::string, std::vector<std::string>>>& schema() {
   static const std::vector<std::pair<std::string, std::vector<std::string>>> sections = {
       {"", {"name", "description", "controller", "seed", "time", "world", "swarm", "comms", "mission",
-            "leader_flocking"}},
+            "leader_flocking", "sa_flocking"}},
       {"time", {"dt", "max_steps"}},
       {"world", {"obstacles"}},
-      {"world.obstacles[]", {"sphere", "box"}},
+      {"world.obstacles[]", {"sphere", "box", "circle", "polygon", "regular_polygon", "rectangle"}},
       {"world.obstacles[].sphere", {"center", "radius"}},
       {"world.obstacles[].box", {"min", "max"}},
-      {"swarm", {"count", "max_speed", "leader_max_speed", "body_radius", "process_noise_sigma", "deployment"}},
-      {"swarm.deployment", {"leader", "follower_half_width", "max_redraws", "positions"}},
+      {"world.obstacles[].circle", {"center", "radius"}},
+      {"world.obstacles[].polygon", {"vertices"}},
+      {"world.obstacles[].regular_polygon", {"center", "circumradius", "sides", "rotation_deg"}},
+      {"world.obstacles[].rectangle", {"center", "width", "height", "rotation_deg"}},
+      {"swarm", {"count", "max_speed", "leader_max_speed", "body_radius", "process_noise_sigma", "deployment",
+                 "kinematics", "wheel_base", "wheel_max_speed", "obstacle_sensor", "sonar_ring",
+                 "ideal_sensor_range", "comm_range"}},
+      {"swarm.sonar_ring", {"bearings_deg", "cone_deg", "rays_per_sonar", "min_range", "max_range"}},
+      {"swarm.deployment", {"leader", "follower_half_width", "max_redraws", "positions", "heading_deg",
+                            "headings_deg", "initial_speed"}},
+      {"sa_flocking",
+       {"desired_spacing", "obstacle_range", "t0", "t_min", "alpha", "iterations", "step", "proposal", "best",
+        "share_period", "k_w", "k_v", "v_max", "rho_min", "speed_law", "idle_heading", "obstacle_cluster_gap",
+        "obstacle_distance", "k_regulate",
+        "c_agent"}},
+      {"sa_flocking.c_agent", {"speed", "heading_deg", "start", "waypoints", "gain"}},
       {"comms", {"delay_steps", "loss_probability"}},
       {"mission", {"goal", "goal_tolerance"}},
       {"leader_flocking",
@@ -457,14 +474,21 @@ class Loader {
   }
 
   /// [x, y, z] at `node`; element errors name `path[i]`.
-  std::optional<Vec3> vec3(const YAML::Node& node, const YAML::Mark& where, const std::string& path) {
-    if (!node.IsSequence() || node.size() != 3) {
-      add(where, path, fmt::format("expected a list of 3 numbers [x, y, z], got {}", describe(node)));
+  /// [x, y, z] at `node` ([x, y] with z = 0 too in a planar scenario); element errors name `path[i]`.
+  std::optional<Vec3> vec3(const YAML::Node& node, const YAML::Mark& where, const std::string& path,
+                           bool force_2d = false) {
+    const bool size_ok = node.IsSequence() && (force_2d ? node.size() == 2
+                                                        : node.size() == 3 || (planar_ && node.size() == 2));
+    if (!size_ok) {
+      add(where, path,
+          fmt::format("expected a list of {}, got {}",
+                      force_2d ? "2 numbers [x, y]" : planar_ ? "2 or 3 numbers [x, y(, z)]" : "3 numbers [x, y, z]",
+                      describe(node)));
       return std::nullopt;
     }
-    Vec3 v;
+    Vec3 v = Vec3::Zero();
     bool ok = true;
-    for (std::size_t i = 0; i < 3; ++i) {
+    for (std::size_t i = 0; i < node.size(); ++i) {
       const YAML::Node item = node[i];
       const std::string item_path = indexed(path, i);
       record(item_path, item.Mark());
@@ -481,14 +505,14 @@ class Loader {
     return v;
   }
 
-  Field<Vec3> vector(const Section& s, std::string_view key, const Vec3& fallback) {
+  Field<Vec3> vector(const Section& s, std::string_view key, const Vec3& fallback, bool force_2d = false) {
     Field<Vec3> f;
     const Section::Entry* e = start(s, key, fallback, f);
     if (!e) {
       f.text = format_vec(fallback);
       return f;
     }
-    if (const auto v = vec3(e->value, value_mark(*e), f.path)) {
+    if (const auto v = vec3(e->value, value_mark(*e), f.path, force_2d)) {
       f.value = *v;
       f.text = format_vec(*v);
     } else {
@@ -500,6 +524,11 @@ class Loader {
   // --- sections ------------------------------------------------------------
 
   void load_world(const Section& top);
+  /// A list of [x, y] points at `key` of `s` (polygon vertices, waypoints); nullopt if bad.
+  std::optional<std::vector<Eigen::Vector2d>> points2d(const Section& s, std::string_view key, bool required);
+  /// The list of numbers at `key` (degrees lists); nullopt if absent or bad.
+  std::optional<std::vector<double>> numbers(const Section& s, std::string_view key);
+  void load_method_a(const Section& top, const Section& swarm, int count, bool count_ok, double dt, bool dt_ok);
   void load_positions(const Section& deployment, int count, bool count_ok, double body_radius,
                       bool body_radius_ok);
   /// Reports the point `f` when it is inside, or within `body_radius` of, an obstacle.
@@ -511,7 +540,9 @@ class Loader {
 
   Scenario& scenario_;
   std::vector<ScenarioIssue> issues_;
-  std::vector<std::string> obstacle_paths_;  ///< key path of each World obstacle (spheres first, then boxes)
+  std::vector<std::string> obstacle_paths_;  ///< key path of each World obstacle (spheres, boxes, circles, polygons)
+  bool planar_ = false;                      ///< a 2D method: points may be written [x, y]
+  bool surface_distance_ = false;            ///< sa_flocking.obstacle_distance: surface
 };
 
 void Loader::check_clear(Field<Vec3>& f, double body_radius, bool body_radius_ok) {
@@ -533,7 +564,9 @@ void Loader::load_world(const Section& top) {
   const Section::Entry* list = world.find("obstacles");
   std::vector<Sphere> spheres;
   std::vector<Box> boxes;
-  std::vector<std::string> sphere_paths, box_paths;
+  std::vector<Circle> circles;
+  std::vector<ConvexPolygon> polygons;
+  std::vector<std::string> sphere_paths, box_paths, circle_paths, polygon_paths;
   const std::string list_path = "world.obstacles";
   if (list && !list->value.IsNull()) {
     if (!list->value.IsSequence()) {
@@ -547,7 +580,8 @@ void Loader::load_world(const Section& top) {
         const YAML::Mark item_mark = mark_known(item.Mark()) && !item.IsNull() ? item.Mark() : value_mark(*list);
         if (!item.IsMap() || item.size() != 1) {
           add(item_mark, item_path,
-              fmt::format("expected a map with exactly one key, 'sphere' or 'box', got {}",
+              fmt::format("expected a map with exactly one key (sphere, box, circle, polygon, regular_polygon or "
+                          "rectangle), got {}",
                           item.IsMap() ? fmt::format("a map with {} keys", item.size()) : describe(item)));
           continue;
         }
@@ -581,6 +615,57 @@ void Loader::load_world(const Section& top) {
               box_paths.push_back(item_path);
             }
           }
+        } else if (shape.find("circle")) {
+          const Section c = open(shape, "circle", keys_of("world.obstacles[].circle"));
+          Field<Vec3> center = vector(c, "center", Vec3::Zero(), true);
+          Field<double> radius = number(c, "radius", 0.0);
+          if (!center.given && c.ok) report(center, "required key missing (circle centre [x, y], m)");
+          if (!radius.given && c.ok) report(radius, "required key missing (circle radius, m, > 0)");
+          center.ok = center.ok && center.given;
+          radius.ok = radius.ok && radius.given;
+          check(radius, radius.value > 0.0, "must be > 0");
+          if (center.ok && radius.ok) {
+            circles.push_back(Circle{center.value.head<2>(), radius.value});
+            circle_paths.push_back(item_path);
+          }
+        } else if (shape.find("polygon")) {
+          const Section poly = open(shape, "polygon", keys_of("world.obstacles[].polygon"));
+          if (auto vertices = points2d(poly, "vertices", poly.ok)) {
+            try {
+              polygons.push_back(make_convex_polygon(std::move(*vertices)));
+              polygon_paths.push_back(item_path);
+            } catch (const std::invalid_argument& e) {
+              add_at(child(poly.path, "vertices"), e.what());
+            }
+          }
+        } else if (shape.find("regular_polygon") || shape.find("rectangle")) {
+          const bool regular = shape.find("regular_polygon") != nullptr;
+          const std::string kind = regular ? "regular_polygon" : "rectangle";
+          const Section r = open(shape, kind, keys_of("world.obstacles[]." + kind));
+          Field<Vec3> center = vector(r, "center", Vec3::Zero(), true);
+          if (!center.given && r.ok) report(center, "required key missing (centre [x, y], m)");
+          center.ok = center.ok && center.given;
+          Field<double> rotation = number(r, "rotation_deg", 0.0);
+          Field<double> a = number(r, regular ? "circumradius" : "width", 0.0);
+          Field<double> b = regular ? Field<double>{} : number(r, "height", 0.0);
+          Field<long long> sides = regular ? integer(r, "sides", 0, 3, 1000) : Field<long long>{};
+          if (!a.given && r.ok) report(a, "required key missing (m, > 0)");
+          a.ok = a.ok && a.given;
+          check(a, a.value > 0.0, "must be > 0");
+          if (regular && !sides.given && r.ok) report(sides, "required key missing (number of sides, >= 3)");
+          if (!regular) {
+            if (!b.given && r.ok) report(b, "required key missing (m, > 0)");
+            b.ok = b.ok && b.given;
+            check(b, b.value > 0.0, "must be > 0");
+          }
+          const bool ok = center.ok && rotation.ok && a.ok && (regular ? sides.ok && sides.given : b.ok);
+          if (ok) {
+            const double rot = rotation.value * std::numbers::pi / 180.0;
+            polygons.push_back(regular ? regular_polygon(center.value.head<2>(), a.value,
+                                                         static_cast<int>(sides.value), rot)
+                                       : rectangle(center.value.head<2>(), a.value, b.value, rot));
+            polygon_paths.push_back(item_path);
+          }
         }
       }
     }
@@ -588,9 +673,10 @@ void Loader::load_world(const Section& top) {
   // World numbers spheres first, then boxes; keep each one's key path so later
   // messages ("goal is inside obstacle world.obstacles[2]") point into the file.
   obstacle_paths_ = sphere_paths;
-  obstacle_paths_.insert(obstacle_paths_.end(), box_paths.begin(), box_paths.end());
+  for (const auto* paths : {&box_paths, &circle_paths, &polygon_paths})
+    obstacle_paths_.insert(obstacle_paths_.end(), paths->begin(), paths->end());
   try {
-    scenario_.model.world = World(std::move(spheres), std::move(boxes));
+    scenario_.model.world = World(std::move(spheres), std::move(boxes), std::move(circles), std::move(polygons));
   } catch (const std::exception& e) {
     add_at(list_path, e.what());
     obstacle_paths_.clear();
@@ -637,6 +723,211 @@ void Loader::load_positions(const Section& deployment, int count, bool count_ok,
   if (ok) scenario_.model.deployment.positions = std::move(positions);
 }
 
+std::optional<std::vector<Eigen::Vector2d>> Loader::points2d(const Section& s, std::string_view key, bool required) {
+  const std::string path = child(s.path, key);
+  const Section::Entry* e = s.find(key);
+  if (!e || e->value.IsNull()) {
+    if (required) add_at(path, "required key missing (a list of [x, y] points, m)");
+    return std::nullopt;
+  }
+  if (!e->value.IsSequence()) {
+    add(value_mark(*e), path, fmt::format("expected a list of [x, y] points, got {}", describe(e->value)));
+    return std::nullopt;
+  }
+  std::vector<Eigen::Vector2d> points;
+  bool ok = true;
+  for (std::size_t i = 0; i < e->value.size(); ++i) {
+    const YAML::Node item = e->value[i];
+    const YAML::Mark m = mark_known(item.Mark()) && !item.IsNull() ? item.Mark() : value_mark(*e);
+    record(indexed(path, i), item.Mark());
+    if (const auto v = vec3(item, m, indexed(path, i), true))
+      points.push_back(v->head<2>());
+    else
+      ok = false;
+  }
+  if (!ok) return std::nullopt;
+  return points;
+}
+
+std::optional<std::vector<double>> Loader::numbers(const Section& s, std::string_view key) {
+  const std::string path = child(s.path, key);
+  const Section::Entry* e = s.find(key);
+  if (!e || e->value.IsNull()) return std::nullopt;
+  if (!e->value.IsSequence()) {
+    add(value_mark(*e), path, fmt::format("expected a list of numbers, got {}", describe(e->value)));
+    return std::nullopt;
+  }
+  std::vector<double> values;
+  bool ok = true;
+  for (std::size_t i = 0; i < e->value.size(); ++i) {
+    const YAML::Node item = e->value[i];
+    record(indexed(path, i), item.Mark());
+    const std::optional<double> x = plain_scalar(item) ? parse_double(item.Scalar()) : std::nullopt;
+    if (!x || !std::isfinite(*x)) {
+      add(mark_known(item.Mark()) ? item.Mark() : value_mark(*e), indexed(path, i),
+          fmt::format("expected a finite number, got {}", describe(item)));
+      ok = false;
+      continue;
+    }
+    values.push_back(*x);
+  }
+  if (!ok) return std::nullopt;
+  return values;
+}
+
+void Loader::load_method_a(const Section& top, const Section& swarm, int count, bool count_ok, double dt,
+                           bool dt_ok) {
+  Model& model = scenario_.model;
+  constexpr double kDeg = std::numbers::pi / 180.0;
+
+  // --- robot hardware and sensors (SPEC A.1, A.2) ---------------------------
+  Field<std::string> kinematics = string(swarm, "kinematics", "unicycle");
+  if (kinematics.ok && kinematics.value != "unicycle" && kinematics.value != "holonomic")
+    fail(kinematics, "must be 'unicycle' or 'holonomic'");
+  const UnicycleParams amigobot;
+  Field<double> wheel_base = number(swarm, "wheel_base", amigobot.wheel_base);
+  check(wheel_base, wheel_base.value > 0.0, "must be > 0");
+  Field<double> wheel_max = number(swarm, "wheel_max_speed", amigobot.wheel_max_speed);
+  check(wheel_max, wheel_max.value > 0.0, "must be > 0");
+  Field<std::string> sensor = string(swarm, "obstacle_sensor", "sonar_ring");
+  if (sensor.ok && sensor.value != "sonar_ring" && sensor.value != "ideal")
+    fail(sensor, "must be 'sonar_ring' or 'ideal'");
+  Field<double> ideal_range = number(swarm, "ideal_sensor_range", 5.0);
+  check(ideal_range, ideal_range.value > 0.0, "must be > 0");
+  // "With full information of all the other robots" (SPEC A.2): unlimited by default.
+  Field<double> comm_range = number(swarm, "comm_range", 1e9);
+  check(comm_range, comm_range.value > 0.0, "must be > 0");
+
+  SonarRing ring = amigobot_sonar_ring();
+  const Section ring_section = open(swarm, "sonar_ring", keys_of("swarm.sonar_ring"));
+  if (auto bearings = numbers(ring_section, "bearings_deg")) {
+    ring.bearings_rad.clear();
+    for (double b : *bearings) ring.bearings_rad.push_back(b * kDeg);
+  }
+  Field<double> cone = number(ring_section, "cone_deg", ring.cone_rad / kDeg);
+  check(cone, cone.value >= 0.0 && cone.value <= 360.0, "must be in [0, 360]");
+  Field<long long> rays = integer(ring_section, "rays_per_sonar", ring.rays_per_sonar, 1, 1000);
+  Field<double> min_range = number(ring_section, "min_range", ring.min_range);
+  check(min_range, min_range.value >= 0.0, "must be >= 0");
+  Field<double> max_range = number(ring_section, "max_range", ring.max_range);
+  if (min_range.ok)
+    check(max_range, max_range.value >= min_range.value,
+          fmt::format("must be >= min_range = {}", format_number(min_range.value)));
+  ring.cone_rad = cone.value * kDeg;
+  ring.rays_per_sonar = static_cast<int>(rays.value);
+  ring.min_range = min_range.value;
+  ring.max_range = max_range.value;
+
+  // --- initial headings and speed (SPEC A.6: θ = 0, v = 0.02 m/s) -----------
+  const Section deployment = open(swarm, "deployment", keys_of("swarm.deployment"));
+  Field<double> heading = number(deployment, "heading_deg", 0.0);
+  Field<double> initial_speed = number(deployment, "initial_speed", 0.0);
+  check(initial_speed, initial_speed.value >= 0.0, "must be >= 0");
+  model.deployment.initial_speed = initial_speed.value;
+  if (count_ok) model.deployment.headings.assign(static_cast<std::size_t>(count), heading.value * kDeg);
+  if (auto headings = numbers(deployment, "headings_deg")) {
+    if (count_ok && headings->size() != static_cast<std::size_t>(count)) {
+      add_at(child(deployment.path, "headings_deg"),
+             fmt::format("expected exactly swarm.count = {} headings, got {}", count, headings->size()));
+    } else {
+      model.deployment.headings.clear();
+      for (double h : *headings) model.deployment.headings.push_back(h * kDeg);
+    }
+  }
+
+  // --- sa_flocking (SPEC A.3–A.5) -------------------------------------------
+  const Section sa = open(top, "sa_flocking", keys_of("sa_flocking"));
+  SaFlockingParams& p = model.sa_flocking;
+  const SaFlockingParams d;
+  auto positive = [&](std::string_view key, double fallback, double& out) {
+    Field<double> f = number(sa, key, fallback);
+    check(f, f.value > 0.0, "must be > 0");
+    out = f.value;
+    return f.ok;
+  };
+  positive("desired_spacing", d.search.desired_spacing, p.search.desired_spacing);
+  positive("obstacle_range", d.search.obstacle_range, p.search.obstacle_range);
+  positive("t0", d.search.t0, p.search.t0);
+  positive("t_min", d.search.t_min, p.search.t_min);
+  positive("step", d.search.step, p.search.step);
+  positive("share_period", d.share_period, p.share_period);
+  positive("k_w", d.k_w, p.k_w);
+  positive("v_max", d.v_max, p.v_max);
+  positive("rho_min", d.rho_min, p.rho_min);
+  positive("obstacle_cluster_gap", d.obstacle_cluster_gap, p.obstacle_cluster_gap);
+  Field<double> alpha = number(sa, "alpha", d.search.alpha);
+  check(alpha, alpha.value > 0.0 && alpha.value < 1.0, "must be in (0, 1)");
+  p.search.alpha = alpha.value;
+  Field<long long> iterations = integer(sa, "iterations", d.search.iterations, 1, 1000000);
+  p.search.iterations = static_cast<int>(iterations.value);
+  Field<double> k_v = number(sa, "k_v", d.k_v);
+  check(k_v, k_v.value >= 0.0, "must be >= 0");
+  p.k_v = k_v.value;
+  Field<std::string> proposal = string(sa, "proposal", "symmetric");
+  if (proposal.ok && proposal.value != "paper" && proposal.value != "symmetric")
+    fail(proposal, "must be 'paper' or 'symmetric'");
+  p.search.proposal = proposal.value == "paper" ? SaParams::Proposal::Paper : SaParams::Proposal::Symmetric;
+  Field<std::string> best = string(sa, "best", "true-best");
+  if (best.ok && best.value != "paper" && best.value != "true-best") fail(best, "must be 'paper' or 'true-best'");
+  p.search.best = best.value == "paper" ? SaParams::Best::Paper : SaParams::Best::TrueBest;
+  Field<std::string> speed_law = string(sa, "speed_law", "paper");
+  if (speed_law.ok && speed_law.value != "paper" && speed_law.value != "cos-scaled" && speed_law.value != "regulate")
+    fail(speed_law, "must be 'paper', 'cos-scaled' or 'regulate'");
+  p.speed_cos_scaled = speed_law.value == "cos-scaled";
+  p.speed_regulate = speed_law.value == "regulate";
+  Field<double> k_regulate = number(sa, "k_regulate", d.k_regulate);
+  check(k_regulate, k_regulate.value >= 0.0, "must be >= 0");
+  p.k_regulate = k_regulate.value;
+  Field<std::string> idle_heading = string(sa, "idle_heading", "keep");
+  if (idle_heading.ok && idle_heading.value != "keep" && idle_heading.value != "consensus")
+    fail(idle_heading, "must be 'keep' (SPEC A.5) or 'consensus'");
+  p.idle_heading_consensus = idle_heading.value == "consensus";
+  Field<std::string> obstacle_distance = string(sa, "obstacle_distance", "centre");
+  if (obstacle_distance.ok && obstacle_distance.value != "centre" && obstacle_distance.value != "surface")
+    fail(obstacle_distance, "must be 'centre' (the paper) or 'surface'");
+  const bool from_surface = obstacle_distance.value == "surface";
+  if (dt_ok) {
+    Field<double> share = number(sa, "share_period", d.share_period);
+    check(share, share.value >= dt, fmt::format("must be >= time.dt = {}", format_number(dt)));
+  }
+
+  const Section c = open(sa, "c_agent", keys_of("sa_flocking.c_agent"));
+  if (sa.find("c_agent")) {
+    p.c_agent = true;
+    Field<double> speed = number(c, "speed", 0.0);
+    check(speed, speed.value >= 0.0, "must be >= 0");
+    Field<double> c_heading = number(c, "heading_deg", 0.0);
+    Field<Vec3> start = vector(c, "start", Vec3::Zero(), true);
+    Field<double> gain = number(c, "gain", 0.0);
+    check(gain, gain.value > 0.0, "must be > 0 (the k_c of the group objective)");
+    p.c_agent_speed = speed.value;
+    p.c_agent_heading = c_heading.value * kDeg;
+    p.c_agent_start = start.value.head<2>();
+    p.search.k_c = gain.value;
+    if (auto waypoints = points2d(c, "waypoints", false)) p.c_agent_waypoints = std::move(*waypoints);
+  }
+
+  // --- robots: all equal, each localised (SPEC A.2) -------------------------
+  if (!count_ok) return;
+  model.robots.resize(static_cast<std::size_t>(count));
+  for (int i = 0; i < count; ++i) {
+    RobotSpec& r = model.robots[static_cast<std::size_t>(i)];
+    r.id = i;
+    r.leader = false;
+    r.localised = true;
+    r.kinematics = kinematics.value == "holonomic" ? Kinematics::Holonomic : Kinematics::Unicycle;
+    r.wheel_base = wheel_base.value;
+    r.wheel_max_speed = wheel_max.value;
+    r.sensing_range = r.comm_range = comm_range.value;
+    r.use_sonar_ring = sensor.value == "sonar_ring";
+    r.sonar_range = r.use_sonar_ring ? 0.0 : ideal_range.value;
+    r.sonar_ring = ring;
+  }
+  // The body radius is only known once swarm.body_radius is read (by the caller),
+  // so load() sets obstacle_surface_offset after this returns.
+  surface_distance_ = from_surface;
+}
+
 void Loader::load(const YAML::Node& root) {
   Model& model = scenario_.model;
   const std::vector<std::string>& top_keys = keys_of("");
@@ -662,6 +953,9 @@ void Loader::load(const YAML::Node& root) {
   }
   model.name = name.value;
   model.controller = controller.value;
+  // Method A is planar: points may be written [x, y], and its defaults differ.
+  planar_ = controller.ok && controller.value == "sa_flocking";
+  const bool method_a = planar_;
 
   {
     Field<long long> seed;
@@ -686,9 +980,9 @@ void Loader::load(const YAML::Node& root) {
 
   // --- time ----------------------------------------------------------------
   const Section time = open(top, "time", keys_of("time"));
-  Field<double> dt = number(time, "dt", 1.0);
+  Field<double> dt = number(time, "dt", method_a ? 0.5 : 1.0);
   check(dt, dt.value > 0.0, "must be > 0");
-  Field<long long> max_steps = integer(time, "max_steps", 1000, 1);
+  Field<long long> max_steps = integer(time, "max_steps", method_a ? 350 : 1000, 1);
   model.dt = dt.value;
   model.max_steps = static_cast<int>(max_steps.value);
 
@@ -727,14 +1021,14 @@ void Loader::load(const YAML::Node& root) {
     count.ok = false;
     if (swarm.ok) add_at("swarm.count", "required key missing (number of robots N, >= 2)");
   }
-  Field<double> max_speed = number(swarm, "max_speed", 3.0);
+  Field<double> max_speed = number(swarm, "max_speed", method_a ? UnicycleParams{}.wheel_max_speed : 3.0);
   check(max_speed, max_speed.value > 0.0, "must be > 0");
   Field<double> leader_max_speed = number(swarm, "leader_max_speed", 0.0);
   derive(leader_max_speed, max_speed.value, max_speed.ok);
   check(leader_max_speed, leader_max_speed.value > 0.0, "must be > 0");
-  Field<double> body_radius = number(swarm, "body_radius", 0.5);
+  Field<double> body_radius = number(swarm, "body_radius", method_a ? UnicycleParams{}.body_radius : 0.5);
   check(body_radius, body_radius.value >= 0.0, "must be >= 0");
-  Field<double> sigma = number(swarm, "process_noise_sigma", 0.5);
+  Field<double> sigma = number(swarm, "process_noise_sigma", method_a ? 0.0 : 0.5);
   check(sigma, sigma.value >= 0.0, "must be >= 0");
   model.process_noise_sigma = sigma.value;
 
@@ -810,6 +1104,19 @@ void Loader::load(const YAML::Node& root) {
   derive(tolerance, leader_max_speed.value * dt.value, leader_max_speed.ok && dt.ok);
   check(tolerance, tolerance.value > 0.0, "must be > 0");
   model.mission.goal_tolerance = tolerance.value;
+
+  // --- Method A: unicycle robots, sensors, SA parameters ------------------
+  if (method_a) {
+    load_method_a(top, swarm, static_cast<int>(count.value), count.ok, dt.value, dt.ok);
+    for (RobotSpec& r : model.robots) {
+      r.max_speed = max_speed.value;
+      r.body_radius = body_radius.value;
+    }
+    model.sa_flocking.search.obstacle_surface_offset = surface_distance_ ? body_radius.value : 0.0;
+    if (count.ok && model.deployment.positions.empty() && swarm.ok)
+      add_at("swarm.deployment.positions", "required for sa_flocking (the start [x, y] of every robot)");
+    return;
+  }
 
   // --- robots: followers 0..N-2, the leader N-1 (the paper's u_N) ----------
   if (count.ok) {

@@ -57,6 +57,7 @@ void Simulation::init(std::vector<Vec3> initial_positions) {
   status_columns_ = info->status_columns;
   status_.assign(static_cast<std::size_t>(n) * status_columns_.size(), 0.0);
   in_contact_.assign(n, false);
+  pair_contacts_.clear();
   observations_.resize(n);
   decisions_.resize(n);
   controllers_.clear();
@@ -225,13 +226,23 @@ void Simulation::update_metrics() {
   m.min_clearance = std::min(m.min_clearance, step_min);
   if (std::isfinite(step_min)) m.clearance_sum += step_min;
 
-  // Closest pair, via the grid (pairs farther than a cell are never the minimum of interest).
+  // Closest pair and body contacts, via the grid (pairs farther than a cell
+  // are never the minimum of interest, nor in contact).
+  std::vector<std::pair<int, int>> contacts;
   for (int i = 0; i < n; ++i) {
     scratch_.clear();
     grid_.query(positions_[i], grid_cell_, scratch_);
-    for (int j : scratch_)
-      if (j > i) m.min_interrobot = std::min(m.min_interrobot, (positions_[i] - positions_[j]).norm());
+    for (int j : scratch_) {
+      if (j <= i) continue;
+      const double d = (positions_[i] - positions_[j]).norm();
+      m.min_interrobot = std::min(m.min_interrobot, d);
+      if (d < model_.robots[i].body_radius + model_.robots[j].body_radius) contacts.emplace_back(i, j);
+    }
   }
+  std::sort(contacts.begin(), contacts.end());
+  for (const auto& c : contacts)
+    if (!std::binary_search(pair_contacts_.begin(), pair_contacts_.end(), c)) ++m.robot_contacts;
+  pair_contacts_ = std::move(contacts);
 
   if (step_ > 0) {
     if (gathered_now()) ++m.gathered_steps;

@@ -1,0 +1,47 @@
+# Cheng & Wang (2020) "Flocking Control of Mobile Robots with Obstacle Avoidance
+# Based on Simulated Annealing Algorithm", the MobileSim experiment (SPEC A.6).
+# Five AmigoBots on the line x = 0, θ = 0, v = 0.02 m/s, 350 periods of 0.5 s.
+# The paper gives no obstacle coordinates: this field of squares, hexagons and
+# triangles is ours, laid across the flock's +x,+y drift (the paper's biased
+# proposal is what moves the flock) with a gap the flock must pass through.
+name: cheng2020-mobilesim
+description: "Cheng & Wang 2020 MobileSim run: 5 AmigoBots, SA flocking through a gap between polygons"
+controller: sa_flocking
+seed: 1
+time:
+  dt: 0.5                 # control/sampling period, s
+  max_steps: 350          # periods
+world:
+  obstacles:
+    - regular_polygon: {center: [1.4, 4.8], circumradius: 0.7, sides: 4, rotation_deg: 45}   # square
+    - regular_polygon: {center: [4.8, 1.4], circumradius: 0.7, sides: 6, rotation_deg: 0}    # hexagon
+    - regular_polygon: {center: [3.8, 8.0], circumradius: 0.6, sides: 3, rotation_deg: 90}   # triangle
+    - regular_polygon: {center: [8.0, 3.8], circumradius: 0.6, sides: 3, rotation_deg: -90}  # triangle
+swarm:
+  count: 5
+  kinematics: unicycle
+  body_radius: 0.165      # AmigoBot, m
+  wheel_base: 0.28        # m
+  wheel_max_speed: 0.75   # m/s
+  process_noise_sigma: 0.0
+  obstacle_sensor: sonar_ring   # 8 AmigoBot sonars (SPEC A.2 defaults)
+  deployment:
+    positions: [[0, 2], [0, 1], [0, 0], [0, -1], [0, -2]]
+    heading_deg: 0
+    initial_speed: 0.02   # m/s
+sa_flocking:
+  desired_spacing: 1.0    # d_r, m (Table 1)
+  obstacle_range: 1.0     # d_s, m (Table 1)
+  t0: 100                 # Table 1
+  t_min: 0.001
+  alpha: 0.5
+  iterations: 20
+  step: 0.1               # m
+  proposal: paper         # ρ ∈ U[0, 1]: the drift that moves the paper's flock
+  best: paper
+  share_period: 1.0       # T_share, s
+  k_w: 1.0                # 1/s (docs/method-a.md)
+  k_v: 0.003              # 1/s
+  v_max: 0.05             # m/s, the plateau of the paper's Fig. 9
+  speed_law: paper
+  idle_heading: keep      # SPEC A.5
