@@ -178,6 +178,7 @@ TEST(MethodAEndToEnd, MobilesimReproducesThePaperWithoutContact) {
   EXPECT_LE(r.speed_spread_final, 0.1 * r.mean_speed_final);
   EXPECT_GT(r.mean_speed_final, 0.02);  // eq. (17) raised the speeds from 20 mm/s
   EXPECT_LT(r.spacing_error_final, 0.5);
+  EXPECT_GT(r.polarisation_final, 0.9);  // headings broadly aligned (φ = 1: identical)
   // The flock passed the gap: it moved along the paper's +x,+y drift beyond the obstacles.
   Simulation sim(s.model, s.seed, draw_deployment(s, s.seed));
   sim.run();

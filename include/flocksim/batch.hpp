@@ -39,6 +39,7 @@ struct RunSummary {
   double speed_spread_final = 0.0;        ///< max − min forward speed at the end, m/s
   double mean_speed_final = 0.0;          ///< mean forward speed at the end, m/s
   double spacing_error_final = 0.0;       ///< mean |‖r_ij‖ − d_r| to the nearest neighbour at the end, m
+  double polarisation_final = 0.0;        ///< φ = ‖Σ v_i‖ / Σ ‖v_i‖ of the heading unit vectors at the end, [0, 1]
   double wall_time = 0.0;               ///< s
 };
 

@@ -47,6 +47,9 @@ void fill_flock_metrics(const Simulation& sim, RunSummary& s) {
   }
   const double n = static_cast<double>(std::max<std::size_t>(1, pos.size()));
   s.heading_spread_deg_final = spread * 180.0 / std::numbers::pi;
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  for (double h : headings) sum += Eigen::Vector2d(std::cos(h), std::sin(h));
+  s.polarisation_final = headings.empty() ? 0.0 : sum.norm() / static_cast<double>(headings.size());
   s.speed_spread_final = pos.empty() ? 0.0 : vmax - vmin;
   s.mean_speed_final = vsum / n;
   s.spacing_error_final = spacing / n;

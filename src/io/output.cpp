@@ -44,6 +44,7 @@ ordered_json to_json(const RunSummary& s) {
     j["speed_spread_final_mps"] = s.speed_spread_final;
     j["mean_speed_final_mps"] = s.mean_speed_final;
     j["spacing_error_final_m"] = s.spacing_error_final;
+    j["polarisation_final"] = s.polarisation_final;
   }
   j["wall_time_s"] = s.wall_time;
   return j;
