@@ -15,6 +15,7 @@ set(FLOCKSIM_TEST_SUITES
   test_end_to_end
   test_cli
   test_method_a
+  test_plot
 )
 foreach(suite IN LISTS FLOCKSIM_TEST_SUITES)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}.cpp)
@@ -29,6 +30,15 @@ foreach(suite IN LISTS FLOCKSIM_TEST_SUITES)
     gtest_discover_tests(${suite} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
   endif()
 endforeach()
-if(TARGET test_cli)
-  add_dependencies(test_cli flocksim_cli)
-endif()
+foreach(cli_suite IN ITEMS test_cli test_plot)
+  if(TARGET ${cli_suite})
+    add_dependencies(${cli_suite} flocksim_cli)
+  endif()
+endforeach()
+
+# The figures package (python/flocksim_plot) has its own unittest suite; it runs
+# under the system Python, which has Debian's matplotlib, numpy and PyYAML.
+add_test(NAME python_plot_tests
+  COMMAND /usr/bin/python3 -m unittest discover -s ${PROJECT_SOURCE_DIR}/python/tests)
+set_tests_properties(python_plot_tests PROPERTIES TIMEOUT 600
+  ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg")

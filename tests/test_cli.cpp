@@ -32,7 +32,7 @@ std::vector<fs::path> bad_files() {
 }  // namespace
 
 TEST(Cli, HelpOnEverySubcommand) {
-  for (const char* sub : {"", "run", "mc", "validate", "list"}) {
+  for (const char* sub : {"", "run", "mc", "plot", "validate", "list"}) {
     const auto r = run_cli(std::string(sub) + " --help");
     EXPECT_EQ(r.exit_code, 0) << sub;
     EXPECT_NE(r.output.find("Usage"), std::string::npos) << sub << ": " << r.output;
@@ -89,8 +89,14 @@ TEST(Cli, RunWritesTrajectoryAndSummaryWithTheDocumentedFields) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   ASSERT_TRUE(fs::exists(out / "trajectory.csv"));
   ASSERT_TRUE(fs::exists(out / "summary.json"));
-  for (const auto& e : fs::directory_iterator(out))
-    EXPECT_TRUE(e.path().filename() == "trajectory.csv" || e.path().filename() == "summary.json") << e.path();
+  ASSERT_TRUE(fs::exists(out / "scenario.yaml"));
+  EXPECT_EQ(flocksim::test_util::read_file((out / "scenario.yaml").string()),
+            flocksim::test_util::read_file(kScenario2));  // a verbatim copy of the input
+  for (const auto& e : fs::directory_iterator(out)) {
+    const auto name = e.path().filename();
+    EXPECT_TRUE(name == "trajectory.csv" || name == "summary.json" || name == "scenario.yaml" || name == "figures")
+        << e.path();
+  }
   const auto j = nlohmann::json::parse(flocksim::test_util::read_file((out / "summary.json").string()));
   for (const char* key : {"scenario", "seed", "success", "collisions", "steps", "time_to_goal_s", "min_clearance_m",
                           "gathered_fraction", "wall_time_s"})

@@ -1,22 +1,36 @@
-// flocksim command-line interface: run, mc, validate, list.
+// flocksim command-line interface: run, mc, plot, validate, list.
 #include <fmt/format.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <mutex>
 #include <optional>
+#include <sstream>
 #include <thread>
+#include <vector>
 
 #include "flocksim/batch.hpp"
 #include "flocksim/output.hpp"
 #include "flocksim/registry.hpp"
 #include "flocksim/scenario.hpp"
 
+extern char** environ;
+
 namespace fs = std::filesystem;
 using namespace flocksim;
+
+#ifndef FLOCKSIM_PYTHON_DIR
+#error "FLOCKSIM_PYTHON_DIR (the directory holding the flocksim_plot package) must be defined by the build"
+#endif
 
 namespace {
 
@@ -24,6 +38,12 @@ namespace {
 // result), 1 an internal or I/O failure, 2 bad input (arguments or scenario).
 constexpr int kExitBadInput = 2;
 constexpr int kExitFailure = 1;
+
+// `flocksim plot` runs the flocksim_plot package under this interpreter (env
+// FLOCKSIM_PYTHON overrides it): Debian's python3-matplotlib, python3-numpy and
+// python3-yaml are importable only by the system Python.
+constexpr const char* kDefaultPython = "/usr/bin/python3";
+constexpr const char* kPlotPackages = "python3-matplotlib python3-numpy python3-yaml";  // Debian
 
 void print_issues(const ScenarioError& e) {
   for (const auto& issue : e.issues()) std::cerr << "error: " << issue.str() << '\n';
@@ -41,8 +61,63 @@ std::string fmt_opt(const std::optional<double>& v, const char* unit) {
   return v ? fmt::format("{:.1f} {}", *v, unit) : std::string("—");
 }
 
-int cmd_run(const std::string& path, std::optional<std::uint64_t> seed_opt, std::string out) {
+std::string read_text_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (!in && !in.eof()) throw std::runtime_error("cannot read " + path);
+  return text.str();
+}
+
+// Runs `PYTHON -m flocksim_plot DIR` with PYTHONPATH at the package and returns
+// its exit code: 0 done, 2 a missing or malformed DIR, 1 anything else.
+int cmd_plot(const std::string& dir) {
+  const fs::path package_dir = fs::path(FLOCKSIM_PYTHON_DIR) / "flocksim_plot";
+  if (!fs::is_directory(package_dir)) {
+    std::cerr << "error: the plotting package is missing: no directory " << package_dir.string() << '\n';
+    return kExitFailure;
+  }
+  const char* env_python = std::getenv("FLOCKSIM_PYTHON");
+  const std::string python = env_python && *env_python ? env_python : kDefaultPython;
+  std::string pythonpath = FLOCKSIM_PYTHON_DIR;
+  if (const char* old = std::getenv("PYTHONPATH"); old && *old) pythonpath += std::string(":") + old;
+  ::setenv("PYTHONPATH", pythonpath.c_str(), 1);
+  ::setenv("PYTHONDONTWRITEBYTECODE", "1", 1);  // no __pycache__ in the source tree
+  ::setenv("MPLBACKEND", "Agg", 1);
+
+  std::vector<std::string> words = {python, "-m", "flocksim_plot", dir};
+  std::vector<char*> argv;
+  for (auto& w : words) argv.push_back(w.data());
+  argv.push_back(nullptr);
+  std::cout.flush();
+  std::fflush(stdout);
+  pid_t pid = 0;
+  if (const int err = ::posix_spawnp(&pid, python.c_str(), nullptr, nullptr, argv.data(), environ); err != 0) {
+    std::cerr << fmt::format(
+        "error: cannot run the Python interpreter '{}' for `flocksim plot`: {}\n"
+        "Install Python and the plotting packages with: apt-get install python3 {}\n"
+        "(or set FLOCKSIM_PYTHON to a Python 3 that has matplotlib, numpy and PyYAML)\n",
+        python, std::strerror(err), kPlotPackages);
+    return kExitFailure;
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) {
+      std::cerr << "error: waiting for " << python << ": " << std::strerror(errno) << '\n';
+      return kExitFailure;
+    }
+  }
+  if (WIFSIGNALED(status)) {
+    std::cerr << fmt::format("error: {} -m flocksim_plot was killed by signal {}\n", python, WTERMSIG(status));
+    return kExitFailure;
+  }
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : kExitFailure;
+  return code == 0 || code == kExitBadInput ? code : kExitFailure;
+}
+
+int cmd_run(const std::string& path, std::optional<std::uint64_t> seed_opt, std::string out, bool plot) {
   const Scenario scenario = load_scenario_file(path);
+  const std::string scenario_text = read_text_file(path);  // copied verbatim into the run directory
   const std::uint64_t seed = seed_opt.value_or(scenario.seed);
   if (out.empty()) out = default_out(scenario, fmt::format("-seed{}", seed));
   draw_deployment(scenario, seed);  // fail on a bad deployment before creating anything
@@ -52,16 +127,18 @@ int cmd_run(const std::string& path, std::optional<std::uint64_t> seed_opt, std:
   const RunSummary s = run_once(scenario, seed, &log);
   log.commit();
   write_file_atomic(summary_path, run_summary_json(s));
+  write_file_atomic((fs::path(out) / "scenario.yaml").string(), scenario_text);
   std::cout << fmt::format("{}  seed {}  {}  end={}  steps={}  time_to_goal={}  collisions={}  min_clearance={:.2f} m  "
                            "gathered={:.0f}%  wall={:.2f} ms\n",
                            s.scenario, s.seed, s.success ? "SUCCESS" : "FAILURE", s.end_reason, s.steps,
                            fmt_opt(s.time_to_goal, "s"), s.collisions, s.min_clearance, 100 * s.gathered_fraction,
                            1e3 * s.wall_time);
-  std::cout << "wrote " << out << "/trajectory.csv and " << summary_path << '\n';
-  return 0;
+  std::cout << "wrote " << out << "/trajectory.csv, " << summary_path << " and " << out << "/scenario.yaml\n";
+  return plot ? cmd_plot(out) : 0;
 }
 
-int cmd_mc(const std::string& path, int runs, std::optional<std::uint64_t> seed_opt, int threads, std::string out) {
+int cmd_mc(const std::string& path, int runs, std::optional<std::uint64_t> seed_opt, int threads, std::string out,
+           bool plot) {
   const Scenario scenario = load_scenario_file(path);
   const std::uint64_t seed = seed_opt.value_or(scenario.seed);
   if (out.empty()) out = default_out(scenario, "-mc");
@@ -89,7 +166,7 @@ int cmd_mc(const std::string& path, int runs, std::optional<std::uint64_t> seed_
                            fmt::format("{:.2f} m", mc.clearance_min), 100 * mc.gathered_fraction_mean,
                            1e3 * mc.wall_per_run_mean);
   std::cout << "wrote " << summary_path << '\n';
-  return 0;
+  return plot ? cmd_plot(out) : 0;
 }
 
 int cmd_validate(const std::string& path) {
@@ -116,15 +193,18 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", "flocksim 0.1.0");
 
-  std::string scenario_path, out_dir;
+  std::string scenario_path, out_dir, plot_dir;
   std::optional<std::uint64_t> seed;
+  bool plot_after = false;
   int runs = 20;
   int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 
-  auto* run = app.add_subcommand("run", "Run one simulation; writes DIR/trajectory.csv and DIR/summary.json");
+  auto* run = app.add_subcommand(
+      "run", "Run one simulation; writes DIR/trajectory.csv, DIR/summary.json and DIR/scenario.yaml (a copy)");
   run->add_option("scenario", scenario_path, "Scenario YAML file")->required();
   run->add_option("--seed", seed, "Run seed (default: the scenario's `seed:`)");
   run->add_option("--out", out_dir, "Output directory (default: runs/<name>-seed<S>)");
+  run->add_flag("--plot", plot_after, "Then write the figures into DIR/figures/ (as `flocksim plot DIR`)");
 
   auto* mc = app.add_subcommand("mc", "Monte-Carlo batch of independent runs; writes DIR/mc_summary.json");
   mc->add_option("scenario", scenario_path, "Scenario YAML file")->required();
@@ -132,6 +212,21 @@ int main(int argc, char** argv) {
   mc->add_option("--seed", seed, "Batch seed (default: the scenario's `seed:`)");
   mc->add_option("--threads", threads, "Worker threads (results do not depend on it)")->check(CLI::Range(1, 1024));
   mc->add_option("--out", out_dir, "Output directory (default: runs/<name>-mc)");
+  mc->add_flag("--plot", plot_after, "Then write the figures into DIR/figures/ (as `flocksim plot DIR`)");
+
+  auto* plot = app.add_subcommand(
+      "plot", "Write the figures of a run or Monte-Carlo directory into RUN_DIR/figures/ (PNG and SVG)");
+  plot->add_option("run_dir", plot_dir, "Directory written by `flocksim run` or `flocksim mc`")->required();
+  plot->footer(fmt::format(
+      "Figures:\n"
+      "  run dir, Method B (leader_flocking): paths3d, views, gathering, clearance\n"
+      "  run dir, Method A (sa_flocking):     trajectories, graph_snapshots, v_alpha, v_beta, headings, speeds\n"
+      "  Monte-Carlo dir (mc_summary.json):   mc_time_to_goal, mc_success, mc_clearance\n"
+      "Obstacles and the goal come from RUN_DIR/scenario.yaml (written by `run`).\n"
+      "Runs {} -m flocksim_plot RUN_DIR (env FLOCKSIM_PYTHON overrides the interpreter); needs\n"
+      "matplotlib, numpy and PyYAML: apt-get install {}\n"
+      "Exit codes: 0 done, 1 a missing package or an internal error, 2 a missing or malformed RUN_DIR.",
+      kDefaultPython, kPlotPackages));
 
   auto* validate = app.add_subcommand("validate", "Check a scenario file; prints every error found");
   validate->add_option("scenario", scenario_path, "Scenario YAML file")->required();
@@ -146,8 +241,9 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (*run) return cmd_run(scenario_path, seed, out_dir);
-    if (*mc) return cmd_mc(scenario_path, runs, seed, threads, out_dir);
+    if (*run) return cmd_run(scenario_path, seed, out_dir, plot_after);
+    if (*mc) return cmd_mc(scenario_path, runs, seed, threads, out_dir, plot_after);
+    if (*plot) return cmd_plot(plot_dir);
     if (*validate) return cmd_validate(scenario_path);
     if (*list) return cmd_list();
   } catch (const ScenarioError& e) {

@@ -1,0 +1,26 @@
+"""Figures of flocksim run and Monte-Carlo directories.
+
+Run as ``python3 -m flocksim_plot RUN_DIR`` (``flocksim plot RUN_DIR`` does
+this).  The figures are written as PNG and SVG into ``RUN_DIR/figures/``:
+
+* a ``flocksim run`` directory of Method B (``leader_flocking``):
+  ``paths3d``, ``views``, ``gathering``, ``clearance``;
+* a ``flocksim run`` directory of Method A (``sa_flocking``):
+  ``trajectories``, ``graph_snapshots``, ``v_alpha``, ``v_beta``,
+  ``headings``, ``speeds``;
+* a ``flocksim mc`` directory: ``mc_time_to_goal``, ``mc_success``,
+  ``mc_clearance``.
+
+Exit codes: 0 figures written, 1 a missing Python package or an internal
+failure, 2 a missing or malformed run directory.
+"""
+
+__all__ = ["EXIT_OK", "EXIT_FAILURE", "EXIT_BAD_INPUT", "RunDirError"]
+
+EXIT_OK = 0
+EXIT_FAILURE = 1
+EXIT_BAD_INPUT = 2
+
+
+class RunDirError(Exception):
+    """A run directory, or a file in it, is missing or malformed (exit 2)."""

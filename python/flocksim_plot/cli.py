@@ -1,0 +1,140 @@
+"""Command line of ``python3 -m flocksim_plot RUN_DIR``: find what the directory
+holds, check the Python packages, draw and save the figures."""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import os
+import sys
+import traceback
+
+from flocksim_plot import EXIT_BAD_INPUT, EXIT_FAILURE, EXIT_OK, RunDirError
+
+PROG = "flocksim plot"
+INSTALL_HINT = "apt-get install python3-matplotlib python3-numpy python3-yaml"
+
+# File names, repeated here so that detection needs no third-party package.
+TRAJECTORY, SUMMARY, MC_SUMMARY, SCENARIO = "trajectory.csv", "summary.json", "mc_summary.json", "scenario.yaml"
+FIGURE_DIR = "figures"
+
+DESCRIPTION = """\
+Write the figures of a flocksim run or Monte-Carlo directory as PNG and SVG
+into RUN_DIR/figures/.
+
+  run dir, Method B (leader_flocking): paths3d, views, gathering, clearance
+  run dir, Method A (sa_flocking):     trajectories, graph_snapshots, v_alpha,
+                                       v_beta, headings, speeds
+  Monte-Carlo dir (mc_summary.json):   mc_time_to_goal, mc_success, mc_clearance
+
+Obstacles, the goal and d_r are read from RUN_DIR/scenario.yaml (written by
+`flocksim run`). Exit codes: 0 done, 1 a missing Python package or an internal
+error, 2 a missing or malformed RUN_DIR."""
+
+
+def detect(run_dir: str) -> list[str]:
+    """What ``run_dir`` holds: ["run"], ["mc"] or both; raises RunDirError otherwise."""
+    if not os.path.exists(run_dir):
+        raise RunDirError(f"{run_dir}: no such directory")
+    if not os.path.isdir(run_dir):
+        raise RunDirError(f"{run_dir}: not a directory")
+    has = {name: os.path.isfile(os.path.join(run_dir, name)) for name in (TRAJECTORY, SUMMARY, MC_SUMMARY)}
+    kinds = []
+    if has[TRAJECTORY] and has[SUMMARY]:
+        kinds.append("run")
+    elif has[TRAJECTORY] != has[SUMMARY]:
+        present, absent = (TRAJECTORY, SUMMARY) if has[TRAJECTORY] else (SUMMARY, TRAJECTORY)
+        raise RunDirError(f"{run_dir}: has {present} but no {absent}; a `flocksim run` directory holds both")
+    if has[MC_SUMMARY]:
+        kinds.append("mc")
+    if not kinds:
+        raise RunDirError(f"{run_dir}: not a flocksim run directory: it has neither {TRAJECTORY} and {SUMMARY} "
+                          f"(from `flocksim run`) nor {MC_SUMMARY} (from `flocksim mc`)")
+    return kinds
+
+
+def missing_packages(names: list[str]) -> list[tuple[str, str]]:
+    """(package, reason) of every module in ``names`` that cannot be imported."""
+    missing = []
+    for name in names:
+        try:
+            importlib.import_module(name)
+        except ImportError as e:
+            missing.append((name, str(e)))
+    return missing
+
+
+def plot_run(run_dir: str, out_dir: str) -> list[str]:
+    """Draws and saves the figures of a `flocksim run` directory."""
+    from flocksim_plot import method_a, method_b, rundir, style
+
+    traj = rundir.load_trajectory(os.path.join(run_dir, TRAJECTORY))
+    summary = rundir.load_json(os.path.join(run_dir, SUMMARY))
+    scenario_path = os.path.join(run_dir, SCENARIO)
+    if not os.path.exists(scenario_path):
+        print(f"{PROG}: note: {scenario_path} not found; drawing without obstacles or goal", file=sys.stderr)
+    scenario = rundir.load_scenario(scenario_path)
+    module = method_a if traj.has("V_alpha", "V_beta") else method_b
+    written = []
+    for name, draw in module.figures(traj):
+        written += style.save(draw(traj, summary, scenario), out_dir, name)
+    return written
+
+
+def plot_mc(run_dir: str, out_dir: str) -> list[str]:
+    """Draws and saves the figures of a `flocksim mc` directory."""
+    from flocksim_plot import montecarlo, rundir, style
+
+    mc = rundir.load_mc_summary(os.path.join(run_dir, MC_SUMMARY))
+    written = []
+    for name, draw in montecarlo.FIGURES:
+        written += style.save(draw(mc), out_dir, name)
+    return written
+
+
+def _error(message: str) -> None:
+    print(f"{PROG}: error: {message}", file=sys.stderr)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Runs the command; returns its exit code."""
+    parser = argparse.ArgumentParser(prog=PROG, description=DESCRIPTION,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("run_dir", metavar="RUN_DIR", help="directory written by `flocksim run` or `flocksim mc`")
+    args = parser.parse_args(argv)
+    run_dir = args.run_dir
+    try:
+        kinds = detect(run_dir)
+    except RunDirError as e:
+        _error(str(e))
+        return EXIT_BAD_INPUT
+    needed = ["numpy", "matplotlib"] + (["yaml"] if os.path.exists(os.path.join(run_dir, SCENARIO)) else [])
+    missing = missing_packages(needed)
+    if missing:
+        _error(f"{sys.executable} cannot import " + "; ".join(f"{n} ({why})" for n, why in missing)
+               + f".\nInstall the Debian packages with: {INSTALL_HINT}\n"
+               "(or point FLOCKSIM_PYTHON at a Python 3 that has matplotlib, numpy and PyYAML)")
+        return EXIT_FAILURE
+    from flocksim_plot import style
+
+    style.apply()
+    out_dir = os.path.join(run_dir, FIGURE_DIR)
+    written = []
+    try:
+        if "run" in kinds:
+            written += plot_run(run_dir, out_dir)
+        if "mc" in kinds:
+            written += plot_mc(run_dir, out_dir)
+    except RunDirError as e:
+        _error(str(e))
+        return EXIT_BAD_INPUT
+    except OSError as e:
+        _error(f"cannot write the figures in {out_dir}: {e}")
+        return EXIT_FAILURE
+    except Exception:  # noqa: BLE001 — report any drawing failure as an internal error, exit 1
+        traceback.print_exc()
+        _error(f"internal error while drawing the figures of {run_dir}")
+        return EXIT_FAILURE
+    for path in written:
+        print(f"wrote {path}")
+    return EXIT_OK

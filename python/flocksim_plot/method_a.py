@@ -1,0 +1,169 @@
+"""Figures of a Method A (sa_flocking) run: SPEC A.6, Cheng & Wang (2020) Figs. 4–9."""
+
+from __future__ import annotations
+
+import numpy as np
+from matplotlib import cm, colormaps, colors
+from matplotlib.collections import LineCollection
+from matplotlib.lines import Line2D
+
+from flocksim_plot import draw, style
+from flocksim_plot.rundir import Scenario, Trajectory
+
+#: Number of connection-graph snapshots (Fig. 5).
+SNAPSHOTS = 10
+
+#: Two robots are linked in a snapshot when closer than this many d_r.
+LINK_FACTOR = 1.5
+
+#: V_alpha is drawn on a log axis when its positive values span more than this ratio.
+LOG_RATIO = 100.0
+
+
+def _title(summary: dict, what: str) -> str:
+    name = summary.get("scenario", "run")
+    seed = summary.get("seed")
+    return f"{name}: {what}" + (f", seed {seed}" if seed is not None else "")
+
+
+def _robot_label(traj: Trajectory, k: int) -> str:
+    return f"robot {traj.robots[k]}"
+
+
+def _finite(a: np.ndarray) -> np.ndarray:
+    """``a`` with ±inf replaced by NaN, so lines break instead of failing."""
+    return np.where(np.isfinite(a), a, np.nan)
+
+
+def _legend(ax, traj: Trajectory, **kw) -> None:
+    ax.legend(ncol=2 if traj.n_robots > 5 else 1, **kw)
+
+
+def trajectories(traj: Trajectory, summary: dict, scenario: Scenario):
+    """Robot trajectories in the plane with the obstacles (Fig. 4)."""
+    fig = style.new_figure()
+    ax = fig.add_subplot()
+    draw.draw_obstacles_2d(ax, scenario.obstacles, "xy")
+    x, y = traj.columns["x"], traj.columns["y"]
+    for k in range(traj.n_robots):
+        c = style.robot_color(k)
+        ax.plot(x[:, k], y[:, k], color=c, label=_robot_label(traj, k))
+        ax.plot(x[0, k], y[0, k], "o", color=c, mfc="none", ms=6)
+        ax.plot(x[-1, k], y[-1, k], "s", color=c, ms=5)
+    handles, _ = ax.get_legend_handles_labels()
+    handles += [Line2D([], [], color="k", marker="o", mfc="none", lw=0, label="start"),
+                Line2D([], [], color="k", marker="s", lw=0, ms=5, label="end")]
+    if scenario.obstacles.count():
+        handles.append(draw.obstacle_legend_handle())
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title(_title(summary, "trajectories"))
+    ax.legend(handles=handles, loc="best", ncol=2 if len(handles) > 8 else 1)
+    return fig
+
+
+def snapshot_indices(n_steps: int, count: int = SNAPSHOTS) -> np.ndarray:
+    """``count`` evenly spaced step indices from the first to the last (fewer if the run is shorter)."""
+    return np.unique(np.round(np.linspace(0, max(n_steps - 1, 0), count)).astype(int))
+
+
+def graph_edges(points: np.ndarray, max_distance: float) -> list[tuple[int, int]]:
+    """Pairs (i, j), i < j, of finite points closer than ``max_distance``."""
+    d = np.linalg.norm(points[:, None, :] - points[None, :, :], axis=-1)
+    i, j = np.nonzero(np.triu(d < max_distance, k=1))
+    return list(zip(i.tolist(), j.tolist()))
+
+
+def graph_snapshots(traj: Trajectory, summary: dict, scenario: Scenario):
+    """The connection graph at ten evenly spaced instants, on one set of axes (Fig. 5)."""
+    fig = style.new_figure()
+    ax = fig.add_subplot()
+    draw.draw_obstacles_2d(ax, scenario.obstacles, "xy")
+    x, y = traj.columns["x"], traj.columns["y"]
+    for k in range(traj.n_robots):
+        ax.plot(x[:, k], y[:, k], color="0.75", lw=0.6, zorder=1)
+    idx = snapshot_indices(traj.n_steps)
+    t = traj.time[idx]
+    norm = colors.Normalize(vmin=t[0], vmax=t[-1] if t[-1] > t[0] else t[0] + 1.0)
+    cmap = colormaps["viridis"]
+    link = LINK_FACTOR * scenario.desired_spacing
+    for s, ts in zip(idx, t):
+        pts = np.column_stack([x[s], y[s]])
+        c = cmap(norm(ts))
+        segs = [pts[[i, j]] for i, j in graph_edges(pts, link)]
+        ax.add_collection(LineCollection(segs, colors=[c], linewidths=1.2, zorder=3))
+        ax.scatter(pts[:, 0], pts[:, 1], s=18, color=[c], edgecolors="k", linewidths=0.4, zorder=4)
+    sm = cm.ScalarMappable(norm=norm, cmap=cmap)
+    bar = fig.colorbar(sm, ax=ax, shrink=0.85)
+    bar.set_label("snapshot time [s]")
+    handles = [Line2D([], [], color="k", marker="o", ms=4, lw=0, label="robot"),
+               Line2D([], [], color="k", lw=1.2, label=f"link: distance < {LINK_FACTOR:g}$\\,d_r$ = {link:g} m"),
+               Line2D([], [], color="0.75", lw=0.6, label="trajectory")]
+    if scenario.obstacles.count():
+        handles.append(draw.obstacle_legend_handle())
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title(_title(summary, f"connection graph at {len(idx)} instants"))
+    ax.legend(handles=handles, loc="best")
+    return fig
+
+
+def _per_robot(traj: Trajectory, values: np.ndarray, ylabel: str, what: str, summary: dict):
+    fig = style.new_figure()
+    ax = fig.add_subplot()
+    for k in range(traj.n_robots):
+        ax.plot(traj.time, values[:, k], color=style.robot_color(k), label=_robot_label(traj, k))
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel(ylabel)
+    ax.set_title(_title(summary, what))
+    _legend(ax, traj, loc="best")
+    return fig, ax
+
+
+def v_alpha(traj: Trajectory, summary: dict, scenario: Scenario):
+    """Inter-robot potential V_α^i over time (Fig. 6); a log axis when it spans decades."""
+    v = _finite(traj.columns["V_alpha"])
+    positive = v[np.isfinite(v) & (v > 0)]
+    log = positive.size > 0 and np.all(v[np.isfinite(v)] > 0) and positive.max() / positive.min() > LOG_RATIO
+    label = r"inter-robot potential $V_\alpha^i$ [–]" + (" (log scale)" if log else "")
+    fig, ax = _per_robot(traj, v, label, r"$V_\alpha^i(t)$", summary)
+    if log:
+        ax.set_yscale("log")
+    return fig
+
+
+def v_beta(traj: Trajectory, summary: dict, scenario: Scenario):
+    """Obstacle potential V_β^i over time (Fig. 7)."""
+    fig, _ = _per_robot(traj, _finite(traj.columns["V_beta"]), r"obstacle potential $V_\beta^i$ [–]",
+                        r"$V_\beta^i(t)$", summary)
+    return fig
+
+
+def headings(traj: Trajectory, summary: dict, scenario: Scenario):
+    """Headings θ_i in degrees over time, unwrapped so a turn through ±180° stays continuous (Fig. 8)."""
+    theta = traj.columns["heading"]
+    deg = np.full_like(theta, np.nan)
+    for k in range(traj.n_robots):
+        ok = np.isfinite(theta[:, k])
+        if ok.any():
+            deg[ok, k] = np.degrees(np.unwrap(theta[ok, k]))
+    fig, _ = _per_robot(traj, deg, r"heading $\theta_i$ [deg]", "headings", summary)
+    return fig
+
+
+def speeds(traj: Trajectory, summary: dict, scenario: Scenario):
+    """Forward speeds in mm/s over time (Fig. 9)."""
+    fig, _ = _per_robot(traj, 1000.0 * traj.columns["speed"], r"speed $v_i$ [mm/s]", "speeds", summary)
+    return fig
+
+
+#: (file name, function) of every Method A figure.
+FIGURES = (("trajectories", trajectories), ("graph_snapshots", graph_snapshots), ("v_alpha", v_alpha),
+           ("v_beta", v_beta), ("headings", headings), ("speeds", speeds))
+
+
+def figures(traj: Trajectory):
+    """The (name, function) pairs that apply to ``traj``: all of them."""
+    return list(FIGURES)

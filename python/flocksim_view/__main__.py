@@ -1,0 +1,94 @@
+"""Command line of ``python3 -m flocksim_view RUN_DIR [--out FILE]``."""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import traceback
+
+from flocksim_view import EXIT_BAD_INPUT, EXIT_FAILURE, EXIT_OK, ViewError
+
+PROG = "flocksim view"
+REPLAY = "replay.html"
+
+DESCRIPTION = """\
+Write an interactive replay of a `flocksim run` directory as one
+self-contained HTML file (default RUN_DIR/replay.html) that opens in a
+browser without network: play/pause, speed, a time scrubber, an orbit camera
+(3D) or a top view (2D), trails, neighbour links and the BFS tree (Method B)
+or connection graph (Method A).
+
+Reads RUN_DIR/trajectory.csv, and summary.json and scenario.yaml when present
+(obstacles, goal, link ranges). The viewer bundle is $FLOCKSIM_VIEWER_JS or
+<repo>/viewer/dist/viewer.js (build it with viewer/build.sh). Exit codes:
+0 written, 1 an internal or I/O error, 2 a missing or malformed RUN_DIR or a
+missing viewer bundle."""
+
+
+def parse_args(argv: list[str]) -> argparse.Namespace:
+    parser = argparse.ArgumentParser(prog=PROG, description=DESCRIPTION,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("run_dir", metavar="RUN_DIR", help="directory written by `flocksim run`")
+    parser.add_argument("--out", metavar="FILE", help=f"HTML file to write (default RUN_DIR/{REPLAY})")
+    return parser.parse_args(argv)
+
+
+def check_run_dir(run_dir: str) -> str:
+    """The trajectory path of ``run_dir``; raises ViewError when it has none."""
+    from flocksim_view.rundir import TRAJECTORY
+
+    if not os.path.exists(run_dir):
+        raise ViewError(f"{run_dir}: no such directory")
+    if not os.path.isdir(run_dir):
+        raise ViewError(f"{run_dir}: not a directory")
+    path = os.path.join(run_dir, TRAJECTORY)
+    if not os.path.isfile(path):
+        hint = " (a `flocksim mc` directory has no trajectories: replay one run with `flocksim run --seed`)" \
+            if os.path.isfile(os.path.join(run_dir, "mc_summary.json")) else ""
+        raise ViewError(f"{run_dir}: not a flocksim run directory: no {TRAJECTORY}{hint}")
+    return path
+
+
+def build(run_dir: str, out: str) -> dict:
+    """Reads ``run_dir``, writes the page to ``out`` and returns the packed document."""
+    from flocksim_view import page, rundir
+    from flocksim_view.pack import pack
+
+    trajectory_path = check_run_dir(run_dir)
+    bundle = page.read_bundle(page.bundle_path())  # before the slow part: a missing bundle fails fast
+    scenario_path = os.path.join(run_dir, rundir.SCENARIO)
+    if not os.path.exists(scenario_path):
+        print(f"{PROG}: note: {scenario_path} not found; replaying without obstacles or goal, "
+              "with default link ranges", file=sys.stderr)
+    scenario = rundir.load_scenario(scenario_path)
+    summary = rundir.load_summary(os.path.join(run_dir, rundir.SUMMARY))
+    traj = rundir.load_trajectory(trajectory_path)
+    method = rundir.method_of(scenario, traj.header)
+    title = scenario.name or (summary or {}).get("scenario") or os.path.basename(os.path.abspath(run_dir))
+    doc = pack(traj, scenario, summary, method, str(title))
+    page.write(out, page.render(doc, bundle))
+    return doc
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parse_args(sys.argv[1:] if argv is None else argv)
+    out = args.out or os.path.join(args.run_dir, REPLAY)
+    try:
+        doc = build(args.run_dir, out)
+    except ViewError as e:
+        print(f"{PROG}: error: {e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except OSError as e:
+        print(f"{PROG}: error: cannot write {out}: {e.strerror or e}", file=sys.stderr)
+        return EXIT_FAILURE
+    except Exception:  # an internal failure: show where, exit 1
+        traceback.print_exc()
+        return EXIT_FAILURE
+    every = f", one frame per {doc['stride']} steps of {doc['sourceStepCount']}" if doc["stride"] > 1 else ""
+    print(f"wrote {out} ({len(doc['robotIds'])} robots, {doc['frameCount']} frames{every})")
+    return EXIT_OK
+
+
+if __name__ == "__main__":
+    sys.exit(main())

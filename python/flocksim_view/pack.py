@@ -1,0 +1,163 @@
+"""Packing a run into the compact JSON document the viewer reads
+(``window.FLOCKSIM_DATA``, format ``flocksim-replay/1``).
+
+Sizes are what matter here: a 1,000-robot run must stay a file a browser
+opens quickly.  So
+
+* positions are integers in millimetres, frame 0 absolute and every later
+  frame the difference to the frame before (a slow flock's steps are a few
+  mm, which JSON writes in one or two characters); the viewer adds them up
+  into one Float32Array, and rounding cannot accumulate because the
+  differences are taken between already-rounded values;
+* a 2D run drops z and carries headings (milliradians, differenced the same
+  way) for the robots' arrows; a 3D run drops the heading;
+* integer status columns that rarely change (Method B's ``mode`` and
+  ``parent``) are stored as per-frame change lists ``[robot, value, ...]``;
+* when robots × steps exceeds :data:`MAX_ROBOT_STEPS`, only every
+  ``stride``-th step is kept (the last step always is), and the document says
+  so, so the viewer can tell the user.
+"""
+
+from __future__ import annotations
+
+import math
+
+from flocksim_view.rundir import Scenario, Trajectory
+
+FORMAT = "flocksim-replay/1"
+
+#: Above this many robot-steps the replay keeps every stride-th step.
+MAX_ROBOT_STEPS = 2_000_000
+
+#: Defaults of swarm.body_radius per method (docs/scenario-format.md).
+DEFAULT_BODY_RADIUS = {"B": 0.5, "A": 0.165, "": 0.5}
+
+#: Method A's neighbour links: robots closer than this many d_r.
+METHOD_A_LINK_FACTOR = 1.5
+
+#: swarm.comm_range at or above this is "unlimited" (the default is 1e9 m).
+UNLIMITED_RANGE = 1e8
+
+
+def frame_indices(n_steps: int, n_robots: int, limit: int = MAX_ROBOT_STEPS) -> tuple[list[int], int]:
+    """Step indices the replay keeps and the stride between them."""
+    stride = max(1, math.ceil(n_steps * n_robots / limit))
+    keep = list(range(0, n_steps, stride))
+    if keep[-1] != n_steps - 1:
+        keep.append(n_steps - 1)
+    return keep, stride
+
+
+def _differenced(rows: list[list[int]]) -> list[list[int]]:
+    """Frame 0 as is, every later frame minus the one before."""
+    out = [rows[0]]
+    for prev, cur in zip(rows, rows[1:]):
+        out.append([c - p for c, p in zip(cur, prev)])
+    return out
+
+
+def _scaled_rows(traj: Trajectory, frames: list[int], names: tuple[str, ...], scale: float) -> list[list[int]]:
+    """Per frame, the columns ``names`` of every robot interleaved, as integers of 1/scale."""
+    n = len(traj.robots)
+    grids = [traj.grids[name] for name in names]
+    rows = []
+    for k in frames:
+        base = k * n
+        rows.append([round(g[base + i] * scale) for i in range(n) for g in grids])
+    return rows
+
+
+def _changes(traj: Trajectory, frames: list[int], name: str, default: int, remap=None) -> dict:
+    """An integer column as per-frame change lists against ``default``."""
+    n = len(traj.robots)
+    grid = traj.grids[name]
+    prev = [default] * n
+    out = []
+    for k in frames:
+        frame = []
+        for i in range(n):
+            v = grid[k * n + i]
+            v = default if math.isnan(v) else int(v)
+            if remap is not None:
+                v = remap(v)
+            if v != prev[i]:
+                frame += (i, v)
+                prev[i] = v
+        out.append(frame)
+    return {"default": default, "changes": out}
+
+
+def _leader_index(traj: Trajectory) -> int:
+    n = len(traj.robots)
+    flags = traj.grids["leader"]
+    for i in range(n):
+        if any(flags[c] > 0.5 for c in range(i, len(flags), n)):
+            return i
+    return -1
+
+
+def _is_flat(traj: Trajectory) -> bool:
+    return all(z == 0.0 for z in traj.grids["z"])
+
+
+def _scalars(summary: dict | None) -> dict:
+    """The summary's scalar entries (per-robot lists are left out: the viewer shows none)."""
+    if not summary:
+        return {}
+    return {k: v for k, v in summary.items()
+            if v is None or isinstance(v, (bool, int, str)) or (isinstance(v, float) and math.isfinite(v))}
+
+
+def _ranges(method: str, dims: int, scenario: Scenario) -> tuple[float, str, float | None]:
+    """Neighbour-link range, the kind of graph layer, and that graph's range."""
+    if method == "B":
+        return scenario.follower_range, "tree", None
+    a_links = METHOD_A_LINK_FACTOR * scenario.desired_spacing
+    if method == "A":
+        comm = scenario.comm_range
+        return a_links, "graph", None if comm is None or comm >= UNLIMITED_RANGE else comm
+    return (a_links if dims == 2 else scenario.follower_range), "none", None
+
+
+def pack(traj: Trajectory, scenario: Scenario, summary: dict | None, method: str, title: str) -> dict:
+    """The replay document of one run (see the module docstring)."""
+    n = len(traj.robots)
+    frames, stride = frame_indices(len(traj.steps), n)
+    dims = 2 if method == "A" or _is_flat(traj) else 3
+    link_range, graph, graph_range = _ranges(method, dims, scenario)
+    doc = {
+        "format": FORMAT,
+        "title": title,
+        "description": scenario.description,
+        "controller": scenario.controller,
+        "method": method,
+        "dims": dims,
+        "robotIds": traj.robots,
+        "leader": _leader_index(traj),
+        "frameCount": len(frames),
+        "stride": stride,
+        "sourceStepCount": len(traj.steps),
+        "steps": [traj.steps[k] for k in frames],
+        "times": [round(traj.times[k], 4) for k in frames],
+        "pos": _differenced(_scaled_rows(traj, frames, ("x", "y", "z")[:dims], 1000.0)),
+        "linkRange": link_range,
+        "graph": graph,
+        "graphRange": graph_range,
+        "bodyRadius": scenario.body_radius if scenario.body_radius is not None else DEFAULT_BODY_RADIUS[method],
+        "goal": None if scenario.goal is None else (scenario.goal + [0.0])[:3],
+        "goalTolerance": scenario.goal_tolerance,
+        "obstacles": scenario.obstacles,
+        "summary": _scalars(summary),
+    }
+    if dims == 2:
+        doc["heading"] = _differenced(_scaled_rows(traj, frames, ("heading",), 1000.0))
+    if method == "B":
+        index_of = {rid: i for i, rid in enumerate(traj.robots)}
+        if "gathering" in traj.grids and doc["leader"] >= 0:
+            lead = doc["leader"]
+            doc["gathering"] = [int(traj.value("gathering", k, lead) > 0.5) for k in frames]
+        if "mode" in traj.grids:
+            doc["mode"] = _changes(traj, frames, "mode", 0)
+        if "parent" in traj.grids:
+            doc["parent"] = _changes(traj, frames, "parent", -1, lambda rid: index_of.get(rid, -1))
+    return doc

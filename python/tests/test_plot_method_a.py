@@ -1,0 +1,140 @@
+"""Method A (sa_flocking) figures from a synthetic run directory."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import unittest
+
+import plot_test_util as util
+
+import numpy as np
+
+from flocksim_plot import method_a, rundir  # noqa: E402  (plot_test_util puts it on sys.path)
+
+FIGURES = ("trajectories", "graph_snapshots", "v_alpha", "v_beta", "headings", "speeds")
+HEADER = ("step,time,robot,leader,x,y,z,heading,vx,vy,vz,speed,clearance,"
+          "V_alpha,V_beta,target_x,target_y,neighbours")
+
+SCENARIO = """\
+name: synthetic-sa
+controller: sa_flocking
+time: {dt: 0.5, max_steps: 80}
+world:
+  obstacles:
+    - circle: {center: [3.0, 2.5], radius: 0.5}
+    - regular_polygon: {center: [4.0, -1.5], circumradius: 0.6, sides: 6, rotation_deg: 30}
+swarm:
+  count: 5
+sa_flocking:
+  desired_spacing: 1.0
+"""
+
+
+def inter_robot_potential(r: float, d_r: float = 1.0) -> float:
+    """V_ij of SPEC A.3 eq. (5)."""
+    return d_r ** 2 / r ** 2 + math.log(r ** 2) + math.exp((r - d_r) ** 2)
+
+
+def synthetic_rows(steps: int = 80, robots: int = 5, dt: float = 0.5) -> list[str]:
+    """Rows of a plausible sa_flocking trajectory: five robots drifting toward +x, +y."""
+    rows = []
+    for k in range(steps):
+        t = k * dt
+        pos = []
+        for i in range(robots):
+            y0 = 2.0 - i
+            x = 0.06 * t + 0.001 * t ** 2 + 0.02 * i
+            y = y0 * (1.0 - 0.3 * (1 - math.exp(-t / 10))) + 0.004 * t
+            pos.append((x, y))
+        for i, (x, y) in enumerate(pos):
+            heading = math.atan2(0.004 + 0.01 * math.sin(0.2 * t + i), 0.02 + 0.0006 * t)
+            speed = min(0.02 + (0.0006 + 0.0001 * i) * t, 0.05)
+            va = sum(inter_robot_potential(math.dist(pos[i], pos[j])) for j in range(robots) if j != i)
+            vb = max(0.0, 0.8 - abs(x - 3.0)) * (1 + i) if k % 7 else 0.0
+            rows.append(f"{k},{t:.3f},{i},0,{x:.6f},{y:.6f},0,{heading:.6f},{speed * math.cos(heading):.6f},"
+                        f"{speed * math.sin(heading):.6f},0,{speed:.6f},{1.0 + 0.1 * i:.6f},"
+                        f"{va:g},{vb:g},{x + 0.05:.6f},{y:.6f},{robots - 1}")
+    return rows
+
+
+def write_run_dir(path: str) -> None:
+    """A synthetic `flocksim run` directory of an sa_flocking run."""
+    with open(os.path.join(path, "trajectory.csv"), "w", encoding="utf-8") as f:
+        f.write(HEADER + "\n" + "\n".join(synthetic_rows()) + "\n")
+    summary = {"scenario": "synthetic-sa", "seed": 1, "success": True, "end_reason": "time_limit",
+               "collisions": 0, "steps": 80, "time_to_goal_s": None, "min_clearance_m": 1.0}
+    with open(os.path.join(path, "summary.json"), "w", encoding="utf-8") as f:
+        json.dump(summary, f)
+    with open(os.path.join(path, "scenario.yaml"), "w", encoding="utf-8") as f:
+        f.write(SCENARIO)
+
+
+class MethodAFigures(unittest.TestCase):
+    """`python3 -m flocksim_plot` on a synthetic Method A run directory."""
+
+    def test_the_six_figures_are_written_as_png_and_svg_and_are_not_blank(self):
+        run_dir = util.temp_dir(self)
+        write_run_dir(run_dir)
+        result = util.run_plot(run_dir)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        figures = os.path.join(run_dir, "figures")
+        self.assertEqual(sorted(os.listdir(figures)),
+                         sorted(f"{n}.{ext}" for n in FIGURES for ext in ("png", "svg")))
+        for name in FIGURES:
+            self.assertIsNone(util.png_problem(os.path.join(figures, f"{name}.png")))
+            with open(os.path.join(figures, f"{name}.svg"), encoding="utf-8") as f:
+                self.assertIn("<svg", f.read(2000), name)
+            self.assertIn(os.path.join(figures, f"{name}.png"), result.stdout)
+
+    def test_an_infinite_potential_in_the_log_does_not_stop_the_figures(self):
+        run_dir = util.temp_dir(self)
+        write_run_dir(run_dir)
+        path = os.path.join(run_dir, "trajectory.csv")
+        with open(path, encoding="utf-8") as f:
+            lines = f.read().splitlines()
+        cells = lines[5].split(",")
+        cells[13] = "inf"
+        lines[5] = ",".join(cells)
+        with open(path, "w", encoding="utf-8") as f:
+            f.write("\n".join(lines) + "\n")
+        result = util.run_plot(run_dir)
+        self.assertEqual(result.returncode, 0, result.stderr)
+        self.assertIsNone(util.png_problem(os.path.join(run_dir, "figures", "v_alpha.png")))
+
+
+class MethodAPieces(unittest.TestCase):
+    """The geometry and graph helpers behind the Method A figures."""
+
+    def test_scenario_obstacles_are_read_with_vertex_zero_at_the_rotation(self):
+        run_dir = util.temp_dir(self)
+        write_run_dir(run_dir)
+        scenario = rundir.load_scenario(os.path.join(run_dir, "scenario.yaml"))
+        self.assertEqual(len(scenario.obstacles.circles), 1)
+        self.assertEqual(len(scenario.obstacles.polygons), 1)
+        hexagon = scenario.obstacles.polygons[0]
+        self.assertEqual(hexagon.shape, (6, 2))
+        a = math.radians(30)
+        np.testing.assert_allclose(hexagon[0], [4.0 + 0.6 * math.cos(a), -1.5 + 0.6 * math.sin(a)])
+        x, y = hexagon[:, 0], hexagon[:, 1]
+        self.assertGreater(np.dot(x, np.roll(y, -1)) - np.dot(y, np.roll(x, -1)), 0)  # counter-clockwise
+        self.assertEqual(scenario.desired_spacing, 1.0)
+
+    def test_rectangle_corners_follow_the_rotation(self):
+        corners = rundir.rectangle(np.array([1.0, 2.0]), 4.0, 2.0, 90.0)
+        np.testing.assert_allclose(corners, [[2, 0], [2, 4], [0, 4], [0, 0]], atol=1e-12)
+
+    def test_links_join_robots_closer_than_the_threshold(self):
+        pts = np.array([[0.0, 0.0], [1.4, 0.0], [3.0, 0.0], [3.0, 1.0]])
+        self.assertEqual(method_a.graph_edges(pts, 1.5), [(0, 1), (2, 3)])
+
+    def test_ten_snapshots_span_the_run(self):
+        idx = method_a.snapshot_indices(351)
+        self.assertEqual(len(idx), 10)
+        self.assertEqual((idx[0], idx[-1]), (0, 350))
+        self.assertEqual(len(method_a.snapshot_indices(4)), 4)
+
+
+if __name__ == "__main__":
+    unittest.main()
