@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
-# Configures and builds flocksim with the given preset (default: release).
+# Configures and builds flocksim with the given preset (default: release),
+# and the replay viewer's JavaScript bundle (viewer/dist/viewer.js).
+# A second argument is passed to deps.sh (e.g. --test).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 preset="${1:-release}"
-bash scripts/deps.sh
+bash scripts/deps.sh "${2:-}"
 cmake --preset "$preset" >/dev/null
 cmake --build --preset "$preset" -j "$(nproc)"
+bash viewer/build.sh >/dev/null

@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages flocksim needs, only those that are missing.
+# `deps.sh --test` adds what the test suite needs on top (Chromium for the
+# viewer's browser tests).
 set -euo pipefail
 
 packages=(
@@ -8,6 +10,10 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3-matplotlib python3-numpy python3-yaml
 )
+# The viewer bundle is built with Node.js and npm; machines of this kind ship
+# them outside Debian's packages, so Debian's are installed only when absent.
+command -v node >/dev/null 2>&1 && command -v npm >/dev/null 2>&1 || packages+=(nodejs npm)
+[ "${1:-}" = "--test" ] && packages+=(chromium)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # Builds flocksim and runs the whole test suite twice: a Release build with
-# warnings as errors, then an AddressSanitizer + UBSan build (set
+# warnings as errors (including the viewer's browser tests in headless
+# Chromium), then an AddressSanitizer + UBSan build of the C++ suites (set
 # FLOCKSIM_SKIP_SANITIZERS=1 to skip the second pass locally).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/build.sh ci
+bash scripts/build.sh ci --test
 ctest --preset ci -j "$(nproc)"
 if [ "${FLOCKSIM_SKIP_SANITIZERS:-0}" != "1" ]; then
-  bash scripts/build.sh asan
-  ctest --preset asan -j "$(nproc)"
+  bash scripts/build.sh asan --test
+  ctest --preset asan -j "$(nproc)" -LE browser
 fi

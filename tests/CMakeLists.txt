@@ -42,3 +42,11 @@ add_test(NAME python_plot_tests
   COMMAND /usr/bin/python3 -m unittest discover -s ${PROJECT_SOURCE_DIR}/python/tests)
 set_tests_properties(python_plot_tests PROPERTIES TIMEOUT 600
   ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg")
+
+# The replay viewer in headless Chromium (tests/browser/run.sh builds the
+# bundle first). Software WebGL shares the two cores: run it alone.
+find_program(FLOCKSIM_BASH bash)
+add_test(NAME browser_viewer_tests COMMAND ${FLOCKSIM_BASH} ${PROJECT_SOURCE_DIR}/tests/browser/run.sh)
+set_tests_properties(browser_viewer_tests PROPERTIES
+  ENVIRONMENT "FLOCKSIM_CLI=$<TARGET_FILE:flocksim_cli>"
+  RUN_SERIAL TRUE TIMEOUT 900 LABELS browser)

@@ -32,7 +32,7 @@ std::vector<fs::path> bad_files() {
 }  // namespace
 
 TEST(Cli, HelpOnEverySubcommand) {
-  for (const char* sub : {"", "run", "mc", "plot", "validate", "list"}) {
+  for (const char* sub : {"", "run", "mc", "plot", "view", "validate", "list"}) {
     const auto r = run_cli(std::string(sub) + " --help");
     EXPECT_EQ(r.exit_code, 0) << sub;
     EXPECT_NE(r.output.find("Usage"), std::string::npos) << sub << ": " << r.output;
@@ -134,4 +134,19 @@ TEST(Cli, McSummaryIsIndependentOfThreadsAndRunSeedsReproduce) {
   auto single = nlohmann::json::parse(flocksim::test_util::read_file((out3 / "summary.json").string()));
   single.erase("wall_time_s");
   EXPECT_EQ(single, a["per_run"][2]);
+}
+
+TEST(Cli, ViewWritesASelfContainedReplayOrExitsTwo) {
+  const auto out = flocksim::test_util::fresh_dir("cli_view");
+  ASSERT_EQ(run_cli("run " + kScenario2 + " --out " + out.string()).exit_code, 0);
+  const auto r = run_cli("view " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string html = flocksim::test_util::read_file((out / "replay.html").string());
+  EXPECT_GT(html.size(), 100000u);  // the viewer bundle is inlined
+  EXPECT_NE(html.find("FLOCKSIM_DATA"), std::string::npos);
+  EXPECT_EQ(html.find("<script src="), std::string::npos);  // nothing fetched
+  const auto empty = flocksim::test_util::fresh_dir("cli_view_empty");
+  const auto bad = run_cli("view " + empty.string());
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find(empty.string()), std::string::npos) << bad.output;
 }

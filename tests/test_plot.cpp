@@ -161,6 +161,14 @@ TEST(Plot, MethodBRunGetsEveryFigure) {
     EXPECT_NE(r.output.find((out / "figures" / (name + ".png")).string()), std::string::npos) << r.output;
 }
 
+TEST(Plot, MethodARunGetsEveryFigure) {
+  const auto out = fresh_dir("plot_method_a");
+  const std::string scenario = flocksim::test_util::source_path("scenarios/cheng2020/migration.yaml");
+  const auto run = run_cli("run " + quoted(fs::path(scenario)) + " --plot --out " + quoted(out));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  expect_figures(out, {"trajectories", "graph_snapshots", "v_alpha", "v_beta", "headings", "speeds"});
+}
+
 TEST(Plot, MonteCarloDirGetsEveryFigure) {
   const auto out = fresh_dir("plot_mc");
   const auto mc = run_cli("mc " + kScenario4 + " --runs 3 --threads 2 --out " + quoted(out));

@@ -1,4 +1,4 @@
-// flocksim command-line interface: run, mc, plot, validate, list.
+// flocksim command-line interface: run, mc, plot, view, validate, list.
 #include <fmt/format.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -29,7 +29,7 @@ namespace fs = std::filesystem;
 using namespace flocksim;
 
 #ifndef FLOCKSIM_PYTHON_DIR
-#error "FLOCKSIM_PYTHON_DIR (the directory holding the flocksim_plot package) must be defined by the build"
+#error "FLOCKSIM_PYTHON_DIR (the directory holding the flocksim_plot and flocksim_view packages) must be defined by the build"
 #endif
 
 namespace {
@@ -69,12 +69,13 @@ std::string read_text_file(const std::string& path) {
   return text.str();
 }
 
-// Runs `PYTHON -m flocksim_plot DIR` with PYTHONPATH at the package and returns
-// its exit code: 0 done, 2 a missing or malformed DIR, 1 anything else.
-int cmd_plot(const std::string& dir) {
-  const fs::path package_dir = fs::path(FLOCKSIM_PYTHON_DIR) / "flocksim_plot";
+// Runs `PYTHON -m <package> ARGS...` with PYTHONPATH at the repo's python/ dir
+// and returns its exit code: 0 done, 2 a missing or malformed input, 1 anything else.
+// `packages` names the Debian packages the module needs, for the error message.
+int run_python_module(const std::string& package, const std::vector<std::string>& args, const char* packages) {
+  const fs::path package_dir = fs::path(FLOCKSIM_PYTHON_DIR) / package;
   if (!fs::is_directory(package_dir)) {
-    std::cerr << "error: the plotting package is missing: no directory " << package_dir.string() << '\n';
+    std::cerr << "error: the Python package is missing: no directory " << package_dir.string() << '\n';
     return kExitFailure;
   }
   const char* env_python = std::getenv("FLOCKSIM_PYTHON");
@@ -85,7 +86,8 @@ int cmd_plot(const std::string& dir) {
   ::setenv("PYTHONDONTWRITEBYTECODE", "1", 1);  // no __pycache__ in the source tree
   ::setenv("MPLBACKEND", "Agg", 1);
 
-  std::vector<std::string> words = {python, "-m", "flocksim_plot", dir};
+  std::vector<std::string> words = {python, "-m", package};
+  words.insert(words.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (auto& w : words) argv.push_back(w.data());
   argv.push_back(nullptr);
@@ -94,10 +96,10 @@ int cmd_plot(const std::string& dir) {
   pid_t pid = 0;
   if (const int err = ::posix_spawnp(&pid, python.c_str(), nullptr, nullptr, argv.data(), environ); err != 0) {
     std::cerr << fmt::format(
-        "error: cannot run the Python interpreter '{}' for `flocksim plot`: {}\n"
-        "Install Python and the plotting packages with: apt-get install python3 {}\n"
-        "(or set FLOCKSIM_PYTHON to a Python 3 that has matplotlib, numpy and PyYAML)\n",
-        python, std::strerror(err), kPlotPackages);
+        "error: cannot run the Python interpreter '{}' for {}: {}\n"
+        "Install Python and its packages with: apt-get install python3 {}\n"
+        "(or set FLOCKSIM_PYTHON to a Python 3 that has them)\n",
+        python, package, std::strerror(err), packages);
     return kExitFailure;
   }
   int status = 0;
@@ -108,11 +110,20 @@ int cmd_plot(const std::string& dir) {
     }
   }
   if (WIFSIGNALED(status)) {
-    std::cerr << fmt::format("error: {} -m flocksim_plot was killed by signal {}\n", python, WTERMSIG(status));
+    std::cerr << fmt::format("error: {} -m {} was killed by signal {}\n", python, package, WTERMSIG(status));
     return kExitFailure;
   }
   const int code = WIFEXITED(status) ? WEXITSTATUS(status) : kExitFailure;
   return code == 0 || code == kExitBadInput ? code : kExitFailure;
+}
+
+int cmd_plot(const std::string& dir) { return run_python_module("flocksim_plot", {dir}, kPlotPackages); }
+
+int cmd_view(const std::string& dir, const std::string& out, std::optional<long long> max_robot_steps) {
+  std::vector<std::string> args = {dir};
+  if (!out.empty()) args.insert(args.end(), {"--out", out});
+  if (max_robot_steps) args.insert(args.end(), {"--max-robot-steps", std::to_string(*max_robot_steps)});
+  return run_python_module("flocksim_view", args, "python3-yaml");
 }
 
 int cmd_run(const std::string& path, std::optional<std::uint64_t> seed_opt, std::string out, bool plot) {
@@ -228,6 +239,20 @@ int main(int argc, char** argv) {
       "Exit codes: 0 done, 1 a missing package or an internal error, 2 a missing or malformed RUN_DIR.",
       kDefaultPython, kPlotPackages));
 
+  std::string view_dir, view_out;
+  std::optional<long long> view_max;
+  auto* view = app.add_subcommand(
+      "view", "Write RUN_DIR/replay.html: a self-contained interactive replay of a run (opens offline)");
+  view->add_option("run_dir", view_dir, "Directory written by `flocksim run`")->required();
+  view->add_option("--out", view_out, "Output HTML file (default: RUN_DIR/replay.html)");
+  view->add_option("--max-robot-steps", view_max, "Subsample steps above this many robot-steps (default 2e6)")
+      ->check(CLI::Range(1LL, 1000000000000LL));
+  view->footer(fmt::format(
+      "Runs {} -m flocksim_view RUN_DIR (env FLOCKSIM_PYTHON overrides the interpreter); needs PyYAML\n"
+      "(apt-get install python3-yaml) and the bundle viewer/dist/viewer.js (built by viewer/build.sh).\n"
+      "Exit codes: 0 done, 1 an internal error, 2 a missing or malformed RUN_DIR or a missing bundle.",
+      kDefaultPython));
+
   auto* validate = app.add_subcommand("validate", "Check a scenario file; prints every error found");
   validate->add_option("scenario", scenario_path, "Scenario YAML file")->required();
 
@@ -244,6 +269,7 @@ int main(int argc, char** argv) {
     if (*run) return cmd_run(scenario_path, seed, out_dir, plot_after);
     if (*mc) return cmd_mc(scenario_path, runs, seed, threads, out_dir, plot_after);
     if (*plot) return cmd_plot(plot_dir);
+    if (*view) return cmd_view(view_dir, view_out, view_max);
     if (*validate) return cmd_validate(scenario_path);
     if (*list) return cmd_list();
   } catch (const ScenarioError& e) {
