@@ -15,6 +15,8 @@ Exit codes: 0 figures written, 1 a missing Python package or an internal
 failure, 2 a missing or malformed run directory.
 """
 
+import flocksim_common
+
 __all__ = ["EXIT_OK", "EXIT_FAILURE", "EXIT_BAD_INPUT", "RunDirError"]
 
 EXIT_OK = 0
@@ -22,5 +24,5 @@ EXIT_FAILURE = 1
 EXIT_BAD_INPUT = 2
 
 
-class RunDirError(Exception):
+class RunDirError(flocksim_common.RunDirError):
     """A run directory, or a file in it, is missing or malformed (exit 2)."""

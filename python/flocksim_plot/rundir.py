@@ -1,5 +1,6 @@
 """Reading the files of a run directory: trajectory.csv, the JSON summaries
-and scenario.yaml.
+and scenario.yaml (parsed by :mod:`flocksim_common.scenario`; the obstacles
+and the goal are turned into numpy arrays here).
 
 Every problem with a file is raised as :class:`RunDirError` with the file's
 path in the message.
@@ -8,13 +9,13 @@ path in the message.
 from __future__ import annotations
 
 import csv
-import json
 import math
-import os
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from flocksim_common import jsonfile, scenario
+from flocksim_common.scenario import is_number
 from flocksim_plot import RunDirError
 
 TRAJECTORY = "trajectory.csv"
@@ -78,6 +79,14 @@ class Obstacles:
     def count(self) -> int:
         """Total number of obstacles."""
         return len(self.spheres) + len(self.boxes) + len(self.circles) + len(self.polygons)
+
+    @classmethod
+    def from_lists(cls, lists: dict[str, list]) -> Obstacles:
+        """The arrays of the plain lists :meth:`flocksim_common.scenario.ScenarioFile.obstacles` returns."""
+        return cls(spheres=[(np.array(s[:3], dtype=float), float(s[3])) for s in lists["spheres"]],
+                   boxes=[(np.array(b[:3], dtype=float), np.array(b[3:], dtype=float)) for b in lists["boxes"]],
+                   circles=[(np.array(c[:2], dtype=float), float(c[2])) for c in lists["circles"]],
+                   polygons=[np.array(p, dtype=float).reshape(-1, 2) for p in lists["polygons"]])
 
 
 @dataclass
@@ -168,14 +177,7 @@ def load_trajectory(path: str) -> Trajectory:
 
 def load_json(path: str) -> dict:
     """Reads a JSON object from ``path``."""
-    try:
-        with open(path, encoding="utf-8") as f:
-            data = json.load(f)
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as e:
-        raise _fail(path, f"cannot read JSON ({e})") from e
-    if not isinstance(data, dict):
-        raise _fail(path, f"expected a JSON object, got {type(data).__name__}")
-    return data
+    return jsonfile.load_object(path, RunDirError)
 
 
 def load_mc_summary(path: str) -> dict:
@@ -186,124 +188,38 @@ def load_mc_summary(path: str) -> dict:
         raise _fail(path, f"not a flocksim mc_summary.json: missing key{'s' if len(missing) > 1 else ''} "
                     f"{', '.join(missing)}")
     ci = data["success_ci95"]
-    if not (isinstance(ci, list) and len(ci) == 2 and all(_is_number(v) for v in ci)):
+    if not (isinstance(ci, list) and len(ci) == 2 and all(is_number(v) for v in ci)):
         raise _fail(path, "success_ci95: expected [lo, hi]")
-    if not _is_number(data["success_rate"]):
+    if not is_number(data["success_rate"]):
         raise _fail(path, "success_rate: expected a number")
     if not isinstance(data["per_run"], list) or not all(isinstance(r, dict) for r in data["per_run"]):
         raise _fail(path, "per_run: expected a list of run summaries")
     return data
 
 
-def _is_number(v) -> bool:
-    return isinstance(v, (int, float)) and not isinstance(v, bool)
+def regular_polygon(center, circumradius: float, sides: int, rotation_deg: float) -> np.ndarray:
+    """Vertices (sides×2) of a regular polygon; vertex 0 at ``rotation_deg`` from +x, CCW."""
+    return np.array(scenario.regular_polygon(center, circumradius, sides, rotation_deg), dtype=float)
 
 
-def _point(path: str, where: str, value, dims: tuple[int, ...]) -> np.ndarray:
-    if (not isinstance(value, list) or len(value) not in dims
-            or not all(_is_number(v) for v in value)):
-        raise _fail(path, f"{where}: expected a list of {' or '.join(map(str, dims))} numbers")
-    return np.array(value, dtype=float)
-
-
-def _number(path: str, where: str, value) -> float:
-    if not _is_number(value):
-        raise _fail(path, f"{where}: expected a number")
-    return float(value)
-
-
-def regular_polygon(center: np.ndarray, circumradius: float, sides: int, rotation_deg: float) -> np.ndarray:
-    """Vertices of a regular polygon; vertex 0 at ``rotation_deg`` from +x, CCW."""
-    a = math.radians(rotation_deg) + 2.0 * math.pi * np.arange(sides) / sides
-    return np.column_stack([center[0] + circumradius * np.cos(a), center[1] + circumradius * np.sin(a)])
-
-
-def rectangle(center: np.ndarray, width: float, height: float, rotation_deg: float) -> np.ndarray:
-    """Corners of a ``width`` × ``height`` rectangle rotated CCW by ``rotation_deg``."""
-    a = math.radians(rotation_deg)
-    u = np.array([math.cos(a), math.sin(a)]) * 0.5 * width
-    w = np.array([-math.sin(a), math.cos(a)]) * 0.5 * height
-    c = center[:2]
-    return np.array([c - u - w, c + u - w, c + u + w, c - u + w])
-
-
-def _add_obstacle(path: str, where: str, shape: str, p: dict, out: Obstacles) -> None:
-    """Parses one obstacle map ``{shape: p}`` into ``out``."""
-    def get(key: str):
-        if key not in p:
-            raise _fail(path, f"{where}.{shape}: missing key '{key}'")
-        return p[key]
-
-    if shape == "sphere":
-        out.spheres.append((_point(path, f"{where}.sphere.center", get("center"), (3,)),
-                            _number(path, f"{where}.sphere.radius", get("radius"))))
-    elif shape == "box":
-        out.boxes.append((_point(path, f"{where}.box.min", get("min"), (3,)),
-                          _point(path, f"{where}.box.max", get("max"), (3,))))
-    elif shape == "circle":
-        out.circles.append((_point(path, f"{where}.circle.center", get("center"), (2, 3))[:2],
-                            _number(path, f"{where}.circle.radius", get("radius"))))
-    elif shape == "polygon":
-        vertices = get("vertices")
-        if not isinstance(vertices, list) or len(vertices) < 3:
-            raise _fail(path, f"{where}.polygon.vertices: expected a list of at least 3 [x, y] points")
-        out.polygons.append(np.array([_point(path, f"{where}.polygon.vertices[{i}]", v, (2,))
-                                      for i, v in enumerate(vertices)]))
-    elif shape == "regular_polygon":
-        sides = get("sides")
-        if not isinstance(sides, int) or isinstance(sides, bool) or sides < 3:
-            raise _fail(path, f"{where}.regular_polygon.sides: expected an integer >= 3")
-        out.polygons.append(regular_polygon(
-            _point(path, f"{where}.regular_polygon.center", get("center"), (2, 3)),
-            _number(path, f"{where}.regular_polygon.circumradius", get("circumradius")), sides,
-            _number(path, f"{where}.regular_polygon.rotation_deg", p.get("rotation_deg", 0.0))))
-    elif shape == "rectangle":
-        out.polygons.append(rectangle(
-            _point(path, f"{where}.rectangle.center", get("center"), (2, 3)),
-            _number(path, f"{where}.rectangle.width", get("width")),
-            _number(path, f"{where}.rectangle.height", get("height")),
-            _number(path, f"{where}.rectangle.rotation_deg", p.get("rotation_deg", 0.0))))
-    else:
-        raise _fail(path, f"{where}: unknown obstacle shape '{shape}'")
+def rectangle(center, width: float, height: float, rotation_deg: float) -> np.ndarray:
+    """Corners (4×2, CCW) of a ``width`` × ``height`` rectangle rotated CCW by ``rotation_deg``."""
+    return np.array(scenario.rectangle(center, width, height, rotation_deg), dtype=float)
 
 
 def parse_obstacles(path: str, doc: dict) -> Obstacles:
     """The obstacles of ``world.obstacles`` in a loaded scenario document."""
-    out = Obstacles()
-    world = doc.get("world") or {}
-    items = world.get("obstacles") if isinstance(world, dict) else None
-    if items is None:
-        return out
-    if not isinstance(items, list):
-        raise _fail(path, "world.obstacles: expected a list")
-    for i, item in enumerate(items):
-        where = f"world.obstacles[{i}]"
-        if not isinstance(item, dict) or len(item) != 1:
-            raise _fail(path, f"{where}: expected a map with exactly one key naming the shape")
-        (shape, params), = item.items()
-        if not isinstance(params, dict):
-            raise _fail(path, f"{where}.{shape}: expected a map")
-        _add_obstacle(path, where, str(shape), params, out)
-    return out
+    return Obstacles.from_lists(scenario.ScenarioFile(path, RunDirError).obstacles(doc))
 
 
 def load_scenario(path: str) -> Scenario:
     """Obstacles, goal and d_r from ``path``; an absent file gives an empty world."""
-    if not os.path.exists(path):
+    src = scenario.ScenarioFile(path, RunDirError)  # PyYAML: cli.py checks it is installed
+    doc = src.read()
+    if doc is None:
         return Scenario(path=None, obstacles=Obstacles(), goal=None, desired_spacing=1.0)
-    import yaml  # python3-yaml; cli.py checks it is installed
-
-    try:
-        with open(path, encoding="utf-8") as f:
-            doc = yaml.safe_load(f)
-    except (OSError, UnicodeDecodeError, yaml.YAMLError) as e:
-        raise _fail(path, f"cannot read the scenario YAML ({e})") from e
-    if not isinstance(doc, dict):
-        raise _fail(path, "expected a scenario map at the top level")
-    mission = doc.get("mission") or {}
-    goal = mission.get("goal") if isinstance(mission, dict) else None
-    sa = doc.get("sa_flocking") or {}
-    spacing = sa.get("desired_spacing", 1.0) if isinstance(sa, dict) else 1.0
-    return Scenario(path=path, obstacles=parse_obstacles(path, doc),
-                    goal=None if goal is None else _point(path, "mission.goal", goal, (2, 3)),
-                    desired_spacing=_number(path, "sa_flocking.desired_spacing", spacing))
+    goal = scenario.section(doc, "mission").get("goal")
+    return Scenario(path=path, obstacles=Obstacles.from_lists(src.obstacles(doc)),
+                    goal=None if goal is None else np.array(src.point("mission.goal", goal, (2, 3))),
+                    desired_spacing=src.optional_number("sa_flocking", scenario.section(doc, "sa_flocking"),
+                                                        "desired_spacing", 1.0))

@@ -11,6 +11,8 @@ Exit codes: 0 written, 1 an internal or I/O failure, 2 a missing or malformed
 RUN_DIR or a missing viewer bundle.
 """
 
+import flocksim_common
+
 __all__ = ["EXIT_OK", "EXIT_FAILURE", "EXIT_BAD_INPUT", "ViewError"]
 
 EXIT_OK = 0
@@ -18,6 +20,6 @@ EXIT_FAILURE = 1
 EXIT_BAD_INPUT = 2
 
 
-class ViewError(Exception):
+class ViewError(flocksim_common.RunDirError):
     """A run directory, a file in it or the viewer bundle is missing or
     malformed (exit 2).  The message names the path."""

@@ -7,7 +7,8 @@ import os
 import sys
 import traceback
 
-from flocksim_view import EXIT_BAD_INPUT, EXIT_FAILURE, EXIT_OK, ViewError
+from flocksim_view import EXIT_BAD_INPUT, EXIT_FAILURE, EXIT_OK, ViewError, page, rundir
+from flocksim_view.pack import MAX_ROBOT_STEPS, pack
 
 PROG = "flocksim view"
 REPLAY = "replay.html"
@@ -31,30 +32,38 @@ def parse_args(argv: list[str]) -> argparse.Namespace:
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("run_dir", metavar="RUN_DIR", help="directory written by `flocksim run`")
     parser.add_argument("--out", metavar="FILE", help=f"HTML file to write (default RUN_DIR/{REPLAY})")
+    parser.add_argument("--max-robot-steps", metavar="N", type=positive_int, default=MAX_ROBOT_STEPS,
+                        help="keep every k-th step so that robots x steps stays within N "
+                             f"(default {MAX_ROBOT_STEPS:,}); the replay says when it is subsampled")
     return parser.parse_args(argv)
+
+
+def positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number, got '{text}'") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be >= 1, got {value}")
+    return value
 
 
 def check_run_dir(run_dir: str) -> str:
     """The trajectory path of ``run_dir``; raises ViewError when it has none."""
-    from flocksim_view.rundir import TRAJECTORY
-
     if not os.path.exists(run_dir):
         raise ViewError(f"{run_dir}: no such directory")
     if not os.path.isdir(run_dir):
         raise ViewError(f"{run_dir}: not a directory")
-    path = os.path.join(run_dir, TRAJECTORY)
+    path = os.path.join(run_dir, rundir.TRAJECTORY)
     if not os.path.isfile(path):
         hint = " (a `flocksim mc` directory has no trajectories: replay one run with `flocksim run --seed`)" \
             if os.path.isfile(os.path.join(run_dir, "mc_summary.json")) else ""
-        raise ViewError(f"{run_dir}: not a flocksim run directory: no {TRAJECTORY}{hint}")
+        raise ViewError(f"{run_dir}: not a flocksim run directory: no {rundir.TRAJECTORY}{hint}")
     return path
 
 
-def build(run_dir: str, out: str) -> dict:
+def build(run_dir: str, out: str, max_robot_steps: int = MAX_ROBOT_STEPS) -> dict:
     """Reads ``run_dir``, writes the page to ``out`` and returns the packed document."""
-    from flocksim_view import page, rundir
-    from flocksim_view.pack import pack
-
     trajectory_path = check_run_dir(run_dir)
     bundle = page.read_bundle(page.bundle_path())  # before the slow part: a missing bundle fails fast
     scenario_path = os.path.join(run_dir, rundir.SCENARIO)
@@ -66,7 +75,7 @@ def build(run_dir: str, out: str) -> dict:
     traj = rundir.load_trajectory(trajectory_path)
     method = rundir.method_of(scenario, traj.header)
     title = scenario.name or (summary or {}).get("scenario") or os.path.basename(os.path.abspath(run_dir))
-    doc = pack(traj, scenario, summary, method, str(title))
+    doc = pack(traj, scenario, summary, method, str(title), max_robot_steps)
     page.write(out, page.render(doc, bundle))
     return doc
 
@@ -75,7 +84,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parse_args(sys.argv[1:] if argv is None else argv)
     out = args.out or os.path.join(args.run_dir, REPLAY)
     try:
-        doc = build(args.run_dir, out)
+        doc = build(args.run_dir, out, args.max_robot_steps)
     except ViewError as e:
         print(f"{PROG}: error: {e}", file=sys.stderr)
         return EXIT_BAD_INPUT
@@ -86,7 +95,8 @@ def main(argv: list[str] | None = None) -> int:
         traceback.print_exc()
         return EXIT_FAILURE
     every = f", one frame per {doc['stride']} steps of {doc['sourceStepCount']}" if doc["stride"] > 1 else ""
-    print(f"wrote {out} ({len(doc['robotIds'])} robots, {doc['frameCount']} frames{every})")
+    robots, frames = len(doc["robotIds"]), doc["frameCount"]
+    print(f"wrote {out} ({robots} robot{'s' * (robots != 1)}, {frames} frame{'s' * (frames != 1)}{every})")
     return EXIT_OK
 
 

@@ -63,7 +63,8 @@ def _scaled_rows(traj: Trajectory, frames: list[int], names: tuple[str, ...], sc
     rows = []
     for k in frames:
         base = k * n
-        rows.append([round(g[base + i] * scale) for i in range(n) for g in grids])
+        # A cell empty all run long (no value to carry over) is drawn as 0.
+        rows.append([0 if math.isnan(g[base + i]) else round(g[base + i] * scale) for i in range(n) for g in grids])
     return rows
 
 
@@ -119,10 +120,11 @@ def _ranges(method: str, dims: int, scenario: Scenario) -> tuple[float, str, flo
     return (a_links if dims == 2 else scenario.follower_range), "none", None
 
 
-def pack(traj: Trajectory, scenario: Scenario, summary: dict | None, method: str, title: str) -> dict:
+def pack(traj: Trajectory, scenario: Scenario, summary: dict | None, method: str, title: str,
+         max_robot_steps: int = MAX_ROBOT_STEPS) -> dict:
     """The replay document of one run (see the module docstring)."""
     n = len(traj.robots)
-    frames, stride = frame_indices(len(traj.steps), n)
+    frames, stride = frame_indices(len(traj.steps), n, max_robot_steps)
     dims = 2 if method == "A" or _is_flat(traj) else 3
     link_range, graph, graph_range = _ranges(method, dims, scenario)
     doc = {

@@ -1,6 +1,7 @@
 """Reading a run directory with the standard library (and PyYAML for the
 scenario): trajectory.csv into per-column grids, summary.json, and the parts
-of scenario.yaml the viewer draws.
+of scenario.yaml the viewer draws (parsed by :mod:`flocksim_common.scenario`,
+whose plain-list obstacles the viewer embeds as they are).
 
 Every problem is raised as :class:`ViewError` naming the file.
 """
@@ -8,12 +9,13 @@ Every problem is raised as :class:`ViewError` naming the file.
 from __future__ import annotations
 
 import csv
-import json
 import math
 import os
 from array import array
 from dataclasses import dataclass, field
 
+from flocksim_common import jsonfile
+from flocksim_common.scenario import ScenarioFile, empty_obstacles, section
 from flocksim_view import ViewError
 
 TRAJECTORY = "trajectory.csv"
@@ -72,8 +74,7 @@ class Scenario:
     comm_range: float | None = None
     goal: list[float] | None = None
     goal_tolerance: float | None = None
-    obstacles: dict[str, list] = field(default_factory=lambda: {
-        "spheres": [], "boxes": [], "circles": [], "polygons": []})
+    obstacles: dict[str, list] = field(default_factory=empty_obstacles)
 
 
 # --------------------------------------------------------------------------
@@ -175,153 +176,35 @@ def load_trajectory(path: str, status: tuple[str, ...] = STATUS_COLUMNS) -> Traj
 
 def load_summary(path: str) -> dict | None:
     """summary.json as a dict, or None when the file is absent."""
-    if not os.path.exists(path):
-        return None
-    try:
-        with open(path, encoding="utf-8") as f:
-            data = json.load(f)
-    except (OSError, UnicodeDecodeError, json.JSONDecodeError) as e:
-        raise _fail(path, f"cannot read JSON ({e})") from e
-    if not isinstance(data, dict):
-        raise _fail(path, f"expected a JSON object, got {type(data).__name__}")
-    return data
+    return jsonfile.load_object(path, ViewError) if os.path.exists(path) else None
 
 
 # --------------------------------------------------------------------------
 # scenario.yaml
 
 
-def _is_number(v) -> bool:
-    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
-
-
-def _number(path: str, where: str, value) -> float:
-    if not _is_number(value):
-        raise _fail(path, f"{where}: expected a number, got {value!r}")
-    return float(value)
-
-
-def _point(path: str, where: str, value, dims: tuple[int, ...]) -> list[float]:
-    if not isinstance(value, list) or len(value) not in dims or not all(_is_number(v) for v in value):
-        raise _fail(path, f"{where}: expected a list of {' or '.join(map(str, dims))} numbers, got {value!r}")
-    return [float(v) for v in value]
-
-
-def regular_polygon(center: list[float], circumradius: float, sides: int, rotation_deg: float) -> list[list[float]]:
-    """Vertices of a regular polygon; vertex 0 at ``rotation_deg`` from +x, CCW."""
-    a0 = math.radians(rotation_deg)
-    return [[center[0] + circumradius * math.cos(a0 + 2 * math.pi * k / sides),
-             center[1] + circumradius * math.sin(a0 + 2 * math.pi * k / sides)] for k in range(sides)]
-
-
-def rectangle(center: list[float], width: float, height: float, rotation_deg: float) -> list[list[float]]:
-    """Corners (CCW) of a ``width`` × ``height`` rectangle rotated CCW by ``rotation_deg``."""
-    a = math.radians(rotation_deg)
-    ux, uy = 0.5 * width * math.cos(a), 0.5 * width * math.sin(a)
-    wx, wy = -0.5 * height * math.sin(a), 0.5 * height * math.cos(a)
-    cx, cy = center[0], center[1]
-    return [[cx - ux - wx, cy - uy - wy], [cx + ux - wx, cy + uy - wy],
-            [cx + ux + wx, cy + uy + wy], [cx - ux + wx, cy - uy + wy]]
-
-
-def _obstacle(path: str, where: str, shape: str, p: dict, out: dict[str, list]) -> None:
-    """Appends the obstacle ``{shape: p}`` to ``out`` in the viewer's flat form."""
-    def get(key: str):
-        if key not in p:
-            raise _fail(path, f"{where}.{shape}: missing key '{key}'")
-        return p[key]
-
-    def num(key: str, default=None) -> float:
-        return _number(path, f"{where}.{shape}.{key}", p.get(key, default) if default is not None else get(key))
-
-    def pt(key: str, dims: tuple[int, ...]) -> list[float]:
-        return _point(path, f"{where}.{shape}.{key}", get(key), dims)
-
-    if shape == "sphere":
-        out["spheres"].append(pt("center", (3,)) + [num("radius")])
-    elif shape == "box":
-        out["boxes"].append(pt("min", (3,)) + pt("max", (3,)))
-    elif shape == "circle":
-        out["circles"].append(pt("center", (2, 3))[:2] + [num("radius")])
-    elif shape == "polygon":
-        vertices = get("vertices")
-        if not isinstance(vertices, list) or len(vertices) < 3:
-            raise _fail(path, f"{where}.polygon.vertices: expected a list of at least 3 [x, y] points")
-        out["polygons"].append([_point(path, f"{where}.polygon.vertices[{i}]", v, (2,))
-                                for i, v in enumerate(vertices)])
-    elif shape == "regular_polygon":
-        sides = get("sides")
-        if not isinstance(sides, int) or isinstance(sides, bool) or sides < 3:
-            raise _fail(path, f"{where}.regular_polygon.sides: expected an integer >= 3, got {sides!r}")
-        out["polygons"].append(regular_polygon(pt("center", (2, 3)), num("circumradius"), sides,
-                                               num("rotation_deg", 0.0)))
-    elif shape == "rectangle":
-        out["polygons"].append(rectangle(pt("center", (2, 3)), num("width"), num("height"),
-                                         num("rotation_deg", 0.0)))
-    else:
-        raise _fail(path, f"{where}: unknown obstacle shape '{shape}'")
-
-
-def _obstacles(path: str, doc: dict) -> dict[str, list]:
-    out: dict[str, list] = {"spheres": [], "boxes": [], "circles": [], "polygons": []}
-    world = doc.get("world") or {}
-    items = world.get("obstacles") if isinstance(world, dict) else None
-    if items is None:
-        return out
-    if not isinstance(items, list):
-        raise _fail(path, "world.obstacles: expected a list")
-    for i, item in enumerate(items):
-        where = f"world.obstacles[{i}]"
-        if not isinstance(item, dict) or len(item) != 1:
-            raise _fail(path, f"{where}: expected a map with exactly one key naming the shape")
-        (shape, params), = item.items()
-        if not isinstance(params, dict):
-            raise _fail(path, f"{where}.{shape}: expected a map")
-        _obstacle(path, where, str(shape), params, out)
-    return out
-
-
-def _section(doc: dict, name: str) -> dict:
-    value = doc.get(name)
-    return value if isinstance(value, dict) else {}
-
-
-def _optional_number(path: str, where: str, section: dict, key: str, default: float | None = None) -> float | None:
-    return _number(path, f"{where}.{key}", section[key]) if key in section else default
-
-
 def load_scenario(path: str) -> Scenario:
     """The drawable parts of ``path``; an absent file gives an empty world."""
-    if not os.path.exists(path):
+    src = ScenarioFile(path, ViewError)
+    doc = src.read()
+    if doc is None:
         return Scenario()
-    try:
-        import yaml
-    except ImportError as e:
-        raise ViewError(f"{path}: reading it needs PyYAML, which is missing ({e}); "
-                        "install it with: apt-get install python3-yaml") from e
-    try:
-        with open(path, encoding="utf-8") as f:
-            doc = yaml.safe_load(f)
-    except (OSError, UnicodeDecodeError, yaml.YAMLError) as e:
-        raise _fail(path, f"cannot read the scenario YAML ({e})") from e
-    if not isinstance(doc, dict):
-        raise _fail(path, "expected a scenario map at the top level")
-    time, swarm, mission = _section(doc, "time"), _section(doc, "swarm"), _section(doc, "mission")
-    lf, sa = _section(doc, "leader_flocking"), _section(doc, "sa_flocking")
+    time, swarm, mission = section(doc, "time"), section(doc, "swarm"), section(doc, "mission")
+    lf, sa = section(doc, "leader_flocking"), section(doc, "sa_flocking")
     goal = mission.get("goal")
     return Scenario(
         path=path,
         name=str(doc.get("name", "")),
         description=str(doc.get("description", "")),
         controller=str(doc.get("controller", "")),
-        dt=_optional_number(path, "time", time, "dt"),
-        body_radius=_optional_number(path, "swarm", swarm, "body_radius"),
-        follower_range=_optional_number(path, "leader_flocking", lf, "follower_range", 10.0),
-        desired_spacing=_optional_number(path, "sa_flocking", sa, "desired_spacing", 1.0),
-        comm_range=_optional_number(path, "swarm", swarm, "comm_range"),
-        goal=None if goal is None else _point(path, "mission.goal", goal, (2, 3)),
-        goal_tolerance=_optional_number(path, "mission", mission, "goal_tolerance"),
-        obstacles=_obstacles(path, doc),
+        dt=src.optional_number("time", time, "dt"),
+        body_radius=src.optional_number("swarm", swarm, "body_radius"),
+        follower_range=src.optional_number("leader_flocking", lf, "follower_range", 10.0),
+        desired_spacing=src.optional_number("sa_flocking", sa, "desired_spacing", 1.0),
+        comm_range=src.optional_number("swarm", swarm, "comm_range"),
+        goal=None if goal is None else src.point("mission.goal", goal, (2, 3)),
+        goal_tolerance=src.optional_number("mission", mission, "goal_tolerance"),
+        obstacles=src.obstacles(doc),
     )
 
 
