@@ -161,13 +161,12 @@ TEST(MethodAController, CAgentMovesAlongWaypointsAtVr) {
 TEST(MethodAEndToEnd, MobilesimReproducesThePaperWithoutContact) {
   const Scenario s = load_scenario_file(kMobilesim);
   const RunSummary r = run_once(s, s.seed);
-  EXPECT_EQ(r.end_reason, "time_limit");  // all 350 periods, no obstacle contact
+  EXPECT_TRUE(r.success) << r.end_reason;  // all 350 periods without any contact
+  EXPECT_EQ(r.end_reason, "time_limit");
   EXPECT_EQ(r.collisions, 0);
+  EXPECT_EQ(r.robot_contacts, 0);
   EXPECT_GT(r.min_clearance, 0.0);
-  // Robot–robot: the paper's one-sided proposal cannot step away from a
-  // neighbour at +x,+y, and this seed grazes (0.32 m between centres against
-  // 0.33 m of bodies; docs/method-a.md). The Monte-Carlo test bounds the rate.
-  EXPECT_GT(r.min_interrobot, 0.3);
+  EXPECT_GT(r.min_interrobot, 2 * 0.165);
   ASSERT_TRUE(r.has_flock_metrics);
   // SPEC A.3 worked check, on the initial state before any motion.
   const std::vector<double> expected = {8169.18, 65.26, 12.71, 65.26, 8169.18};
@@ -176,6 +175,7 @@ TEST(MethodAEndToEnd, MobilesimReproducesThePaperWithoutContact) {
   // After the obstacles the flock has contracted (paper: 12–21 at the end).
   for (double v : r.final_v_alpha) EXPECT_LE(v, 30.0);
   EXPECT_LE(r.speed_spread_final, 0.1 * r.mean_speed_final);
+  EXPECT_LE(r.heading_spread_deg_final, 15.0);
   EXPECT_GT(r.mean_speed_final, 0.02);  // eq. (17) raised the speeds from 20 mm/s
   EXPECT_LT(r.spacing_error_final, 0.5);
   EXPECT_GT(r.polarisation_final, 0.9);  // headings broadly aligned (φ = 1: identical)
@@ -191,15 +191,20 @@ TEST(MethodAEndToEnd, MobilesimReproducesThePaperWithoutContact) {
 TEST(MethodAEndToEnd, MobilesimMonteCarloHasNoObstacleContact) {
   const Scenario s = load_scenario_file(kMobilesim);
   const McSummary mc = run_batch(s, 20, 3, 2);
-  int robot_contacts = 0;
+  int robot_contacts = 0, aligned = 0;
   for (const auto& r : mc.per_run) {
     EXPECT_EQ(r.collisions, 0) << "seed " << r.seed;
     robot_contacts += r.robot_contacts > 0;
+    aligned += r.heading_spread_deg_final <= 15.0;
     for (double v : r.final_v_alpha) EXPECT_LE(v, 30.0) << "seed " << r.seed;
+    EXPECT_LE(r.speed_spread_final, 0.1 * r.mean_speed_final) << "seed " << r.seed;
   }
-  // Robot–robot contacts are rare grazes with the paper's one-sided proposal
-  // (docs/method-a.md); more than two runs in twenty would be a regression.
-  EXPECT_LE(robot_contacts, 2);
+  // Robot–robot grazes are rare with the paper's one-sided proposal, and the
+  // final heading spread is within 15° in most runs, not all (SA targets jump
+  // within the +x,+y quadrant every period; docs/method-a.md §9). These bounds
+  // catch a regression without pretending to more than the method gives.
+  EXPECT_LE(robot_contacts, 1);
+  EXPECT_GE(aligned, 12);
 }
 
 TEST(MethodAEndToEnd, MigrationFollowsTheCAgentThroughTheField) {

@@ -4,6 +4,8 @@
 # The paper gives no obstacle coordinates: this field of squares, hexagons and
 # triangles is ours, laid across the flock's +x,+y drift (the paper's biased
 # proposal is what moves the flock) with a gap the flock must pass through.
+# Paper mechanics throughout (proposal and best: paper, eq. (17), no c-agent)
+# except obstacle_distance: surface; gains are ours (docs/method-a.md §5, §9).
 name: cheng2020-mobilesim
 description: "Cheng & Wang 2020 MobileSim run: 5 AmigoBots, SA flocking through a gap between polygons"
 controller: sa_flocking
@@ -15,8 +17,8 @@ world:
   obstacles:
     - regular_polygon: {center: [1.4, 4.8], circumradius: 0.7, sides: 4, rotation_deg: 45}   # square
     - regular_polygon: {center: [4.8, 1.4], circumradius: 0.7, sides: 6, rotation_deg: 0}    # hexagon
-    - regular_polygon: {center: [3.8, 8.0], circumradius: 0.6, sides: 3, rotation_deg: 90}   # triangle
-    - regular_polygon: {center: [8.0, 3.8], circumradius: 0.6, sides: 3, rotation_deg: -90}  # triangle
+    - regular_polygon: {center: [2.6, 8.8], circumradius: 0.6, sides: 3, rotation_deg: 90}   # triangle
+    - regular_polygon: {center: [8.8, 2.6], circumradius: 0.6, sides: 3, rotation_deg: -90}  # triangle
 swarm:
   count: 5
   kinematics: unicycle
@@ -40,8 +42,10 @@ sa_flocking:
   proposal: paper         # ρ ∈ U[0, 1]: the drift that moves the paper's flock
   best: paper
   share_period: 1.0       # T_share, s
-  k_w: 1.0                # 1/s (docs/method-a.md)
+  k_w: 0.5                # 1/s: filters the jumpy SA targets (docs/method-a.md §9)
   k_v: 0.003              # 1/s
   v_max: 0.05             # m/s, the plateau of the paper's Fig. 9
+  rho_min: 0.25           # m: targets closer than this keep the heading (docs/method-a.md §9)
   speed_law: paper
   idle_heading: keep      # SPEC A.5
+  obstacle_distance: surface  # the one departure from the paper: d_s from the body surface (docs/method-a.md §9)
