@@ -342,6 +342,13 @@ class Loader {
     if (f.ok && !condition) fail(f, message);
   }
 
+  /// A key that must be written (unless its section is already reported bad).
+  template <class T>
+  void require(Field<T>& f, const Section& s, std::string_view what) {
+    if (!f.given && s.ok) report(f, fmt::format("required key missing ({})", what));
+    f.ok = f.ok && f.given;
+  }
+
   // --- structure ---------------------------------------------------------
 
   /// Opens the map at `node` (absent or empty → no entries), records the marks of
@@ -590,10 +597,8 @@ void Loader::load_world(const Section& top) {
           const Section s = open(shape, "sphere", keys_of("world.obstacles[].sphere"));
           Field<Vec3> center = vector(s, "center", Vec3::Zero());
           Field<double> radius = number(s, "radius", 0.0);
-          if (!center.given && s.ok) report(center, "required key missing (sphere centre [x, y, z], m)");
-          if (!radius.given && s.ok) report(radius, "required key missing (sphere radius, m, > 0)");
-          center.ok = center.ok && center.given;
-          radius.ok = radius.ok && radius.given;
+          require(center, s, "sphere centre [x, y, z], m");
+          require(radius, s, "sphere radius, m, > 0");
           check(radius, radius.value > 0.0, "must be > 0");
           if (center.ok && radius.ok) {
             spheres.push_back(Sphere{center.value, radius.value});
@@ -603,10 +608,8 @@ void Loader::load_world(const Section& top) {
           const Section b = open(shape, "box", keys_of("world.obstacles[].box"));
           Field<Vec3> lo = vector(b, "min", Vec3::Zero());
           Field<Vec3> hi = vector(b, "max", Vec3::Zero());
-          if (!lo.given && b.ok) report(lo, "required key missing (lower corner [x, y, z], m)");
-          if (!hi.given && b.ok) report(hi, "required key missing (upper corner [x, y, z], m)");
-          lo.ok = lo.ok && lo.given;
-          hi.ok = hi.ok && hi.given;
+          require(lo, b, "lower corner [x, y, z], m");
+          require(hi, b, "upper corner [x, y, z], m");
           if (lo.ok && hi.ok) {
             check(hi, (hi.value.array() > lo.value.array()).all(),
                   fmt::format("must be > min {} on every axis", format_vec(lo.value)));
@@ -619,10 +622,8 @@ void Loader::load_world(const Section& top) {
           const Section c = open(shape, "circle", keys_of("world.obstacles[].circle"));
           Field<Vec3> center = vector(c, "center", Vec3::Zero(), true);
           Field<double> radius = number(c, "radius", 0.0);
-          if (!center.given && c.ok) report(center, "required key missing (circle centre [x, y], m)");
-          if (!radius.given && c.ok) report(radius, "required key missing (circle radius, m, > 0)");
-          center.ok = center.ok && center.given;
-          radius.ok = radius.ok && radius.given;
+          require(center, c, "circle centre [x, y], m");
+          require(radius, c, "circle radius, m, > 0");
           check(radius, radius.value > 0.0, "must be > 0");
           if (center.ok && radius.ok) {
             circles.push_back(Circle{center.value.head<2>(), radius.value});
@@ -643,19 +644,16 @@ void Loader::load_world(const Section& top) {
           const std::string kind = regular ? "regular_polygon" : "rectangle";
           const Section r = open(shape, kind, keys_of("world.obstacles[]." + kind));
           Field<Vec3> center = vector(r, "center", Vec3::Zero(), true);
-          if (!center.given && r.ok) report(center, "required key missing (centre [x, y], m)");
-          center.ok = center.ok && center.given;
+          require(center, r, "centre [x, y], m");
           Field<double> rotation = number(r, "rotation_deg", 0.0);
           Field<double> a = number(r, regular ? "circumradius" : "width", 0.0);
           Field<double> b = regular ? Field<double>{} : number(r, "height", 0.0);
           Field<long long> sides = regular ? integer(r, "sides", 0, 3, 1000) : Field<long long>{};
-          if (!a.given && r.ok) report(a, "required key missing (m, > 0)");
-          a.ok = a.ok && a.given;
+          require(a, r, "m, > 0");
           check(a, a.value > 0.0, "must be > 0");
           if (regular && !sides.given && r.ok) report(sides, "required key missing (number of sides, >= 3)");
           if (!regular) {
-            if (!b.given && r.ok) report(b, "required key missing (m, > 0)");
-            b.ok = b.ok && b.given;
+            require(b, r, "m, > 0");
             check(b, b.value > 0.0, "must be > 0");
           }
           const bool ok = center.ok && rotation.ok && a.ok && (regular ? sides.ok && sides.given : b.ok);
