@@ -72,7 +72,9 @@ TEST(MethodAScenario, DefaultsAreTheAmigoBotAndTable1) {
 
 TEST(MethodAScenario, BadValuesNameTheirKeys) {
   const std::string base = kMinimal;
-  EXPECT_NE(issues_of(base + "sa_flocking: {proposal: uniform}\n").find("sa_flocking.proposal"), std::string::npos);
+  const std::string proposal = issues_of(base + "sa_flocking: {proposal: uniform}\n");
+  EXPECT_NE(proposal.find("sa_flocking.proposal"), std::string::npos);
+  EXPECT_NE(proposal.find("(got uniform)"), std::string::npos) << proposal;
   EXPECT_NE(issues_of(base + "sa_flocking: {alpha: 1.5}\n").find("sa_flocking.alpha"), std::string::npos);
   EXPECT_NE(issues_of(base + "sa_flocking: {share_period: 0.25}\n").find("sa_flocking.share_period"),
             std::string::npos);

@@ -342,6 +342,18 @@ class Loader {
     if (f.ok && !condition) fail(f, message);
   }
 
+  /// A string that must be one of `options` (the first is not the default unless passed as it).
+  Field<std::string> choice(const Section& s, std::string_view key, std::string fallback,
+                            std::initializer_list<std::string_view> options, std::string_view note = {}) {
+    Field<std::string> f = string(s, key, std::move(fallback));
+    if (f.ok && std::find(options.begin(), options.end(), f.value) == options.end()) {
+      std::vector<std::string> quoted;
+      for (std::string_view o : options) quoted.push_back(fmt::format("'{}'", o));
+      fail(f, fmt::format("must be one of {}{}", join(quoted), note));
+    }
+    return f;
+  }
+
   /// A key that must be written (unless its section is already reported bad).
   template <class T>
   void require(Field<T>& f, const Section& s, std::string_view what) {
@@ -471,12 +483,14 @@ class Loader {
   Field<std::string> string(const Section& s, std::string_view key, std::string fallback) {
     Field<std::string> f;
     const Section::Entry* e = start(s, key, fallback, f);
-    f.text = f.value;
-    if (!e) return f;
+    if (!e) {
+      f.text = f.value;
+      return f;
+    }
     if (!e->value.IsScalar())
       wrong_type(f, e->value, "a string");
     else
-      f.value = e->value.Scalar();
+      f.text = f.value = e->value.Scalar();
     return f;
   }
 
@@ -779,17 +793,13 @@ void Loader::load_method_a(const Section& top, const Section& swarm, int count, 
   constexpr double kDeg = std::numbers::pi / 180.0;
 
   // --- robot hardware and sensors (SPEC A.1, A.2) ---------------------------
-  Field<std::string> kinematics = string(swarm, "kinematics", "unicycle");
-  if (kinematics.ok && kinematics.value != "unicycle" && kinematics.value != "holonomic")
-    fail(kinematics, "must be 'unicycle' or 'holonomic'");
+  Field<std::string> kinematics = choice(swarm, "kinematics", "unicycle", {"unicycle", "holonomic"});
   const UnicycleParams amigobot;
   Field<double> wheel_base = number(swarm, "wheel_base", amigobot.wheel_base);
   check(wheel_base, wheel_base.value > 0.0, "must be > 0");
   Field<double> wheel_max = number(swarm, "wheel_max_speed", amigobot.wheel_max_speed);
   check(wheel_max, wheel_max.value > 0.0, "must be > 0");
-  Field<std::string> sensor = string(swarm, "obstacle_sensor", "sonar_ring");
-  if (sensor.ok && sensor.value != "sonar_ring" && sensor.value != "ideal")
-    fail(sensor, "must be 'sonar_ring' or 'ideal'");
+  Field<std::string> sensor = choice(swarm, "obstacle_sensor", "sonar_ring", {"sonar_ring", "ideal"});
   Field<double> ideal_range = number(swarm, "ideal_sensor_range", 5.0);
   check(ideal_range, ideal_range.value > 0.0, "must be > 0");
   // "With full information of all the other robots" (SPEC A.2): unlimited by default.
@@ -861,28 +871,20 @@ void Loader::load_method_a(const Section& top, const Section& swarm, int count, 
   Field<double> k_v = number(sa, "k_v", d.k_v);
   check(k_v, k_v.value >= 0.0, "must be >= 0");
   p.k_v = k_v.value;
-  Field<std::string> proposal = string(sa, "proposal", "symmetric");
-  if (proposal.ok && proposal.value != "paper" && proposal.value != "symmetric")
-    fail(proposal, "must be 'paper' or 'symmetric'");
+  Field<std::string> proposal = choice(sa, "proposal", "symmetric", {"paper", "symmetric"});
   p.search.proposal = proposal.value == "paper" ? SaParams::Proposal::Paper : SaParams::Proposal::Symmetric;
-  Field<std::string> best = string(sa, "best", "true-best");
-  if (best.ok && best.value != "paper" && best.value != "true-best") fail(best, "must be 'paper' or 'true-best'");
+  Field<std::string> best = choice(sa, "best", "true-best", {"paper", "true-best"});
   p.search.best = best.value == "paper" ? SaParams::Best::Paper : SaParams::Best::TrueBest;
-  Field<std::string> speed_law = string(sa, "speed_law", "paper");
-  if (speed_law.ok && speed_law.value != "paper" && speed_law.value != "cos-scaled" && speed_law.value != "regulate")
-    fail(speed_law, "must be 'paper', 'cos-scaled' or 'regulate'");
+  Field<std::string> speed_law = choice(sa, "speed_law", "paper", {"paper", "cos-scaled", "regulate"});
   p.speed_cos_scaled = speed_law.value == "cos-scaled";
   p.speed_regulate = speed_law.value == "regulate";
   Field<double> k_regulate = number(sa, "k_regulate", d.k_regulate);
   check(k_regulate, k_regulate.value >= 0.0, "must be >= 0");
   p.k_regulate = k_regulate.value;
-  Field<std::string> idle_heading = string(sa, "idle_heading", "keep");
-  if (idle_heading.ok && idle_heading.value != "keep" && idle_heading.value != "consensus")
-    fail(idle_heading, "must be 'keep' (SPEC A.5) or 'consensus'");
+  Field<std::string> idle_heading = choice(sa, "idle_heading", "keep", {"keep", "consensus"}, " (keep: SPEC A.5)");
   p.idle_heading_consensus = idle_heading.value == "consensus";
-  Field<std::string> obstacle_distance = string(sa, "obstacle_distance", "centre");
-  if (obstacle_distance.ok && obstacle_distance.value != "centre" && obstacle_distance.value != "surface")
-    fail(obstacle_distance, "must be 'centre' (the paper) or 'surface'");
+  Field<std::string> obstacle_distance =
+      choice(sa, "obstacle_distance", "centre", {"centre", "surface"}, " (centre: the paper)");
   const bool from_surface = obstacle_distance.value == "surface";
   if (dt_ok) {
     Field<double> share = number(sa, "share_period", d.share_period);
