@@ -19,7 +19,7 @@ struct RunSummary {
   std::string scenario;
   std::uint64_t seed = 0;
   bool success = false;
-  std::string end_reason;               ///< "goal", "collision" or "time_limit"
+  std::string end_reason;               ///< "goal", "collision", "time_limit" or "leader_lost"
   int collisions = 0;
   int steps = 0;
   std::optional<double> time_to_goal;   ///< s
@@ -31,6 +31,11 @@ struct RunSummary {
   double disconnected_fraction = 0.0;   ///< fraction of steps with G disconnected
   long long messages = 0;               ///< messages delivered
   int robot_contacts = 0;               ///< robot–robot contact onsets
+  // Faults (filled when the scenario has a faults section, zero otherwise):
+  int disabled_robots = 0;              ///< robots disabled by faults during the run
+  std::optional<double> leader_lost_time;  ///< s at which the leader was disabled
+  bool followers_connected_final = true;   ///< active followers' neighbour graph connected at the end
+  double follower_spread_final = 0.0;      ///< largest distance of an active follower from their centroid at the end, m
   // Method A figures (SPEC A.6), filled for sa_flocking runs only:
   bool has_flock_metrics = false;
   std::vector<double> initial_v_alpha;  ///< V_α^i on the initial state, all other robots as neighbours

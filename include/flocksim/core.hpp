@@ -42,6 +42,7 @@ constexpr std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream) {
 inline constexpr std::uint64_t kStreamDeployment = 1ULL << 40;
 inline constexpr std::uint64_t kStreamMedium = (1ULL << 40) + 1;
 inline constexpr std::uint64_t kStreamController = 1ULL << 41;  ///< + robot id
+inline constexpr std::uint64_t kStreamSensor = 1ULL << 42;      ///< + robot id: sensor noise (faults)
 
 /// xoshiro256** generator with its own uniform and normal draws, so results
 /// are identical across standard libraries (std distributions are not).

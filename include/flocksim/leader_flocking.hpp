@@ -85,6 +85,10 @@ class KimLeader final : public Controller {
   };
   std::map<int, Heard> announces_;  // latest tree heartbeat per follower, this epoch
   std::set<int> descendants_;
+  std::vector<int> unheard_steps_;  // per robot: consecutive gathering steps without news of it
+
+  /// True unless roster_timeout_steps is set and robot i has been silent that long while gathering.
+  bool in_roster(int i) const;
 };
 
 /// A follower u_i: velocity matching (eq. 26) and Algorithms 1–2 by messages.
@@ -160,6 +164,8 @@ class KimFollower final : public Controller {
   Vec3 gathering_velocity(const Observation& obs, Decision& out);
   Vec3 travel_velocity(const Observation& obs, bool& link_lost);
   Vec3 approach(const Vec3& relative) const;
+  bool parent_silent(const Observation& obs) const;
+  Vec3 cohesion_velocity(const Observation& obs) const;
 };
 
 }  // namespace flocksim

@@ -43,10 +43,64 @@ struct RobotSpec {
   SonarRingSpec sonar_ring;        ///< ring geometry when use_sonar_ring
 };
 
+/// Loss and delay of one class of radio links.
+struct LinkQuality {
+  int delay_steps = 0;            ///< extra delay, steps, >= 0 (0: sent at k, read at k+1)
+  double loss_probability = 0.0;  ///< independent drop probability per delivery, [0, 1]
+};
+
 /// Message medium settings (SPEC B.2): delivery after 1 + delay_steps steps.
+/// Links with the leader at one end and links between two other robots may
+/// differ (faults.message_loss / faults.message_delay_steps).
 struct CommsConfig {
   int delay_steps = 0;            ///< extra delay, steps, >= 0 (0: sent at k, read at k+1)
   double loss_probability = 0.0;  ///< independent drop probability per delivery, [0, 1]
+  std::optional<LinkQuality> leader_links;  ///< overrides the above on links touching the leader
+  std::optional<LinkQuality> peer_links;    ///< overrides the above on links between two non-leaders
+
+  /// Quality of a link, by whether one of its ends is the leader.
+  LinkQuality link(bool leader_end) const {
+    const std::optional<LinkQuality>& o = leader_end ? leader_links : peer_links;
+    return o ? *o : LinkQuality{delay_steps, loss_probability};
+  }
+};
+
+/// A robot that powers off at `time`: from then on it neither moves under its
+/// own power, senses, computes nor relays (SPEC B.5 last bullet). It stays a
+/// physical body that others can sense and that the drift field carries.
+struct DisableFault {
+  int robot = 0;      ///< robot id
+  double time = 0.0;  ///< s, >= 0
+};
+
+/// The link between two robots is blocked during [from, until): no messages
+/// and no sensing either way, as with an occluder placed between them.
+struct LinkCutFault {
+  int a = 0, b = 1;          ///< robot ids, a != b
+  double from = 0.0;         ///< s
+  double until = kInfinity;  ///< s, > from
+};
+
+/// Faults and disturbances injected into a run (scenario section `faults:`).
+struct Faults {
+  std::vector<DisableFault> disable;
+  std::vector<LinkCutFault> cuts;
+  double neighbour_noise_sigma = 0.0;  ///< σ of N(0, σ²I) added to every relative-position reading, m, >= 0
+  double sonar_noise_sigma = 0.0;      ///< σ of N(0, σ²) added to every sonar range, m, >= 0
+  Vec3 drift_velocity{0, 0, 0};        ///< current at the origin, m/s
+  Eigen::Matrix3d drift_gradient = Eigen::Matrix3d::Zero();  ///< ∂v/∂p: drift(p) = velocity + G·p, 1/s
+  double leader_loss_grace = 60.0;     ///< after the leader is disabled the run goes on this long, then ends, s, >= 0
+
+  /// Drift velocity at `p`, m/s.
+  Vec3 drift(const Vec3& p) const { return drift_velocity + drift_gradient * p; }
+  /// True if any drift is set.
+  bool has_drift() const { return !drift_velocity.isZero(0.0) || !drift_gradient.isZero(0.0); }
+};
+
+/// What happens when a robot touches an obstacle.
+enum class ContactPolicy {
+  EndRun,   ///< the run ends as a collision failure (the papers)
+  Resolve,  ///< the contact is counted, the robot is pushed back to the surface and the run goes on
 };
 
 /// How initial positions are drawn (SPEC B.7).
@@ -79,6 +133,9 @@ struct LeaderFlockingParams {
   int announce_expiry_steps = 3;  ///< tree heartbeats older than this are forgotten, steps
   int tree_timeout_steps = 0;     ///< leader starts Algorithm 2 on a partial tree after this; 0 = 2N + 5
   int gather_timeout_steps = 0;   ///< leader rebuilds the tree if gathering lasts longer; 0 = 20N + 60
+  int roster_timeout_steps = 0;   ///< improvement: while gathering, a follower unheard this long is left out of eq. (2)/(3); 0 = never (paper)
+  bool parent_heartbeat = false;  ///< improvement: a tree parent whose heartbeat went stale counts as a broken link (a silent, disabled parent)
+  bool cohere_when_leader_silent = false;  ///< when the leader's commands stop, followers keep their links (F_R/2 springs) instead of stopping
 };
 
 /// Parameters of SA flocking (Method A, SPEC A.2–A.5).
@@ -108,6 +165,7 @@ struct Model {
   double dt = 1.0;                     ///< step, s, > 0
   int max_steps = 1000;                ///< time limit, steps, >= 1
   double process_noise_sigma = 0.5;    ///< σ of the N(0, σ²I) position noise per step, m, >= 0
+  ContactPolicy contact = ContactPolicy::EndRun;  ///< robot–obstacle contact handling (world.contact)
   World world;
   std::vector<RobotSpec> robots;       ///< N >= 2 robots
   CommsConfig comms;
@@ -115,6 +173,7 @@ struct Model {
   Mission mission;
   LeaderFlockingParams leader_flocking;
   SaFlockingParams sa_flocking;
+  Faults faults;
 
   /// Index of the leader robot, or -1.
   int leader_id() const;

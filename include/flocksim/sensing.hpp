@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <numbers>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "flocksim/controller.hpp"
@@ -48,17 +49,29 @@ void validate_sonar_ring(const SonarRing& ring);
 void sense_sonar_ring(const Vec3& position, double heading_rad, const SonarRing& ring, const World& world,
                       std::vector<Vec3>& out);
 
+/// Measurement noise (faults.sensor_noise): adds N(0, σ_n²I) to every relative
+/// position in `neighbours` (z untouched when `planar`; distances recomputed)
+/// and N(0, σ_s²) to the range of every echo along its direction, a range
+/// pushed below 0 reading as 0. σ in m; draws come from `rng` in reading order.
+void perturb_readings(double neighbour_sigma, double sonar_sigma, bool planar, Rng& rng,
+                      std::vector<NeighbourReading>& neighbours, std::vector<Vec3>& echoes);
+
 /// True if the graph with an edge wherever ‖p_i − p_j‖ < link_range and the
 /// segment p_i–p_j is unobstructed is connected (the initialNetworkAssumption).
 bool neighbour_graph_connected(const std::vector<Vec3>& positions, double link_range, const World& world);
 
 /// The message medium: a message sent at step k reaches every receiver within the
 /// sender's comm range with line of sight (evaluated at send time), and is read at
-/// step k + 1 + delay_steps unless lost (independent Bernoulli per delivery).
+/// step k + 1 + delay_steps unless lost (independent Bernoulli per delivery);
+/// delay and loss are those of the link's class (CommsConfig::link).
 class Medium {
  public:
   Medium(const CommsConfig& config, int robot_count, std::uint64_t seed);
 
+  /// Faults the medium honours from now on: robots flagged in `disabled` neither
+  /// send nor receive, and the (sorted, a < b) `cut` pairs cannot reach each
+  /// other. Both are owned by the caller and must outlive their use; null = none.
+  void set_faults(const std::vector<char>* disabled, const std::vector<std::pair<int, int>>* cut);
   /// Queues `outbox` of `sender`, sent at `step` from the `positions` snapshot.
   void send(int sender, std::vector<Message>& outbox, int step, const std::vector<Vec3>& positions,
             const std::vector<RobotSpec>& robots, const World& world, const SpatialGrid& grid);
@@ -77,6 +90,8 @@ class Medium {
   };
   CommsConfig config_;
   Rng rng_;
+  const std::vector<char>* disabled_ = nullptr;
+  const std::vector<std::pair<int, int>>* cut_ = nullptr;
   std::vector<Pending> pending_;          // in send order; stable partition keeps it deterministic
   std::vector<std::vector<Message>> inboxes_;
   std::vector<int> scratch_;

@@ -16,8 +16,8 @@ namespace flocksim {
 class Medium;
 
 /// Why a run ended.
-enum class EndReason { Running, Goal, Collision, TimeLimit };
-/// Lower-case name of an EndReason ("running", "goal", "collision", "time_limit").
+enum class EndReason { Running, Goal, Collision, TimeLimit, LeaderLost };
+/// Lower-case name of an EndReason ("running", "goal", "collision", "time_limit", "leader_lost").
 const char* to_string(EndReason r);
 
 /// Running per-run metrics (SPEC "Metrics"), updated after every step.
@@ -33,7 +33,9 @@ struct RunMetrics {
   int gathered_steps = 0;              ///< steps where eq. (2) held (ground truth)
   int gathering_steps = 0;             ///< steps where the leader ran Algorithm 2
   double time_to_goal = -1.0;          ///< s, -1 if the goal was not reached
-  int disconnected_steps = 0;          ///< steps where the neighbour graph G was disconnected
+  int disconnected_steps = 0;          ///< steps where the neighbour graph G was disconnected (active robots)
+  double leader_lost_time = -1.0;      ///< s at which the leader was disabled, -1 if never
+  int disabled_robots = 0;             ///< robots disabled by faults so far
 };
 
 /// Mutable state of a run: poses, controller memory, message queues, RNGs.
@@ -69,8 +71,12 @@ class Simulation {
   const std::vector<std::string>& status_columns() const { return status_columns_; }
   /// Controller status of robot i after the last step.
   std::span<const double> status(int i) const;
-  /// True if eq. (2) holds now (every follower within η·F_R of the leader).
+  /// True if eq. (2) holds now (every active follower within η·F_R of the leader).
   bool gathered_now() const;
+  /// True if robot i has been disabled by a fault.
+  bool disabled(int i) const { return disabled_[static_cast<std::size_t>(i)] != 0; }
+  /// True if the neighbour graph of the active robots (link F_R, line of sight, no cut) is connected.
+  bool active_graph_connected() const { return graph_connected(); }
   /// Number of messages delivered so far.
   long long messages_delivered() const;
 
@@ -79,6 +85,10 @@ class Simulation {
   void sense(int i, Observation& obs) const;
   void update_metrics();
   bool graph_connected() const;
+  void apply_faults();
+  void add_sensor_noise(int i, Observation& obs);
+  void resolve_contacts();
+  bool cut(int a, int b) const;
 
   const Model& model_;
   std::uint64_t seed_;
@@ -89,6 +99,9 @@ class Simulation {
   std::vector<double> speeds_;  // forward speed of the last step (odometry), m/s
   std::vector<std::unique_ptr<Controller>> controllers_;
   std::vector<Rng> noise_rngs_;
+  std::vector<Rng> sensor_rngs_;
+  std::vector<char> disabled_;
+  std::vector<std::pair<int, int>> active_cuts_;  // sorted (a < b)
   std::unique_ptr<Medium> medium_;
   SpatialGrid grid_;
   double grid_cell_ = 1.0;

@@ -1,5 +1,7 @@
 #include "flocksim/batch.hpp"
 
+#include "flocksim/sensing.hpp"
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -11,6 +13,7 @@
 
 #include "flocksim/output.hpp"
 #include "flocksim/sa_flocking.hpp"
+#include "flocksim/sensing.hpp"
 #include "flocksim/unicycle.hpp"
 
 namespace flocksim {
@@ -55,6 +58,26 @@ void fill_flock_metrics(const Simulation& sim, RunSummary& s) {
   s.spacing_error_final = spacing / n;
 }
 
+// Whether the active followers still form one connected group, and how far
+// they spread: what is left to judge when the leader is lost.
+void fill_follower_cohesion(const Simulation& sim, RunSummary& s) {
+  const Model& model = sim.model();
+  const int leader = model.leader_id();
+  std::vector<Vec3> followers;
+  for (int i = 0; i < static_cast<int>(sim.positions().size()); ++i)
+    if (i != leader && !sim.disabled(i)) followers.push_back(sim.positions()[static_cast<std::size_t>(i)]);
+  if (followers.empty()) return;
+  Vec3 centroid = Vec3::Zero();
+  for (const Vec3& p : followers) centroid += p;
+  centroid /= static_cast<double>(followers.size());
+  double spread = 0.0;
+  for (const Vec3& p : followers) spread = std::max(spread, (p - centroid).norm());
+  s.follower_spread_final = spread;
+  const double link =
+      model.controller == "sa_flocking" ? model.robots.front().comm_range : model.leader_flocking.follower_range;
+  s.followers_connected_final = neighbour_graph_connected(followers, link, model.world);
+}
+
 }  // namespace
 
 RunSummary run_once(const Scenario& scenario, std::uint64_t seed, TrajectoryWriter* log) {
@@ -96,6 +119,9 @@ RunSummary run_once(const Scenario& scenario, std::uint64_t seed, TrajectoryWrit
   s.gathering_fraction = m.gathering_steps / steps;
   s.disconnected_fraction = m.disconnected_steps / steps;
   s.messages = sim.messages_delivered();
+  s.disabled_robots = m.disabled_robots;
+  if (m.leader_lost_time >= 0.0) s.leader_lost_time = m.leader_lost_time;
+  fill_follower_cohesion(sim, s);
   s.wall_time = std::chrono::duration<double>(t1 - t0).count();
   return s;
 }

@@ -169,7 +169,12 @@ KimLeader::KimLeader(const LeaderFlockingParams& params, const RobotSpec& self, 
       robot_count_(robot_count),
       goal_(goal),
       dt_(dt),
-      guidance_(guidance_params(p_, self_, dt_)) {}  // members above are initialised first
+      guidance_(guidance_params(p_, self_, dt_)),  // members above are initialised first
+      unheard_steps_(static_cast<std::size_t>(std::max(robot_count, 0)), 0) {}
+
+bool KimLeader::in_roster(int i) const {
+  return p_.roster_timeout_steps <= 0 || unheard_steps_[static_cast<std::size_t>(i)] < p_.roster_timeout_steps;
+}
 
 void KimLeader::start_gathering(Decision& out, int step) {
   ++epoch_;
@@ -187,8 +192,17 @@ Decision KimLeader::decide(const Observation& obs) {
   const int step = obs.step;
 
   bool rebuild = false;
+  // News of a follower: any message it sent us, or its name in a heartbeat's
+  // subtree. Only silence while gathering counts (in flocking followers send
+  // nothing unprompted), so the roster shrinks only when a tree could not find it.
+  std::vector<char> heard(unheard_steps_.size(), 0);
+  auto note = [&](int id) {
+    if (id >= 0 && id < static_cast<int>(heard.size())) heard[static_cast<std::size_t>(id)] = 1;
+  };
   for (const Message& m : obs.inbox) {
+    note(m.sender);
     if (const auto* a = std::get_if<TreeAnnounceMsg>(&m.payload)) {
+      for (int id : a->descendants) note(id);
       if (a->epoch == epoch_) announces_[m.sender] = Heard{step, *a};
     } else if (const auto* r = std::get_if<RebuildRequestMsg>(&m.payload)) {
       if (gathering_ && r->epoch == epoch_) rebuild = true;  // Algorithm 2 line 10
@@ -200,9 +214,13 @@ Decision KimLeader::decide(const Observation& obs) {
   std::vector<double> distance(static_cast<std::size_t>(std::max(robot_count_, 0)), kInfinity);
   for (const NeighbourReading& n : obs.neighbours)
     if (n.id >= 0 && n.id < robot_count_) distance[static_cast<std::size_t>(n.id)] = n.distance;
+  for (std::size_t i = 0; i < heard.size(); ++i) {
+    if (heard[i]) unheard_steps_[i] = 0;
+    else if (gathering_) ++unheard_steps_[i];
+  }
   auto all_followers = [&](auto&& pred) {
     for (int i = 0; i < robot_count_; ++i)
-      if (i != self_.id && !pred(distance[static_cast<std::size_t>(i)])) return false;
+      if (i != self_.id && in_roster(i) && !pred(distance[static_cast<std::size_t>(i)])) return false;
     return true;
   };
 
@@ -231,7 +249,9 @@ Decision KimLeader::decide(const Observation& obs) {
         if (id >= 0 && id < robot_count_ && id != self_.id) descendants_.insert(id);
     }
     const int tree_timeout = p_.tree_timeout_steps > 0 ? p_.tree_timeout_steps : 2 * n + 5;
-    if (!tree_ready_ && (static_cast<int>(descendants_.size()) == n - 1 || step - gather_start_step_ >= tree_timeout))
+    int roster = 0;
+    for (int i = 0; i < n; ++i) roster += i != self_.id && in_roster(i);
+    if (!tree_ready_ && (static_cast<int>(descendants_.size()) >= roster || step - gather_start_step_ >= tree_timeout))
       tree_ready_ = true;
     if (tree_ready_) {
       // Repeated every step (followers relay it too) so a lost copy only delays a robot.
@@ -495,7 +515,7 @@ void KimFollower::repair_parent(const Observation& obs) {
   // A parent that shows up among our own descendants means a loop formed from
   // stale hop counts: break it the same way.
   if (tree_ready_ || parent_ < 0) return;
-  if (find_neighbour(obs.neighbours, parent_) && !descendants_.count(parent_)) return;
+  if (find_neighbour(obs.neighbours, parent_) && !descendants_.count(parent_) && !parent_silent(obs)) return;
   const int old_hops = hops_;
   hops_ = -1;
   parent_ = -1;
@@ -563,6 +583,7 @@ Vec3 KimFollower::gathering_velocity(const Observation& obs, Decision& out) {
   } else {
     velocity = travel_velocity(obs, link_lost);
   }
+  link_lost = link_lost || parent_silent(obs);
   // Cut off from the tree altogether (no parent, e.g. a late joiner): head for
   // the leader's estimated position rather than drift.
   if (link_lost && leader_estimate_valid_ && detached(obs)) velocity = approach(leader_estimate_);
@@ -580,6 +601,30 @@ Vec3 KimFollower::gathering_velocity(const Observation& obs, Decision& out) {
     out.outbox.push_back(broadcast(RebuildRequestMsg{epoch_, self_.id}));
   }
   return velocity;
+}
+
+bool KimFollower::parent_silent(const Observation& obs) const {
+  // A live parent heartbeats every step of a gathering; one sensed but silent
+  // for twice the expiry (loss makes single gaps common) has failed.
+  if (!p_.parent_heartbeat || parent_ < 0 || parent_ == leader_id_) return false;
+  const int patience = 2 * std::max(1, p_.announce_expiry_steps);
+  const auto it = announces_.find(parent_);
+  if (it == announces_.end()) return obs.step - epoch_start_step_ > patience;
+  return !fresh(obs.step, it->second.step, patience);
+}
+
+Vec3 KimFollower::cohesion_velocity(const Observation& obs) const {
+  // Leaderless holding: springs of rest length F_R/2 to every sensed neighbour
+  // keep links short of F_R against the process noise without piling robots up.
+  if (obs.neighbours.empty()) return Vec3::Zero();
+  const double rest = 0.5 * p_.follower_range;
+  Vec3 v = Vec3::Zero();
+  for (const NeighbourReading& n : obs.neighbours)
+    if (n.distance > 1e-9) v += (n.distance - rest) * (n.relative_position / n.distance);
+  v *= 0.5 / (dt_ * static_cast<double>(obs.neighbours.size()));
+  const double speed = v.norm();
+  if (speed > self_.max_speed) v *= self_.max_speed / speed;
+  return v;
 }
 
 bool KimFollower::in_tree(int id, const Observation& obs) const {
@@ -624,7 +669,9 @@ Decision KimFollower::decide(const Observation& obs) {
     // eq. (26): apply the leader's command of step k − 1 (read now); keep the
     // last one through short outages, then stop rather than run away blind.
     const bool recent = obs.step - last_command_step_ <= p_.command_timeout_steps + 1;
-    out.command.velocity = recent ? last_leader_velocity_ : Vec3::Zero();
+    out.command.velocity = recent                         ? last_leader_velocity_
+                           : p_.cohere_when_leader_silent ? cohesion_velocity(obs)
+                                                          : Vec3::Zero();
   } else {
     out.command.velocity = gathering_velocity(obs, out);
   }

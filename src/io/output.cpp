@@ -37,6 +37,10 @@ ordered_json to_json(const RunSummary& s) {
   j["disconnected_fraction"] = s.disconnected_fraction;
   j["messages_delivered"] = s.messages;
   j["robot_contacts"] = s.robot_contacts;
+  j["disabled_robots"] = s.disabled_robots;
+  j["leader_lost_time_s"] = number_or_null(s.leader_lost_time);
+  j["followers_connected_final"] = s.followers_connected_final;
+  j["follower_spread_final_m"] = s.follower_spread_final;
   if (s.has_flock_metrics) {
     j["initial_V_alpha"] = s.initial_v_alpha;
     j["final_V_alpha"] = s.final_v_alpha;

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -7,11 +8,19 @@ namespace flocksim {
 
 Medium::Medium(const CommsConfig& config, int robot_count, std::uint64_t seed) : config_(config), rng_(seed) {
   if (config_.delay_steps < 0) throw std::invalid_argument("Medium: delay_steps must be >= 0");
-  if (!(config_.loss_probability >= 0.0 && config_.loss_probability <= 1.0)) {
-    throw std::invalid_argument("Medium: loss_probability must be in [0, 1]");
+  for (const bool leader_end : {false, true}) {
+    const LinkQuality q = config_.link(leader_end);
+    if (q.delay_steps < 0) throw std::invalid_argument("Medium: delay_steps must be >= 0");
+    if (!(q.loss_probability >= 0.0 && q.loss_probability <= 1.0))
+      throw std::invalid_argument("Medium: loss_probability must be in [0, 1]");
   }
   if (robot_count < 0) throw std::invalid_argument("Medium: robot_count must be >= 0");
   inboxes_.resize(static_cast<std::size_t>(robot_count));
+}
+
+void Medium::set_faults(const std::vector<char>* disabled, const std::vector<std::pair<int, int>>* cut) {
+  disabled_ = disabled;
+  cut_ = cut;
 }
 
 void Medium::send(int sender, std::vector<Message>& outbox, int step, const std::vector<Vec3>& positions,
@@ -22,12 +31,24 @@ void Medium::send(int sender, std::vector<Message>& outbox, int step, const std:
       static_cast<std::size_t>(sender) >= positions.size()) {
     throw std::out_of_range("Medium::send: sender " + std::to_string(sender) + " out of range");
   }
+  auto is_disabled = [&](int j) {
+    return disabled_ && static_cast<std::size_t>(j) < disabled_->size() && (*disabled_)[static_cast<std::size_t>(j)];
+  };
+  if (is_disabled(sender)) {
+    outbox.clear();
+    return;
+  }
   const Vec3& origin = positions[static_cast<std::size_t>(sender)];
   const double range = robots[static_cast<std::size_t>(sender)].comm_range;
-  const int due = step + 1 + config_.delay_steps;
+  const bool sender_leads = robots[static_cast<std::size_t>(sender)].leader;
+  const LinkQuality peer = config_.link(sender_leads);
+  const LinkQuality to_leader = config_.link(true);
 
   auto reachable = [&](int j) {
     if (j == sender || j < 0 || j >= n || static_cast<std::size_t>(j) >= positions.size()) return false;
+    if (is_disabled(j)) return false;
+    if (cut_ && std::binary_search(cut_->begin(), cut_->end(), std::pair<int, int>(std::min(sender, j), std::max(sender, j))))
+      return false;
     const Vec3& pj = positions[static_cast<std::size_t>(j)];
     return (pj - origin).norm() < range && !world.segment_blocked(origin, pj);
   };
@@ -51,10 +72,10 @@ void Medium::send(int sender, std::vector<Message>& outbox, int step, const std:
 
   // Drawing only when loss is possible keeps the RNG sequence a function of the
   // delivery count alone, so lossless runs consume no randomness.
-  const bool lossy = config_.loss_probability > 0.0;
   auto enqueue = [&](int receiver, const Message& message) {
-    if (lossy && rng_.uniform() < config_.loss_probability) return;
-    pending_.push_back(Pending{due, receiver, message});
+    const LinkQuality& q = robots[static_cast<std::size_t>(receiver)].leader ? to_leader : peer;
+    if (q.loss_probability > 0.0 && rng_.uniform() < q.loss_probability) return;
+    pending_.push_back(Pending{step + 1 + q.delay_steps, receiver, message});
   };
 
   for (Message& message : outbox) {

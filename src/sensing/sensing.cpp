@@ -118,6 +118,25 @@ void sense_sonar_ring(const Vec3& position, double heading_rad, const SonarRing&
   sense_ring(position, heading_rad, ring, world, out);
 }
 
+void perturb_readings(double neighbour_sigma, double sonar_sigma, bool planar, Rng& rng,
+                      std::vector<NeighbourReading>& neighbours, std::vector<Vec3>& echoes) {
+  if (neighbour_sigma > 0.0) {
+    for (NeighbourReading& r : neighbours) {
+      const double nx = rng.normal(), ny = rng.normal(), nz = rng.normal();
+      r.relative_position += neighbour_sigma * Vec3(nx, ny, planar ? 0.0 : nz);
+      r.distance = r.relative_position.norm();
+    }
+  }
+  if (sonar_sigma > 0.0) {
+    // Noise on the range, not the bearing: a sonar's angle is its mounting.
+    for (Vec3& e : echoes) {
+      const double range = e.norm();
+      const double noisy = std::max(0.0, range + sonar_sigma * rng.normal());
+      e = range > 1e-12 ? Vec3(e * (noisy / range)) : Vec3::Zero();
+    }
+  }
+}
+
 bool neighbour_graph_connected(const std::vector<Vec3>& positions, double link_range, const World& world) {
   const int n = static_cast<int>(positions.size());
   if (n <= 1) return true;

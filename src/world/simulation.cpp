@@ -17,6 +17,7 @@ const char* to_string(EndReason r) {
     case EndReason::Goal: return "goal";
     case EndReason::Collision: return "collision";
     case EndReason::TimeLimit: return "time_limit";
+    case EndReason::LeaderLost: return "leader_lost";
   }
   return "unknown";
 }
@@ -62,12 +63,22 @@ void Simulation::init(std::vector<Vec3> initial_positions) {
   decisions_.resize(n);
   controllers_.clear();
   noise_rngs_.clear();
+  sensor_rngs_.clear();
+  disabled_.assign(n, 0);
+  active_cuts_.clear();
+  for (const DisableFault& f : model_.faults.disable)
+    if (f.robot < 0 || f.robot >= n) throw std::invalid_argument("Simulation: faults.disable names robot " + std::to_string(f.robot));
+  for (const LinkCutFault& c : model_.faults.cuts)
+    if (c.a < 0 || c.a >= n || c.b < 0 || c.b >= n || c.a == c.b)
+      throw std::invalid_argument("Simulation: faults.cuts names a bad robot pair");
   for (int i = 0; i < n; ++i) {
     controllers_.push_back(info->create(model_, i, derive_seed(seed_, kStreamController + i)));
     noise_rngs_.emplace_back(derive_seed(seed_, static_cast<std::uint64_t>(i)));
+    sensor_rngs_.emplace_back(derive_seed(seed_, kStreamSensor + static_cast<std::uint64_t>(i)));
     controllers_.back()->status(std::span<double>(status_).subspan(i * status_columns_.size(), status_columns_.size()));
   }
   medium_ = std::make_unique<Medium>(model_.comms, n, derive_seed(seed_, kStreamMedium));
+  medium_->set_faults(&disabled_, &active_cuts_);
 
   // Cells as large as the shortest sensing range: a follower's query then
   // touches 27 cells; the leader's longer range touches a few more.
@@ -77,6 +88,7 @@ void Simulation::init(std::vector<Vec3> initial_positions) {
   grid_.build(positions_, grid_cell_);
   step_ = 0;
   metrics_ = RunMetrics{};
+  apply_faults();
   update_metrics();
 }
 
@@ -97,6 +109,8 @@ void Simulation::sense(int i, Observation& obs) const {
   obs.heading = spec.kinematics == Kinematics::Unicycle ? std::optional<double>(headings_[i]) : std::nullopt;
   obs.speed = speeds_[i];
   sense_neighbours(i, spec.sensing_range, positions_, model_.world, grid_, scratch_, obs.neighbours);
+  if (!active_cuts_.empty())
+    std::erase_if(obs.neighbours, [&](const NeighbourReading& r) { return cut(i, r.id); });
   if (spec.use_sonar_ring)
     sense_sonar_ring(positions_[i], headings_[i], spec.sonar_ring, model_.world, obs.obstacle_echoes);
   else if (spec.sonar_range > 0.0)
@@ -106,33 +120,79 @@ void Simulation::sense(int i, Observation& obs) const {
   obs.inbox = medium_->inbox(i);
 }
 
+bool Simulation::cut(int a, int b) const {
+  return std::binary_search(active_cuts_.begin(), active_cuts_.end(), std::pair<int, int>(std::min(a, b), std::max(a, b)));
+}
+
+void Simulation::apply_faults() {
+  const double t = time();
+  const int leader = model_.leader_id();
+  for (const DisableFault& f : model_.faults.disable) {
+    if (t < f.time || disabled_[static_cast<std::size_t>(f.robot)]) continue;
+    disabled_[static_cast<std::size_t>(f.robot)] = 1;
+    ++metrics_.disabled_robots;
+    velocities_[static_cast<std::size_t>(f.robot)] = Vec3::Zero();
+    speeds_[static_cast<std::size_t>(f.robot)] = 0.0;
+    if (f.robot == leader) metrics_.leader_lost_time = t;
+  }
+  active_cuts_.clear();
+  for (const LinkCutFault& c : model_.faults.cuts)
+    if (t >= c.from && t < c.until) active_cuts_.emplace_back(std::min(c.a, c.b), std::max(c.a, c.b));
+  std::sort(active_cuts_.begin(), active_cuts_.end());
+  active_cuts_.erase(std::unique(active_cuts_.begin(), active_cuts_.end()), active_cuts_.end());
+}
+
+void Simulation::add_sensor_noise(int i, Observation& obs) {
+  const Faults& f = model_.faults;
+  if (f.neighbour_noise_sigma <= 0.0 && f.sonar_noise_sigma <= 0.0) return;
+  perturb_readings(f.neighbour_noise_sigma, f.sonar_noise_sigma,
+                   model_.robots[static_cast<std::size_t>(i)].kinematics == Kinematics::Unicycle,
+                   sensor_rngs_[static_cast<std::size_t>(i)], obs.neighbours, obs.obstacle_echoes);
+}
+
 void Simulation::step() {
   if (finished()) return;
   const int n = static_cast<int>(positions_.size());
 
   // 1. Deliver what is due now, then sense: every observation is taken from
-  //    the same snapshot of positions (grid_ indexes positions_).
+  //    the same snapshot of positions (grid_ indexes positions_). A disabled
+  //    robot senses, decides and sends nothing.
   medium_->deliver(step_);
-  for (int i = 0; i < n; ++i) sense(i, observations_[i]);
+  for (int i = 0; i < n; ++i) {
+    if (disabled_[static_cast<std::size_t>(i)]) continue;
+    sense(i, observations_[i]);
+    add_sensor_noise(i, observations_[i]);
+  }
 
   // 2. Decide: all controllers from the same snapshot, in id order.
-  for (int i = 0; i < n; ++i) decisions_[i] = controllers_[i]->decide(observations_[i]);
+  for (int i = 0; i < n; ++i)
+    decisions_[i] = disabled_[static_cast<std::size_t>(i)] ? Decision{} : controllers_[i]->decide(observations_[i]);
 
   // 3. Messages enter the medium now (range and line of sight at send time)
   //    and are read at step k + 1 + delay.
   for (int i = 0; i < n; ++i)
     medium_->send(i, decisions_[i].outbox, step_, positions_, model_.robots, model_.world, grid_);
 
-  // 4. Integrate u(k+1) = u(k) + dt·s·c + n, n ~ N(0, σ²I) (eqs. 1, 25).
+  // 4. Integrate u(k+1) = u(k) + dt·s·c + n, n ~ N(0, σ²I) (eqs. 1, 25), plus
+  //    dt times the drift field at u(k). A disabled robot only drifts.
   const double sigma = model_.process_noise_sigma;
+  const bool drift = model_.faults.has_drift();
   for (int i = 0; i < n; ++i) {
     const RobotSpec& spec = model_.robots[i];
     const Command& cmd = decisions_[i].command;
-    Vec3 noise = Vec3::Zero();
+    Vec3 carried = drift ? Vec3(model_.dt * model_.faults.drift(positions_[i])) : Vec3::Zero();
+    if (spec.kinematics == Kinematics::Unicycle) carried.z() = 0.0;
+    if (disabled_[static_cast<std::size_t>(i)]) {
+      positions_[i] += carried;
+      velocities_[i] = Vec3::Zero();
+      speeds_[i] = 0.0;
+      continue;
+    }
+    Vec3 noise = carried;
     if (sigma > 0.0) {
       Rng& rng = noise_rngs_[i];
       const double nx = rng.normal(), ny = rng.normal(), nz = rng.normal();
-      noise = sigma * Vec3(nx, ny, spec.kinematics == Kinematics::Unicycle ? 0.0 : nz);
+      noise += sigma * Vec3(nx, ny, spec.kinematics == Kinematics::Unicycle ? 0.0 : nz);
     }
     if (spec.kinematics == Kinematics::Unicycle) {
       if (!std::isfinite(cmd.forward_speed) || !std::isfinite(cmd.turn_rate))
@@ -163,10 +223,80 @@ void Simulation::step() {
     controllers_[i]->status(std::span<double>(status_).subspan(i * status_columns_.size(), status_columns_.size()));
   }
 
-  // 5. Metrics on the new state.
+  // 5. Contacts, faults due at the new time, metrics on the new state.
   ++step_;
   grid_.build(positions_, grid_cell_);
+  if (model_.contact == ContactPolicy::Resolve) resolve_contacts();
+  apply_faults();
   update_metrics();
+}
+
+namespace {
+// Bodies within this of touching count as in contact: Resolve leaves them
+// exactly touching, and rounding must not hide that contact.
+constexpr double kContactSlop = 1e-9;  // m
+
+// Outward unit normal of the obstacle surface nearest p (gradient of the
+// signed distance by central differences: defined inside, outside and on the
+// surface alike, where the closest point alone gives no direction).
+Vec3 surface_normal(const World& world, const Vec3& p, bool planar) {
+  const double h = 1e-6 * std::max(1.0, p.cwiseAbs().maxCoeff());
+  Vec3 g = Vec3::Zero();
+  for (int k = 0; k < (planar ? 2 : 3); ++k) {
+    Vec3 e = Vec3::Zero();
+    e[k] = h;
+    g[k] = world.clearance(p + e) - world.clearance(p - e);
+  }
+  const double norm = g.norm();
+  if (norm > 1e-300 && std::isfinite(norm)) return g / norm;
+  return planar ? Vec3(1, 0, 0) : Vec3(0, 0, 1);
+}
+}  // namespace
+
+void Simulation::resolve_contacts() {
+  // Position-level contact resolution (a projection, as in position-based
+  // dynamics): robots pressed together are pushed apart symmetrically, then
+  // every robot is pushed out of the obstacles to touch their surface. A few
+  // passes settle robots wedged between obstacles and neighbours.
+  const int n = static_cast<int>(positions_.size());
+  double max_body = 0.0;
+  for (const RobotSpec& r : model_.robots) max_body = std::max(max_body, r.body_radius);
+  for (int pass = 0; pass < 4; ++pass) {
+    bool moved = false;
+    if (max_body > 0.0) {
+      for (int i = 0; i < n; ++i) {
+        scratch_.clear();
+        grid_.query(positions_[i], 2.0 * max_body, scratch_);
+        for (int j : scratch_) {
+          if (j <= i) continue;
+          const double touch = model_.robots[i].body_radius + model_.robots[j].body_radius;
+          Vec3 d = positions_[j] - positions_[i];
+          if (model_.robots[i].kinematics == Kinematics::Unicycle) d.z() = 0.0;
+          const double dist = d.norm();
+          if (dist >= touch) continue;
+          // Coincident robots have no separating direction: a fixed one from
+          // the ids keeps the result deterministic and finite.
+          const Vec3 u = dist > 1e-12 ? Vec3(d / dist) : Vec3(std::cos(i + 0.5 * j), std::sin(i + 0.5 * j), 0.0);
+          const Vec3 push = 0.5 * (touch - dist) * u;
+          positions_[i] -= push;
+          positions_[j] += push;
+          moved = true;
+        }
+      }
+    }
+    for (int i = 0; i < n; ++i) {
+      const double r = model_.robots[i].body_radius;
+      const bool planar = model_.robots[i].kinematics == Kinematics::Unicycle;
+      for (int k = 0; k < 3; ++k) {
+        const double c = model_.world.clearance(positions_[i]);
+        if (!(c < r)) break;
+        positions_[i] += (r - c + kContactSlop * 0.5) * surface_normal(model_.world, positions_[i], planar);
+        moved = true;
+      }
+    }
+    if (!moved) break;
+    grid_.build(positions_, grid_cell_);
+  }
 }
 
 void Simulation::run() {
@@ -178,30 +308,34 @@ bool Simulation::gathered_now() const {
   if (leader < 0) return false;
   const double radius = model_.leader_flocking.eta * model_.leader_flocking.follower_range;
   for (int i = 0; i < static_cast<int>(positions_.size()); ++i)
-    if (i != leader && (positions_[i] - positions_[leader]).norm() >= radius) return false;
+    if (i != leader && !disabled_[static_cast<std::size_t>(i)] && (positions_[i] - positions_[leader]).norm() >= radius)
+      return false;
   return true;
 }
 
 bool Simulation::graph_connected() const {
   const int n = static_cast<int>(positions_.size());
-  if (n <= 1) return true;
   const double link = model_.leader_flocking.follower_range;
-  std::vector<char> seen(n, 0);
-  std::vector<int> queue{0};
-  seen[0] = 1;
+  // Disabled robots are not part of G: they relay nothing.
+  std::vector<char> seen(disabled_.begin(), disabled_.end());
+  const int active = n - static_cast<int>(std::count(seen.begin(), seen.end(), 1));
+  if (active <= 1) return true;
+  const int start = static_cast<int>(std::find(seen.begin(), seen.end(), 0) - seen.begin());
+  std::vector<int> queue{start};
+  seen[start] = 1;
   int reached = 1;
   for (std::size_t head = 0; head < queue.size(); ++head) {
     const int u = queue[head];
     scratch_.clear();
     grid_.query(positions_[u], link, scratch_);
     for (int v : scratch_) {
-      if (seen[v] || model_.world.segment_blocked(positions_[u], positions_[v])) continue;
+      if (seen[v] || cut(u, v) || model_.world.segment_blocked(positions_[u], positions_[v])) continue;
       seen[v] = 1;
       ++reached;
       queue.push_back(v);
     }
   }
-  return reached == n;
+  return reached == active;
 }
 
 void Simulation::update_metrics() {
@@ -213,9 +347,15 @@ void Simulation::update_metrics() {
   double step_min = kInfinity;
   bool collided = false;
   for (int i = 0; i < n; ++i) {
+    // A disabled robot is debris: the drift may press it against a rock, which
+    // says nothing about the controllers, so it is left out of the clearance.
+    if (disabled_[static_cast<std::size_t>(i)]) {
+      in_contact_[i] = false;
+      continue;
+    }
     const double c = model_.world.clearance(positions_[i]) - model_.robots[i].body_radius;
     step_min = std::min(step_min, c);
-    const bool contact = c <= 0.0;
+    const bool contact = c <= kContactSlop;
     if (contact && !in_contact_[i]) {
       ++m.collisions;
       if (m.first_collision_time < 0.0) m.first_collision_time = time();
@@ -236,7 +376,7 @@ void Simulation::update_metrics() {
       if (j <= i) continue;
       const double d = (positions_[i] - positions_[j]).norm();
       m.min_interrobot = std::min(m.min_interrobot, d);
-      if (d < model_.robots[i].body_radius + model_.robots[j].body_radius) contacts.emplace_back(i, j);
+      if (d < model_.robots[i].body_radius + model_.robots[j].body_radius + kContactSlop) contacts.emplace_back(i, j);
     }
   }
   std::sort(contacts.begin(), contacts.end());
@@ -252,12 +392,19 @@ void Simulation::update_metrics() {
     if (!graph_connected()) ++m.disconnected_steps;
   }
 
-  // End conditions, in order of precedence: a collision ends the run as a failure (the paper).
-  if (collided) {
+  // End conditions, in order of precedence: a collision ends the run as a
+  // failure (the paper) unless contacts are resolved; a lost leader ends it
+  // after the grace period, with its own reason, whatever else happens first.
+  if (collided && model_.contact == ContactPolicy::EndRun) {
     m.end = EndReason::Collision;
     return;
   }
   const int leader = model_.leader_id();
+  if (m.leader_lost_time >= 0.0) {
+    if (time() >= m.leader_lost_time + model_.faults.leader_loss_grace - 1e-9 || step_ >= model_.max_steps)
+      m.end = EndReason::LeaderLost;
+    return;
+  }
   if (model_.mission.goal && leader >= 0 &&
       (positions_[leader] - *model_.mission.goal).norm() <= model_.mission.goal_tolerance) {
     m.end = EndReason::Goal;
