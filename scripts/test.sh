@@ -9,5 +9,5 @@ bash scripts/build.sh ci --test
 ctest --preset ci -j "$(nproc)"
 if [ "${FLOCKSIM_SKIP_SANITIZERS:-0}" != "1" ]; then
   bash scripts/build.sh asan --test
-  ctest --preset asan -j "$(nproc)" -LE browser
+  ctest --preset asan -j "$(nproc)" -LE "browser|soak"
 fi

@@ -17,6 +17,7 @@ set(FLOCKSIM_TEST_SUITES
   test_method_a
   test_plot
   test_faults
+  test_soak
 )
 foreach(suite IN LISTS FLOCKSIM_TEST_SUITES)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}.cpp)
@@ -28,7 +29,13 @@ foreach(suite IN LISTS FLOCKSIM_TEST_SUITES)
       FLOCKSIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
       FLOCKSIM_CLI="$<TARGET_FILE:flocksim_cli>")
     target_compile_options(${suite} PRIVATE -Wall -Wextra $<$<BOOL:${FLOCKSIM_WARNINGS_AS_ERRORS}>:-Werror>)
-    gtest_discover_tests(${suite} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+    # The soak runs 10^6 robot-steps per method: too slow under the sanitizers,
+    # whose pass excludes the `soak` label.
+    if(suite STREQUAL "test_soak")
+      gtest_discover_tests(${suite} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS soak)
+    else()
+      gtest_discover_tests(${suite} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+    endif()
   endif()
 endforeach()
 foreach(cli_suite IN ITEMS test_cli test_plot)

@@ -51,8 +51,10 @@ struct RunSummary {
 /// V_α^i of eq. (6) for every robot at `positions`, with all other robots as neighbours (SPEC A.3).
 std::vector<double> flock_v_alpha(const std::vector<Vec3>& positions, double desired_spacing);
 
-/// Runs one simulation of `scenario` with `seed`; logs every step to `log` if given.
-RunSummary run_once(const Scenario& scenario, std::uint64_t seed, TrajectoryWriter* log = nullptr);
+/// Runs one simulation of `scenario` with `seed`; logs every step to `log` if
+/// given and calls `on_step` (if set) on the initial state and after every step.
+RunSummary run_once(const Scenario& scenario, std::uint64_t seed, TrajectoryWriter* log = nullptr,
+                    const std::function<void(const Simulation&)>& on_step = {});
 
 /// Seed of run `index` of a batch seeded `seed` (what per_run reports).
 std::uint64_t batch_run_seed(std::uint64_t seed, int index);

@@ -80,7 +80,8 @@ void fill_follower_cohesion(const Simulation& sim, RunSummary& s) {
 
 }  // namespace
 
-RunSummary run_once(const Scenario& scenario, std::uint64_t seed, TrajectoryWriter* log) {
+RunSummary run_once(const Scenario& scenario, std::uint64_t seed, TrajectoryWriter* log,
+                    const std::function<void(const Simulation&)>& on_step) {
   const auto t0 = std::chrono::steady_clock::now();
   Simulation sim(scenario.model, seed, draw_deployment(scenario, seed));
   const bool flock_metrics = scenario.model.controller == "sa_flocking";
@@ -88,9 +89,11 @@ RunSummary run_once(const Scenario& scenario, std::uint64_t seed, TrajectoryWrit
   if (flock_metrics)
     initial_v_alpha = flock_v_alpha(sim.positions(), scenario.model.sa_flocking.search.desired_spacing);
   if (log) log->write(sim);
+  if (on_step) on_step(sim);
   while (!sim.finished()) {
     sim.step();
     if (log) log->write(sim);
+    if (on_step) on_step(sim);
   }
   const auto t1 = std::chrono::steady_clock::now();
 

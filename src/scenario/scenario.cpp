@@ -1228,7 +1228,9 @@ void Loader::load(const YAML::Node& root) {
   derive(half_width, follower_range.value / 2.0, follower_range.ok);
   check(half_width, half_width.value > 0.0, "must be > 0");
   Field<long long> max_redraws = integer(deployment, "max_redraws", 1000, 1);
-  check_clear(leader_start, body_radius.value, body_radius.ok);
+  // A default start or goal is checked only where it is used: Method A has no
+  // leader and no goal, so its world may well cover the origin.
+  if (leader_start.given || !method_a) check_clear(leader_start, body_radius.value, body_radius.ok);
   load_positions(deployment, static_cast<int>(count.value), count.ok, body_radius.value, body_radius.ok);
   model.deployment.leader_position = leader_start.value;
   model.deployment.follower_half_width = half_width.value;
@@ -1258,7 +1260,7 @@ void Loader::load(const YAML::Node& root) {
   Field<Vec3> goal = vector(mission, "goal", Vec3::Zero());
   if (!goal.given && mission.ok && controller.ok && controller.value == "leader_flocking")
     add_at("mission.goal", "required when controller is leader_flocking (the leader's goal D, [x, y, z] in m)");
-  check_clear(goal, body_radius.value, body_radius.ok);
+  if (goal.given) check_clear(goal, body_radius.value, body_radius.ok);
   if (goal.given && goal.ok) model.mission.goal = goal.value;
   Field<double> tolerance = number(mission, "goal_tolerance", 0.0);
   derive(tolerance, leader_max_speed.value * dt.value, leader_max_speed.ok && dt.ok);
