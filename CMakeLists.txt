@@ -42,6 +42,7 @@ add_library(flocksim
   src/world/unicycle.cpp
   src/scenario/scenario.cpp
   src/scenario/deployment.cpp
+  src/scenario/overrides.cpp
   src/batch/batch.cpp
   src/batch/statistics.cpp
   src/io/output.cpp

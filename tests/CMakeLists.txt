@@ -16,6 +16,7 @@ set(FLOCKSIM_TEST_SUITES
   test_cli
   test_method_a
   test_plot
+  test_overrides
 )
 foreach(suite IN LISTS FLOCKSIM_TEST_SUITES)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}.cpp)

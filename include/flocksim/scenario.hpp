@@ -19,7 +19,8 @@ struct ScenarioIssue {
   int column = 0;        ///< 1-based, 0 if unknown
   std::string key_path;  ///< e.g. "swarm.follower_range" or "world.obstacles[2].radius"
   std::string message;   ///< what was expected and what was found
-  /// "file:line:column: key_path: message".
+  std::string option{};  ///< the command-line option that gave the value ("--set", "--param"); empty: from the file
+  /// "file:line:column: key_path: message", or "option key_path: message" for an overridden value.
   std::string str() const;
 };
 
@@ -38,16 +39,42 @@ struct Scenario {
   std::string path;                 ///< file it came from ("<string>" for text)
   Model model;
   std::uint64_t seed = 1;           ///< default run seed (`seed:`), overridden by --seed
-  std::map<std::string, std::pair<int, int>> marks;  ///< key path → (line, column)
+  std::map<std::string, std::pair<int, int>> marks;  ///< key path → (line, column), for keys written in the file
+  std::vector<std::string> overridden;  ///< key paths set or created by overrides; issues at or below them say "--set"
 
   /// An issue located at `key_path` (falls back to its nearest located parent).
   ScenarioIssue issue_at(const std::string& key_path, std::string message) const;
 };
 
+/// One `--set KEY=VALUE`: replaces (or adds) one key of a scenario file before it is loaded.
+struct ScenarioOverride {
+  std::string key_path;  ///< dotted path as in issues, e.g. "swarm.count" or "world.obstacles[0].sphere.radius"
+  std::string value;     ///< YAML flow text, parsed with YAML::Load: "12", "abc", "[10, 0, 0]", "{radius: 2}"
+};
+
+/// Splits "KEY=VALUE" at its first '='; throws std::invalid_argument without '=' or with an empty KEY.
+ScenarioOverride parse_override(std::string_view text);
+/// "KEY=VALUE", as parse_override() reads it.
+std::string to_string(const ScenarioOverride& o);
+
 /// Loads and validates a scenario file; throws ScenarioError listing every problem.
 Scenario load_scenario_file(const std::string& path);
+/// Same, with `overrides` applied in order to the parsed file: maps along a key
+/// path are created when missing, list indexes must exist. A problem with an
+/// overridden value is reported as "--set KEY: ..." instead of a file position.
+Scenario load_scenario_file(const std::string& path, const std::vector<ScenarioOverride>& overrides);
 /// Same, from YAML text; `name` is used as the file name in messages.
 Scenario load_scenario_text(std::string_view yaml, const std::string& name = "<string>");
+/// Same, from YAML text, with `overrides` applied as by load_scenario_file.
+Scenario load_scenario_text(std::string_view yaml, const std::string& name,
+                            const std::vector<ScenarioOverride>& overrides);
+/// The scenario a run with `overrides` used, as YAML text that loads to the same
+/// scenario without them: `yaml` verbatim when there are none, otherwise the
+/// overridden document under a comment listing the overrides. Throws as load_scenario_text.
+std::string effective_scenario_yaml(std::string_view yaml, const std::string& name,
+                                    const std::vector<ScenarioOverride>& overrides);
+/// The text of a scenario file; throws ScenarioError ("cannot open file") at `path`.
+std::string read_scenario_file(const std::string& path);
 
 /// A scenario shipped with flocksim.
 struct ShippedScenario {

@@ -28,6 +28,7 @@
 #include "flocksim/registry.hpp"
 #include "flocksim/sensing.hpp"
 #include "flocksim/unicycle.hpp"
+#include "loader.hpp"
 
 namespace flocksim {
 
@@ -35,6 +36,8 @@ namespace flocksim {
 // Issues and errors
 
 std::string ScenarioIssue::str() const {
+  // An overridden value has no place in the file: name the command-line option instead.
+  if (!option.empty()) return key_path.empty() ? option + ": " + message : fmt::format("{} {}: {}", option, key_path, message);
   std::string out = file;
   if (line > 0) {
     out += fmt::format(":{}", line);
@@ -65,6 +68,10 @@ ScenarioError::ScenarioError(std::vector<ScenarioIssue> issues)
 
 ScenarioIssue Scenario::issue_at(const std::string& key_path, std::string message) const {
   ScenarioIssue issue{path, 0, 0, key_path, std::move(message)};
+  if (detail::under_override(overridden, key_path)) {
+    issue.option = "--set";
+    return issue;
+  }
   // Walk up "a.b[2].c" → "a.b[2]" → "a.b" → "a" until some level was written
   // in the file; defaulted keys are thus reported at the section that lacks them.
   std::string probe = key_path;
@@ -1162,13 +1169,27 @@ YAML::Node parse(std::string_view text, const std::string& file) {
 // ---------------------------------------------------------------------------
 // Public entry points
 
-Scenario load_scenario_text(std::string_view yaml, const std::string& name) {
+namespace detail {
+
+YAML::Node parse_scenario_yaml(std::string_view text, const std::string& file) { return parse(text, file); }
+
+Scenario load_scenario_node(const YAML::Node& root, const std::string& file, std::vector<std::string> overridden) {
   Scenario scenario;
-  scenario.path = name;
-  const YAML::Node root = parse(yaml, name);
+  scenario.path = file;
+  scenario.overridden = std::move(overridden);
   Loader loader(scenario);
   loader.load(root);
   std::vector<ScenarioIssue>& issues = loader.issues();
+  // Overridden nodes carry marks into the --set text (or none), not into the
+  // file: issues there are located at the option, and their marks are dropped.
+  if (!scenario.overridden.empty()) {
+    for (ScenarioIssue& issue : issues) {
+      if (!under_override(scenario.overridden, issue.key_path)) continue;
+      issue.option = "--set";
+      issue.line = issue.column = 0;
+    }
+    std::erase_if(scenario.marks, [&](const auto& m) { return under_override(scenario.overridden, m.first); });
+  }
   if (!issues.empty()) {
     // File order reads best; issues without a position (keys missing from a
     // missing section) go last.
@@ -1181,15 +1202,23 @@ Scenario load_scenario_text(std::string_view yaml, const std::string& name) {
   return scenario;
 }
 
-Scenario load_scenario_file(const std::string& path) {
+}  // namespace detail
+
+Scenario load_scenario_text(std::string_view yaml, const std::string& name) {
+  return detail::load_scenario_node(parse(yaml, name), name, {});
+}
+
+std::string read_scenario_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::error_code ec;
   if (!in || std::filesystem::is_directory(path, ec)) throw ScenarioError({ScenarioIssue{path, 0, 0, "", "cannot open file"}});
   std::ostringstream text;
   text << in.rdbuf();
   if (in.bad()) throw ScenarioError({ScenarioIssue{path, 0, 0, "", "cannot read file"}});
-  return load_scenario_text(text.str(), path);
+  return text.str();
 }
+
+Scenario load_scenario_file(const std::string& path) { return load_scenario_text(read_scenario_file(path), path); }
 
 std::string shipped_scenario_dir() {
   if (const char* dir = std::getenv("FLOCKSIM_SCENARIO_DIR"); dir && *dir) return dir;
