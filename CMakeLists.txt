@@ -45,6 +45,7 @@ add_library(flocksim
   src/scenario/overrides.cpp
   src/batch/batch.cpp
   src/batch/statistics.cpp
+  src/batch/sweep.cpp
   src/io/output.cpp
 )
 add_library(flocksim::flocksim ALIAS flocksim)

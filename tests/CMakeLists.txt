@@ -17,6 +17,7 @@ set(FLOCKSIM_TEST_SUITES
   test_method_a
   test_plot
   test_overrides
+  test_sweep
 )
 foreach(suite IN LISTS FLOCKSIM_TEST_SUITES)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}.cpp)
@@ -31,7 +32,7 @@ foreach(suite IN LISTS FLOCKSIM_TEST_SUITES)
     gtest_discover_tests(${suite} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
   endif()
 endforeach()
-foreach(cli_suite IN ITEMS test_cli test_plot)
+foreach(cli_suite IN ITEMS test_cli test_plot test_sweep)
   if(TARGET ${cli_suite})
     add_dependencies(${cli_suite} flocksim_cli)
   endif()

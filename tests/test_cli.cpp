@@ -32,7 +32,7 @@ std::vector<fs::path> bad_files() {
 }  // namespace
 
 TEST(Cli, HelpOnEverySubcommand) {
-  for (const char* sub : {"", "run", "mc", "plot", "view", "validate", "list"}) {
+  for (const char* sub : {"", "run", "mc", "sweep", "plot", "view", "validate", "list"}) {
     const auto r = run_cli(std::string(sub) + " --help");
     EXPECT_EQ(r.exit_code, 0) << sub;
     EXPECT_NE(r.output.find("Usage"), std::string::npos) << sub << ": " << r.output;
@@ -149,4 +149,67 @@ TEST(Cli, ViewWritesASelfContainedReplayOrExitsTwo) {
   const auto bad = run_cli("view " + empty.string());
   EXPECT_EQ(bad.exit_code, 2) << bad.output;
   EXPECT_NE(bad.output.find(empty.string()), std::string::npos) << bad.output;
+}
+
+TEST(Cli, SetOverridesAKeyAndTheRunDirKeepsTheEffectiveScenario) {
+  const auto out = flocksim::test_util::fresh_dir("cli_set_run");
+  const auto r = run_cli("run " + kScenario2 + " --set swarm.count=7 --set 'mission.goal=[150, 150, 100]' --seed 4 --out " +
+                         out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string copy = flocksim::test_util::read_file((out / "scenario.yaml").string());
+  EXPECT_EQ(copy.rfind("# The scenario " + kScenario2 + " with these overrides applied, in order:\n"
+                       "#   --set swarm.count=7\n"
+                       "#   --set mission.goal=[150, 150, 100]\n",
+                       0),
+            0u)
+      << copy;
+  const auto summary = nlohmann::json::parse(flocksim::test_util::read_file((out / "summary.json").string()));
+  const std::string csv = flocksim::test_util::read_file((out / "trajectory.csv").string());
+  EXPECT_NE(csv.find("\n0,0.000,6,1,"), std::string::npos) << "robot 6 is the leader of 7";
+
+  // The copy alone repeats the run exactly.
+  const auto again = flocksim::test_util::fresh_dir("cli_set_rerun");
+  ASSERT_EQ(run_cli("run " + (out / "scenario.yaml").string() + " --seed 4 --out " + again.string()).exit_code, 0);
+  auto a = summary, b = nlohmann::json::parse(flocksim::test_util::read_file((again / "summary.json").string()));
+  a.erase("wall_time_s");
+  b.erase("wall_time_s");
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(flocksim::test_util::read_file((again / "trajectory.csv").string()), csv);
+}
+
+TEST(Cli, SetErrorsNameTheOverrideAndAreExitTwo) {
+  const auto bad = run_cli("validate " + kScenario2 + " --set swarm.count=abc");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("error: --set swarm.count: expected an integer, got 'abc'"), std::string::npos)
+      << bad.output;
+  const auto unknown = run_cli("validate " + kScenario2 + " --set leader_flocking.etta=0.5");
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_NE(unknown.output.find("--set leader_flocking.etta: unknown key 'etta' (did you mean 'eta'?)"),
+            std::string::npos)
+      << unknown.output;
+  for (const char* malformed : {"nokey", "=5"}) {
+    const auto r = run_cli("validate " + kScenario2 + " --set " + malformed);
+    EXPECT_EQ(r.exit_code, 2) << malformed;
+    EXPECT_NE(r.output.find("expected KEY=VALUE"), std::string::npos) << r.output;
+  }
+  const auto out = flocksim::test_util::fresh_dir("cli_set_bad_run");
+  const auto run = run_cli("run " + kScenario2 + " --set comms.loss_probability=2 --out " + out.string());
+  EXPECT_EQ(run.exit_code, 2);
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+  const auto ok = run_cli("validate " + kScenario2 + " --set swarm.count=7");
+  EXPECT_EQ(ok.exit_code, 0) << ok.output;
+  EXPECT_NE(ok.output.find("7 robots"), std::string::npos) << ok.output;
+}
+
+TEST(Cli, McAppliesSet) {
+  // Five steps cannot reach a goal 346 m away: every run fails with the override.
+  const auto plain = flocksim::test_util::fresh_dir("cli_set_mc_plain");
+  const auto capped = flocksim::test_util::fresh_dir("cli_set_mc_capped");
+  ASSERT_EQ(run_cli("mc " + kScenario2 + " --runs 3 --out " + plain.string()).exit_code, 0);
+  ASSERT_EQ(run_cli("mc " + kScenario2 + " --runs 3 --set time.max_steps=5 --out " + capped.string()).exit_code, 0);
+  const auto a = nlohmann::json::parse(flocksim::test_util::read_file((plain / "mc_summary.json").string()));
+  const auto b = nlohmann::json::parse(flocksim::test_util::read_file((capped / "mc_summary.json").string()));
+  EXPECT_GT(a["successes"].get<int>(), 0);
+  EXPECT_EQ(b["successes"].get<int>(), 0);
+  for (const auto& r : b["per_run"]) EXPECT_EQ(r["steps"].get<int>(), 5);
 }

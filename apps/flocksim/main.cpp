@@ -1,5 +1,6 @@
-// flocksim command-line interface: run, mc, plot, view, validate, list.
+// flocksim command-line interface: run, mc, sweep, plot, view, validate, list.
 #include <fmt/format.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -10,11 +11,9 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <mutex>
 #include <optional>
-#include <sstream>
 #include <thread>
 #include <vector>
 
@@ -22,6 +21,7 @@
 #include "flocksim/output.hpp"
 #include "flocksim/registry.hpp"
 #include "flocksim/scenario.hpp"
+#include "flocksim/sweep.hpp"
 
 extern char** environ;
 
@@ -61,12 +61,19 @@ std::string fmt_opt(const std::optional<double>& v, const char* unit) {
   return v ? fmt::format("{:.1f} {}", *v, unit) : std::string("—");
 }
 
-std::string read_text_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (!in && !in.eof()) throw std::runtime_error("cannot read " + path);
-  return text.str();
+/// A malformed command-line argument (`--set`, `--param`): exit code 2.
+struct BadArgument : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+std::vector<ScenarioOverride> parse_overrides(const std::vector<std::string>& texts) {
+  std::vector<ScenarioOverride> overrides;
+  try {
+    for (const auto& t : texts) overrides.push_back(parse_override(t));
+  } catch (const std::invalid_argument& e) {
+    throw BadArgument(e.what());
+  }
+  return overrides;
 }
 
 // Runs `PYTHON -m <package> ARGS...` with PYTHONPATH at the repo's python/ dir
@@ -126,9 +133,13 @@ int cmd_view(const std::string& dir, const std::string& out, std::optional<long 
   return run_python_module("flocksim_view", args, "python3-yaml");
 }
 
-int cmd_run(const std::string& path, std::optional<std::uint64_t> seed_opt, std::string out, bool plot) {
-  const Scenario scenario = load_scenario_file(path);
-  const std::string scenario_text = read_text_file(path);  // copied verbatim into the run directory
+int cmd_run(const std::string& path, const std::vector<ScenarioOverride>& overrides,
+            std::optional<std::uint64_t> seed_opt, std::string out, bool plot) {
+  const std::string file_text = read_scenario_file(path);
+  const Scenario scenario = load_scenario_text(file_text, path, overrides);
+  // The run directory keeps the scenario as run: the file verbatim, or with the
+  // overrides written in, so `flocksim run DIR/scenario.yaml` repeats the run.
+  const std::string scenario_text = effective_scenario_yaml(file_text, path, overrides);
   const std::uint64_t seed = seed_opt.value_or(scenario.seed);
   if (out.empty()) out = default_out(scenario, fmt::format("-seed{}", seed));
   draw_deployment(scenario, seed);  // fail on a bad deployment before creating anything
@@ -148,9 +159,9 @@ int cmd_run(const std::string& path, std::optional<std::uint64_t> seed_opt, std:
   return plot ? cmd_plot(out) : 0;
 }
 
-int cmd_mc(const std::string& path, int runs, std::optional<std::uint64_t> seed_opt, int threads, std::string out,
-           bool plot) {
-  const Scenario scenario = load_scenario_file(path);
+int cmd_mc(const std::string& path, const std::vector<ScenarioOverride>& overrides, int runs,
+           std::optional<std::uint64_t> seed_opt, int threads, std::string out, bool plot) {
+  const Scenario scenario = load_scenario_file(path, overrides);
   const std::uint64_t seed = seed_opt.value_or(scenario.seed);
   if (out.empty()) out = default_out(scenario, "-mc");
   fs::create_directories(out);
@@ -180,12 +191,92 @@ int cmd_mc(const std::string& path, int runs, std::optional<std::uint64_t> seed_
   return plot ? cmd_plot(out) : 0;
 }
 
-int cmd_validate(const std::string& path) {
-  const Scenario scenario = load_scenario_file(path);
+int cmd_validate(const std::string& path, const std::vector<ScenarioOverride>& overrides) {
+  const Scenario scenario = load_scenario_file(path, overrides);
   draw_deployment(scenario, scenario.seed);
-  std::cout << fmt::format("OK: {} ({}, {} robots, {} obstacles, dt {} s, max {} steps)\n", path,
+  std::cout << fmt::format("OK: {}{} ({}, {} robots, {} obstacles, dt {} s, max {} steps)\n", path,
+                           overrides.empty() ? "" : fmt::format(" with {} --set", overrides.size()),
                            scenario.model.controller, scenario.model.robots.size(),
                            scenario.model.world.obstacle_count(), scenario.model.dt, scenario.model.max_steps);
+  return 0;
+}
+
+// On SIGINT/SIGTERM a sweep stops where it is: finished cells are already in
+// their files and a half-computed cell is simply redone by the next run. The
+// handler only says so (write(2) is async-signal-safe) and dies of the signal.
+char g_interrupt_message[1024];
+std::size_t g_interrupt_length = 0;
+
+extern "C" void on_sweep_signal(int sig) {
+  if (g_interrupt_length > 0) (void)!::write(STDERR_FILENO, g_interrupt_message, g_interrupt_length);
+  ::signal(sig, SIG_DFL);
+  ::raise(sig);
+}
+
+int cmd_sweep(const std::string& path, const std::vector<ScenarioOverride>& overrides,
+              const std::vector<std::string>& param_texts, int runs, std::optional<std::uint64_t> seed_opt,
+              int threads, std::string out, bool force) {
+  SweepSpec spec;
+  spec.scenario_path = path;
+  spec.scenario_text = read_scenario_file(path);
+  spec.overrides = overrides;
+  try {
+    for (const auto& t : param_texts) spec.params.push_back(parse_sweep_param(t));
+  } catch (const std::invalid_argument& e) {
+    throw BadArgument(e.what());
+  }
+  const Scenario base = load_scenario_text(spec.scenario_text, path, overrides);
+  spec.runs = runs;
+  spec.seed = seed_opt.value_or(base.seed);
+  if (out.empty()) out = default_out(base, "_sweep");
+
+  const std::string message = fmt::format(
+      "\nflocksim sweep: interrupted. Finished cells are kept in {}/cells; run the same command again to resume.\n", out);
+  g_interrupt_length = std::min(message.size(), sizeof g_interrupt_message);
+  std::memcpy(g_interrupt_message, message.data(), g_interrupt_length);
+  ::signal(SIGINT, on_sweep_signal);
+  ::signal(SIGTERM, on_sweep_signal);
+
+  SweepOptions options;
+  options.out_dir = out;
+  options.threads = threads;
+  options.force = force;
+  options.notice = [](const std::string& m) { std::cerr << "note: " << m << '\n'; };
+  options.progress = [&](std::size_t done, std::size_t total, const SweepCell& cell, bool loaded) {
+    std::string assignment;
+    for (std::size_t p = 0; p < cell.values.size(); ++p)
+      assignment += fmt::format("{}{}={}", p ? " " : "", spec.params[p].key_path, cell.values[p]);
+    const auto successes = cell.figure("successes").value.value_or(0);
+    const auto rate = cell.figure("success_rate").value.value_or(0);
+    std::cerr << fmt::format("cell {}/{}  {}  success {:.0f}/{} ({:.0f}%){}\n", done, total, assignment, successes,
+                             spec.runs, 100 * rate, loaded ? "  (read from its cell file)" : "");
+  };
+  const std::vector<SweepCell> cells = run_sweep(spec, options);
+
+  // The table on stdout: parameter values, then the headline figures.
+  std::vector<std::size_t> widths;
+  for (const SweepParam& p : spec.params) {
+    std::size_t w = p.key_path.size();
+    for (const auto& v : p.values) w = std::max(w, v.size());
+    widths.push_back(w);
+  }
+  std::string header;
+  for (std::size_t p = 0; p < spec.params.size(); ++p) header += fmt::format("{:<{}}  ", spec.params[p].key_path, widths[p]);
+  std::cout << header << fmt::format("{:>9} {:>14} {:>10} {:>10}\n", "success", "95% CI", "ttg mean", "min clr");
+  for (const SweepCell& cell : cells) {
+    std::string row;
+    for (std::size_t p = 0; p < cell.values.size(); ++p) row += fmt::format("{:<{}}  ", cell.values[p], widths[p]);
+    const auto figure = [&](const char* name) { return cell.figure(name).value; };
+    std::cout << row
+              << fmt::format("{:>9} {:>14} {:>10} {:>10}\n",
+                             fmt::format("{:.0f}/{}", figure("successes").value_or(0), spec.runs),
+                             fmt::format("[{:.2f}, {:.2f}]", figure("success_ci95_low").value_or(0),
+                                         figure("success_ci95_high").value_or(1)),
+                             fmt_opt(figure("ttg_mean"), "s"),
+                             figure("clearance_min") ? fmt::format("{:.2f} m", *figure("clearance_min")) : "—");
+  }
+  std::cout << fmt::format("wrote {}/sweep.csv and {}/sweep.json ({} cells x {} runs)\n", out, out, cells.size(),
+                           spec.runs);
   return 0;
 }
 
@@ -225,6 +316,34 @@ int main(int argc, char** argv) {
   mc->add_option("--out", out_dir, "Output directory (default: runs/<name>-mc)");
   mc->add_flag("--plot", plot_after, "Then write the figures into DIR/figures/ (as `flocksim plot DIR`)");
 
+  std::vector<std::string> sets, sweep_params;
+  bool force = false;
+  const std::string set_help =
+      "Override a scenario key: KEY=VALUE, KEY a dotted key path (swarm.count, world.obstacles[0].sphere.radius), "
+      "VALUE YAML (12, abc, [10,0,0]); repeatable, applied in order";
+  run->add_option("--set", sets, set_help)->allow_extra_args(false)->take_all();
+  mc->add_option("--set", sets, set_help)->allow_extra_args(false)->take_all();
+
+  auto* sweep = app.add_subcommand(
+      "sweep", "Monte-Carlo batch for every combination of parameter values; writes DIR/sweep.csv and DIR/sweep.json");
+  sweep->add_option("scenario", scenario_path, "Scenario YAML file")->required();
+  sweep->add_option("--param", sweep_params,
+                    "KEY=V1,V2,...: a scenario key and its values (YAML scalars, split on commas, so a value cannot "
+                    "contain one); repeatable, the first varies slowest")
+      ->required()
+      ->allow_extra_args(false)
+      ->take_all();
+  sweep->add_option("--runs", runs, "Runs per cell")->required()->check(CLI::Range(1, 10000000));
+  sweep->add_option("--seed", seed, "Batch seed of every cell (default: the scenario's `seed:`)");
+  sweep->add_option("--threads", threads, "Worker threads (results do not depend on it)")->check(CLI::Range(1, 1024));
+  sweep->add_option("--out", out_dir, "Output directory (default: runs/<name>_sweep)");
+  sweep->add_option("--set", sets, set_help)->allow_extra_args(false)->take_all();
+  sweep->add_flag("--force", force, "Discard the cells of a different sweep found in DIR instead of refusing");
+  sweep->footer(
+      "Each finished cell is kept in DIR/cells/<index>-<hash>.json with the sweep's fingerprint (scenario content,\n"
+      "--set, --param, --runs, --seed); re-running the same command resumes, computing only the missing cells.\n"
+      "Exit codes: 0 done, 1 an internal or I/O error, 2 bad input or a DIR holding another sweep.");
+
   auto* plot = app.add_subcommand(
       "plot", "Write the figures of a run or Monte-Carlo directory into RUN_DIR/figures/ (PNG and SVG)");
   plot->add_option("run_dir", plot_dir, "Directory written by `flocksim run` or `flocksim mc`")->required();
@@ -255,6 +374,7 @@ int main(int argc, char** argv) {
 
   auto* validate = app.add_subcommand("validate", "Check a scenario file; prints every error found");
   validate->add_option("scenario", scenario_path, "Scenario YAML file")->required();
+  validate->add_option("--set", sets, set_help)->allow_extra_args(false)->take_all();
 
   auto* list = app.add_subcommand("list", "List the registered controllers and the shipped scenarios");
 
@@ -266,14 +386,22 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (*run) return cmd_run(scenario_path, seed, out_dir, plot_after);
-    if (*mc) return cmd_mc(scenario_path, runs, seed, threads, out_dir, plot_after);
+    if (*run) return cmd_run(scenario_path, parse_overrides(sets), seed, out_dir, plot_after);
+    if (*mc) return cmd_mc(scenario_path, parse_overrides(sets), runs, seed, threads, out_dir, plot_after);
+    if (*sweep)
+      return cmd_sweep(scenario_path, parse_overrides(sets), sweep_params, runs, seed, threads, out_dir, force);
     if (*plot) return cmd_plot(plot_dir);
     if (*view) return cmd_view(view_dir, view_out, view_max);
-    if (*validate) return cmd_validate(scenario_path);
+    if (*validate) return cmd_validate(scenario_path, parse_overrides(sets));
     if (*list) return cmd_list();
   } catch (const ScenarioError& e) {
     print_issues(e);
+    return kExitBadInput;
+  } catch (const BadArgument& e) {
+    std::cerr << "error: " << e.what() << '\n';
+    return kExitBadInput;
+  } catch (const SweepError& e) {
+    std::cerr << "error: " << e.what() << '\n';
     return kExitBadInput;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << '\n';
