@@ -42,8 +42,10 @@ add_library(flocksim
   src/world/unicycle.cpp
   src/scenario/scenario.cpp
   src/scenario/deployment.cpp
+  src/scenario/overrides.cpp
   src/batch/batch.cpp
   src/batch/statistics.cpp
+  src/batch/sweep.cpp
   src/io/output.cpp
 )
 add_library(flocksim::flocksim ALIAS flocksim)

@@ -18,6 +18,8 @@ set(FLOCKSIM_TEST_SUITES
   test_plot
   test_faults
   test_soak
+  test_overrides
+  test_sweep
 )
 foreach(suite IN LISTS FLOCKSIM_TEST_SUITES)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}.cpp)
@@ -38,7 +40,7 @@ foreach(suite IN LISTS FLOCKSIM_TEST_SUITES)
     endif()
   endif()
 endforeach()
-foreach(cli_suite IN ITEMS test_cli test_plot)
+foreach(cli_suite IN ITEMS test_cli test_plot test_sweep)
   if(TARGET ${cli_suite})
     add_dependencies(${cli_suite} flocksim_cli)
   endif()
