@@ -34,7 +34,7 @@ const std::string kScenario2 = test_util::source_path("scenarios/kim2023/scenari
 constexpr const char* kHeaderTail =
     "runs,successes,success_rate,success_ci95_low,success_ci95_high,ttg_mean,ttg_median,ttg_p95,"
     "gathered_fraction_mean,clearance_min,clearance_mean,collisions_total,robot_contacts_mean,runs_with_contact,"
-    "spacing_error_mean,heading_spread_deg_mean,polarisation_mean,wall_time_s";
+    "leader_lost_runs,followers_connected_runs,follower_spread_mean,spacing_error_mean,heading_spread_deg_mean,polarisation_mean,wall_time_s";
 
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> lines;
@@ -140,6 +140,10 @@ McSummary hand_made() {
   mc.wall_total = 3.5;
   mc.per_run = {flock(run(true, 10.0, 0, 0), 0.1, 10.0, 0.9), flock(run(true, 20.0, 0, 2), 0.3, 20.0, 0.7),
                 flock(run(false, std::nullopt, 1, 0), 0.2, 30.0, 0.8), run(false, std::nullopt, 2, 3)};
+  // The last run lost its leader, and its followers drifted apart.
+  mc.per_run[3].end_reason = "leader_lost";
+  mc.per_run[3].followers_connected_final = false;
+  for (std::size_t i = 0; i < 4; ++i) mc.per_run[i].follower_spread_final = 2.0 * static_cast<double>(i);
   return mc;
 }
 
@@ -164,6 +168,9 @@ TEST(SweepCellStatistics, HandMadeBatchGivesTheExpectedFigures) {
   EXPECT_EQ(v("collisions_total"), 3.0);
   EXPECT_EQ(v("robot_contacts_mean"), 1.25);  // (0 + 2 + 0 + 3) / 4
   EXPECT_EQ(v("runs_with_contact"), 3.0);     // an obstacle or a robot contact
+  EXPECT_EQ(v("leader_lost_runs"), 1.0);
+  EXPECT_EQ(v("followers_connected_runs"), 3.0);
+  EXPECT_EQ(v("follower_spread_mean"), 3.0);  // (0 + 2 + 4 + 6) / 4
   // Means over the three runs that have Method A figures.
   EXPECT_NEAR(*v("spacing_error_mean"), 0.2, 1e-15);
   EXPECT_NEAR(*v("heading_spread_deg_mean"), 20.0, 1e-12);
@@ -208,7 +215,7 @@ TEST(SweepTables, CsvHasOneRowPerCellAndEmptyUndefinedFields) {
   ASSERT_EQ(lines.size(), 3u);
   EXPECT_EQ(lines[0], std::string("swarm.count,") + kHeaderTail);
   EXPECT_EQ(lines[1],
-            "5,4,2,0.5,0.15003898915214947,0.8499610108478506,15,15,19.5,0.625,1.5,2.25,3,1.25,3,"
+            "5,4,2,0.5,0.15003898915214947,0.8499610108478506,15,15,19.5,0.625,1.5,2.25,3,1.25,3,1,3,3,"
             "0.20000000000000004,20,0.8000000000000002,3.5");
   // A quote is doubled inside a quoted field; undefined figures are empty.
   EXPECT_EQ(lines[2].substr(0, lines[2].find(',', 8)), "\"a\"\"b\",1");

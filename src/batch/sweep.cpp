@@ -225,10 +225,13 @@ SweepCell summarise_cell(const McSummary& mc, std::size_t index, std::vector<std
   cell.wall_time_s = mc.wall_total;
 
   long long collisions = 0;
-  int with_contact = 0, flock_runs = 0;
-  double contacts = 0.0, spacing = 0.0, heading_spread = 0.0, polarisation = 0.0;
+  int with_contact = 0, flock_runs = 0, leader_lost = 0, connected = 0;
+  double contacts = 0.0, spacing = 0.0, heading_spread = 0.0, polarisation = 0.0, spread = 0.0;
   for (const RunSummary& r : mc.per_run) {
     collisions += r.collisions;
+    leader_lost += r.end_reason == "leader_lost";
+    connected += r.followers_connected_final;
+    spread += r.follower_spread_final;
     contacts += r.robot_contacts;
     if (r.collisions > 0 || r.robot_contacts > 0) ++with_contact;
     if (r.has_flock_metrics) {
@@ -262,6 +265,10 @@ SweepCell summarise_cell(const McSummary& mc, std::size_t index, std::vector<std
   add("collisions_total", static_cast<double>(collisions), true);
   add("robot_contacts_mean", mean(contacts, n));
   add("runs_with_contact", with_contact, true);
+  // Faults: what is left to judge when the leader is lost.
+  add("leader_lost_runs", leader_lost, true);
+  add("followers_connected_runs", connected, true);
+  add("follower_spread_mean", mean(spread, n));
   // Method A only (RunSummary::has_flock_metrics): empty for Method B cells.
   add("spacing_error_mean", mean(spacing, flock_runs));
   add("heading_spread_deg_mean", mean(heading_spread, flock_runs));
