@@ -101,20 +101,21 @@ SoakTally soak(const std::string& scenario_rel, const std::string& name) {
   return tally;
 }
 
-}  // namespace
-
-TEST(Soak, MethodBMillionRobotStepsUnderEveryFault) {
-  const SoakTally t = soak("scenarios/stress/soak-method-b.yaml", "soak_b");
+// ≥ 10^6 robot-steps, never inside an obstacle, and the current really
+// pressed robots onto obstacles and into each other (else the soak is vacuous).
+void expect_soak_held(const SoakTally& t) {
   EXPECT_GE(t.robot_steps, 1'000'000);
   EXPECT_GE(t.worst_penetration, -1e-9) << "a robot was inside an obstacle";
   EXPECT_GT(t.pressed, 100) << "the current never pressed robots onto the obstacles: the soak tests nothing";
   EXPECT_GT(t.robot_contacts, 0) << "the current never pressed robots together";
 }
 
+}  // namespace
+
+TEST(Soak, MethodBMillionRobotStepsUnderEveryFault) {
+  expect_soak_held(soak("scenarios/stress/soak-method-b.yaml", "soak_b"));
+}
+
 TEST(Soak, MethodAMillionRobotStepsUnderEveryFault) {
-  const SoakTally t = soak("scenarios/stress/soak-method-a.yaml", "soak_a");
-  EXPECT_GE(t.robot_steps, 1'000'000);
-  EXPECT_GE(t.worst_penetration, -1e-9) << "a robot was inside an obstacle";
-  EXPECT_GT(t.pressed, 100) << "the current never pressed robots onto the obstacles: the soak tests nothing";
-  EXPECT_GT(t.robot_contacts, 0) << "the current never pressed robots together";
+  expect_soak_held(soak("scenarios/stress/soak-method-a.yaml", "soak_a"));
 }
