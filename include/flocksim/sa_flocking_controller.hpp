@@ -28,7 +28,6 @@ class SaFlockingController final : public Controller {
  private:
   SaFlockingParams p_;
   RobotSpec self_;
-  double dt_;
   int share_every_steps_;
   Rng rng_;
   std::map<int, StateShareMsg> heard_;  // latest shared state of every other robot

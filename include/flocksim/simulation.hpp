@@ -39,7 +39,7 @@ struct RunMetrics {
 /// Mutable state of a run: poses, controller memory, message queues, RNGs.
 class Simulation {
  public:
-  /// Draws the deployment from `seed` (throws DeploymentError) and builds controllers.
+  /// Draws the deployment from `seed` (a ScenarioError at swarm.deployment if none is found) and builds controllers.
   Simulation(const Model& model, std::uint64_t seed);
   /// Starts from explicit initial positions (one per robot).
   Simulation(const Model& model, std::uint64_t seed, std::vector<Vec3> initial_positions);

@@ -23,7 +23,6 @@ SaFlockingController::SaFlockingController(const SaFlockingParams& params, const
                                            std::uint64_t seed)
     : p_(params),
       self_(self),
-      dt_(dt),
       share_every_steps_(std::max(1, static_cast<int>(std::lround(params.share_period / dt)))),
       rng_(seed) {}
 
