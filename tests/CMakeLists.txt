@@ -16,6 +16,7 @@ set(FLOCKSIM_TEST_SUITES
   test_cli
   test_method_a
   test_plot
+  test_fuzz_regressions
 )
 foreach(suite IN LISTS FLOCKSIM_TEST_SUITES)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}.cpp)
@@ -30,6 +31,10 @@ foreach(suite IN LISTS FLOCKSIM_TEST_SUITES)
     gtest_discover_tests(${suite} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
   endif()
 endforeach()
+# The fuzzer's body (fuzz/exercise_scenario.hpp) replays the saved fuzz inputs.
+if(TARGET test_fuzz_regressions)
+  target_include_directories(test_fuzz_regressions PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
+endif()
 foreach(cli_suite IN ITEMS test_cli test_plot)
   if(TARGET ${cli_suite})
     add_dependencies(${cli_suite} flocksim_cli)

@@ -598,8 +598,9 @@ void KimFollower::update_leader_estimate(const Observation& obs) {
   // Not sensed: dead-reckon the relative position with both robots' known
   // motion over the last step — the leader's broadcast command (eq. 26 makes it
   // known one step late, which is exactly the step to integrate) minus our own
-  // command. Only the process noise is unaccounted for.
-  const bool recent = obs.step - last_command_step_ <= p_.command_timeout_steps + 1;
+  // command. Only the process noise is unaccounted for. (The − 1 is on the left
+  // because command_timeout_steps + 1 overflows for a timeout of INT_MAX.)
+  const bool recent = obs.step - last_command_step_ - 1 <= p_.command_timeout_steps;
   const Vec3 leader_velocity = recent ? last_leader_velocity_ : Vec3::Zero();
   leader_estimate_ += dt_ * (leader_velocity - last_velocity_);
 }
@@ -622,8 +623,9 @@ Decision KimFollower::decide(const Observation& obs) {
   update_leader_estimate(obs);
   if (mode_ == FollowerMode::Flocking) {
     // eq. (26): apply the leader's command of step k − 1 (read now); keep the
-    // last one through short outages, then stop rather than run away blind.
-    const bool recent = obs.step - last_command_step_ <= p_.command_timeout_steps + 1;
+    // last one through short outages, then stop rather than run away blind
+    // (− 1 on the left, as in update_leader_estimate, so no timeout overflows).
+    const bool recent = obs.step - last_command_step_ - 1 <= p_.command_timeout_steps;
     out.command.velocity = recent ? last_leader_velocity_ : Vec3::Zero();
   } else {
     out.command.velocity = gathering_velocity(obs, out);

@@ -4,6 +4,8 @@
 #include "flocksim/scenario.hpp"
 
 #include <fmt/core.h>
+#include <yaml-cpp/depthguard.h>
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -673,10 +675,19 @@ void Loader::load_world(const Section& top) {
           const bool ok = center.ok && rotation.ok && a.ok && (regular ? sides.ok && sides.given : b.ok);
           if (ok) {
             const double rot = rotation.value * std::numbers::pi / 180.0;
-            polygons.push_back(regular ? regular_polygon(center.value.head<2>(), a.value,
-                                                         static_cast<int>(sides.value), rot)
-                                       : rectangle(center.value.head<2>(), a.value, b.value, rot));
-            polygon_paths.push_back(item_path);
+            // Finite, positive values can still round to coincident or infinite
+            // vertices (a size tiny next to its centre, a huge rotation): found
+            // by fuzz/fuzz_scenario.cpp as an escaping std::invalid_argument.
+            try {
+              polygons.push_back(regular ? regular_polygon(center.value.head<2>(), a.value,
+                                                           static_cast<int>(sides.value), rot)
+                                         : rectangle(center.value.head<2>(), a.value, b.value, rot));
+              polygon_paths.push_back(item_path);
+            } catch (const std::invalid_argument& e) {
+              add_at(r.path, fmt::format("has no distinct, finite vertices in double precision (size too small "
+                                         "for its centre, or a value too large): {}",
+                                         e.what()));
+            }
           }
         }
       }
@@ -1069,7 +1080,11 @@ void Loader::load(const YAML::Node& root) {
   derive(half_width, follower_range.value / 2.0, follower_range.ok);
   check(half_width, half_width.value > 0.0, "must be > 0");
   Field<long long> max_redraws = integer(deployment, "max_redraws", 1000, 1);
-  check_clear(leader_start, body_radius.value, body_radius.ok);
+  // The default start is used only when no explicit positions are written
+  // (then the leader starts at the last one, checked with the others).
+  const Section::Entry* written_positions = deployment.find("positions");
+  if (leader_start.given || !written_positions || written_positions->value.IsNull())
+    check_clear(leader_start, body_radius.value, body_radius.ok);
   load_positions(deployment, static_cast<int>(count.value), count.ok, body_radius.value, body_radius.ok);
   model.deployment.leader_position = leader_start.value;
   model.deployment.follower_half_width = half_width.value;
@@ -1098,7 +1113,8 @@ void Loader::load(const YAML::Node& root) {
   Field<Vec3> goal = vector(mission, "goal", Vec3::Zero());
   if (!goal.given && mission.ok && controller.ok && controller.value == "leader_flocking")
     add_at("mission.goal", "required when controller is leader_flocking (the leader's goal D, [x, y, z] in m)");
-  check_clear(goal, body_radius.value, body_radius.ok);
+  // Only a written goal is used (sa_flocking has none): a default is not checked.
+  if (goal.given) check_clear(goal, body_radius.value, body_radius.ok);
   if (goal.given && goal.ok) model.mission.goal = goal.value;
   Field<double> tolerance = number(mission, "goal_tolerance", 0.0);
   derive(tolerance, leader_max_speed.value * dt.value, leader_max_speed.ok && dt.ok);
@@ -1136,11 +1152,56 @@ void Loader::load(const YAML::Node& root) {
   }
 }
 
-/// Reads the file's documents, or throws the parser's error at its position.
+/// Records where each document of a stream starts; every other event is ignored.
+class DocumentStarts final : public YAML::EventHandler {
+ public:
+  std::vector<YAML::Mark> marks;
+  void OnDocumentStart(const YAML::Mark& mark) override { marks.push_back(mark); }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+/// Reads the file's single document, or throws the parser's error at its position.
 YAML::Node parse(std::string_view text, const std::string& file) {
-  std::vector<YAML::Node> documents;
+  const std::string source(text);
+  std::vector<YAML::Mark> starts;
+  YAML::Node document;
   try {
-    documents = YAML::LoadAll(std::string(text));
+    // Documents are counted with the event parser rather than YAML::LoadAll:
+    // yaml-cpp 0.7 never consumes a ',' outside a flow collection (e.g. the
+    // text ",") and reports an empty document there again and again, so
+    // LoadAll would fill memory forever. A document starting where the last
+    // one did is that stuck parser (found by fuzz/fuzz_scenario.cpp).
+    std::istringstream stream(source);
+    YAML::Parser parser(stream);
+    DocumentStarts events;
+    while (parser.HandleNextDocument(events)) {
+      const std::vector<YAML::Mark>& m = events.marks;
+      if (m.size() >= 2 && m[m.size() - 1].pos == m[m.size() - 2].pos) {
+        const YAML::Mark& at = m.back();
+        const bool known = mark_known(at);
+        const bool comma = at.pos >= 0 && static_cast<std::size_t>(at.pos) < source.size() &&
+                           source[static_cast<std::size_t>(at.pos)] == ',';
+        throw ScenarioError({ScenarioIssue{file, known ? at.line + 1 : 0, known ? at.column + 1 : 0, "",
+                                           comma ? "malformed YAML: unexpected ',' (commas separate items only "
+                                                   "inside [ ] or { })"
+                                                 : "malformed YAML: the parser cannot read past this point"}});
+      }
+    }
+    starts = events.marks;
+    if (starts.size() == 1) document = YAML::Load(source);
+  } catch (const YAML::DeepRecursion& e) {
+    // yaml-cpp's own guard against stack exhaustion; its message is only "bad file".
+    const bool known = mark_known(e.mark);
+    throw ScenarioError({ScenarioIssue{file, known ? e.mark.line + 1 : 0, known ? e.mark.column + 1 : 0, "",
+                                       fmt::format("malformed YAML: lists and maps nested more than {} deep",
+                                                   e.depth())}});
   } catch (const YAML::ParserException& e) {
     const bool known = mark_known(e.mark);
     throw ScenarioError({ScenarioIssue{file, known ? e.mark.line + 1 : 0, known ? e.mark.column + 1 : 0, "",
@@ -1148,13 +1209,13 @@ YAML::Node parse(std::string_view text, const std::string& file) {
   } catch (const YAML::Exception& e) {
     throw ScenarioError({ScenarioIssue{file, 0, 0, "", fmt::format("malformed YAML: {}", e.msg)}});
   }
-  if (documents.size() > 1) {
-    const YAML::Mark m = documents[1].Mark();
+  if (starts.size() > 1) {
+    const YAML::Mark m = starts[1];
     const bool known = mark_known(m);
     throw ScenarioError({ScenarioIssue{file, known ? m.line + 1 : 0, known ? m.column + 1 : 0, "",
-                                       fmt::format("expected one YAML document, found {}", documents.size())}});
+                                       fmt::format("expected one YAML document, found {}", starts.size())}});
   }
-  return documents.empty() ? YAML::Node() : documents.front();
+  return document;
 }
 
 }  // namespace

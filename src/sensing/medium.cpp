@@ -1,3 +1,5 @@
+#include <algorithm>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -24,7 +26,10 @@ void Medium::send(int sender, std::vector<Message>& outbox, int step, const std:
   }
   const Vec3& origin = positions[static_cast<std::size_t>(sender)];
   const double range = robots[static_cast<std::size_t>(sender)].comm_range;
-  const int due = step + 1 + config_.delay_steps;
+  // In 64 bits: delay_steps may be as large as INT_MAX, and such a message is
+  // simply never due (step k is an int), not due at a wrapped, earlier step.
+  const int due = static_cast<int>(
+      std::min<long long>(std::numeric_limits<int>::max(), static_cast<long long>(step) + 1 + config_.delay_steps));
 
   auto reachable = [&](int j) {
     if (j == sender || j < 0 || j >= n || static_cast<std::size_t>(j) >= positions.size()) return false;
