@@ -189,6 +189,23 @@ TEST(FuzzRegressions, LargestCommandTimeoutActsLikeAnyTimeoutWhileCommandsArrive
   for (std::size_t i = 0; i < largest.size(); ++i) EXPECT_LT((largest[i] - short_one[i]).norm(), 1e-9) << "robot " << i;
 }
 
+// huge_share_period.yaml: 2e10 steps between state shares wrapped when
+// converted to int, and the robots shared every step.
+TEST(FuzzRegressions, HugeSharePeriodSharesOnlyAtTheStart) {
+  const std::string text = read(fuzz_dir() / "huge_share_period.yaml");
+  const fuzz::Outcome outcome = fuzz::exercise_scenario(text);
+  EXPECT_EQ(outcome.violation, "");
+  EXPECT_TRUE(outcome.simulated) << all(outcome.issues);
+
+  const Scenario s = load_scenario_text(text);
+  Simulation sim(s.model, s.seed);
+  for (int k = 0; k < 2; ++k) sim.step();
+  const long long after_first_share = sim.messages_delivered();
+  EXPECT_EQ(after_first_share, 6);  // step 0: each of 3 robots to the 2 others
+  for (int k = 0; k < 4; ++k) sim.step();
+  EXPECT_EQ(sim.messages_delivered(), after_first_share);
+}
+
 // deep_nesting.yaml: yaml-cpp's depth guard stops the recursion; its own
 // message ("bad file") is replaced by one that says what is wrong.
 TEST(FuzzRegressions, DeepNestingIsRejectedAsTooDeep) {

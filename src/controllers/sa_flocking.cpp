@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 namespace flocksim {
@@ -23,7 +24,10 @@ SaFlockingController::SaFlockingController(const SaFlockingParams& params, const
                                            std::uint64_t seed)
     : p_(params),
       self_(self),
-      share_every_steps_(std::max(1, static_cast<int>(std::lround(params.share_period / dt)))),
+      // Clamped before the conversion: a share period of more than INT_MAX steps
+      // (e.g. 1e10 s) would wrap to a negative int and so share every step.
+      share_every_steps_(static_cast<int>(std::clamp(std::round(params.share_period / dt), 1.0,
+                                                     static_cast<double>(std::numeric_limits<int>::max())))),
       rng_(seed) {}
 
 std::vector<std::vector<Eigen::Vector2d>> SaFlockingController::cluster_points(
