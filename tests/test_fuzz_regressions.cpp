@@ -71,7 +71,7 @@ TEST(FuzzRegressions, EveryFileLoadsOrIsRejectedWithIssues) {
     EXPECT_LT(seconds, 5.0);
     ++checked;
   }
-  EXPECT_GE(checked, 5);
+  EXPECT_GE(checked, 10);  // a lost or misplaced directory must fail, not pass empty
 }
 
 // stray_comma.yaml: the fuzzer's first find, a timeout with memory growing
