@@ -607,10 +607,11 @@ bool KimFollower::parent_silent(const Observation& obs) const {
   // A live parent heartbeats every step of a gathering; one sensed but silent
   // for twice the expiry (loss makes single gaps common) has failed.
   if (!p_.parent_heartbeat || parent_ < 0 || parent_ == leader_id_) return false;
-  const int patience = 2 * std::max(1, p_.announce_expiry_steps);
+  // In 64 bits: the expiry may be as large as INT_MAX.
+  const long long patience = 2LL * std::max(1, p_.announce_expiry_steps);
   const auto it = announces_.find(parent_);
-  if (it == announces_.end()) return obs.step - epoch_start_step_ > patience;
-  return !fresh(obs.step, it->second.step, patience);
+  const int since = it == announces_.end() ? epoch_start_step_ : it->second.step;
+  return static_cast<long long>(obs.step) - since > patience;
 }
 
 Vec3 KimFollower::cohesion_velocity(const Observation& obs) const {
@@ -643,8 +644,9 @@ void KimFollower::update_leader_estimate(const Observation& obs) {
   // Not sensed: dead-reckon the relative position with both robots' known
   // motion over the last step — the leader's broadcast command (eq. 26 makes it
   // known one step late, which is exactly the step to integrate) minus our own
-  // command. Only the process noise is unaccounted for.
-  const bool recent = obs.step - last_command_step_ <= p_.command_timeout_steps + 1;
+  // command. Only the process noise is unaccounted for. (The − 1 is on the left
+  // because command_timeout_steps + 1 overflows for a timeout of INT_MAX.)
+  const bool recent = obs.step - last_command_step_ - 1 <= p_.command_timeout_steps;
   const Vec3 leader_velocity = recent ? last_leader_velocity_ : Vec3::Zero();
   leader_estimate_ += dt_ * (leader_velocity - last_velocity_);
 }
@@ -667,8 +669,9 @@ Decision KimFollower::decide(const Observation& obs) {
   update_leader_estimate(obs);
   if (mode_ == FollowerMode::Flocking) {
     // eq. (26): apply the leader's command of step k − 1 (read now); keep the
-    // last one through short outages, then stop rather than run away blind.
-    const bool recent = obs.step - last_command_step_ <= p_.command_timeout_steps + 1;
+    // last one through short outages, then stop rather than run away blind
+    // (− 1 on the left, as in update_leader_estimate, so no timeout overflows).
+    const bool recent = obs.step - last_command_step_ - 1 <= p_.command_timeout_steps;
     out.command.velocity = recent                         ? last_leader_velocity_
                            : p_.cohere_when_leader_silent ? cohesion_velocity(obs)
                                                           : Vec3::Zero();

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -75,7 +76,11 @@ void Medium::send(int sender, std::vector<Message>& outbox, int step, const std:
   auto enqueue = [&](int receiver, const Message& message) {
     const LinkQuality& q = robots[static_cast<std::size_t>(receiver)].leader ? to_leader : peer;
     if (q.loss_probability > 0.0 && rng_.uniform() < q.loss_probability) return;
-    pending_.push_back(Pending{step + 1 + q.delay_steps, receiver, message});
+    // In 64 bits: delay_steps may be as large as INT_MAX, and such a message is
+    // simply never due (step k is an int), not due at a wrapped, earlier step.
+    const int due = static_cast<int>(
+        std::min<long long>(std::numeric_limits<int>::max(), static_cast<long long>(step) + 1 + q.delay_steps));
+    pending_.push_back(Pending{due, receiver, message});
   };
 
   for (Message& message : outbox) {
