@@ -2,9 +2,11 @@
 # Regenerates docs/robustness.md and docs/figures/robustness.png: Method B
 # success and time to goal against process noise, message loss, sensor noise,
 # disabled followers and a lost leader; Method A contacts and spacing error
-# against sonar noise and T_share. Each sweep resumes where it stopped (its
-# cells are kept under runs/robustness/), so an interrupted report picks up
-# from there. Usage: bash scripts/robustness.sh [RUNS_B] [RUNS_A]
+# against sonar noise and T_share. The sweeps start afresh, so every number
+# comes from the code as built now (a sweep's cell files know its arguments,
+# not the code); FLOCKSIM_RESUME=1 instead keeps the cells under
+# runs/robustness/ and finishes an interrupted report.
+# Usage: bash scripts/robustness.sh [RUNS_B] [RUNS_A]   (defaults 100, 40)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 runs_b="${1:-100}"
@@ -12,6 +14,7 @@ runs_a="${2:-40}"
 bash scripts/build.sh release >/dev/null
 bin=build/release/flocksim
 out=runs/robustness
+[ "${FLOCKSIM_RESUME:-0}" = "1" ] || rm -rf "$out"
 threads="$(nproc)"
 sweep() {  # NAME SCENARIO RUNS ARGS...
   local name="$1" scenario="$2" runs="$3"
