@@ -430,3 +430,25 @@ faults: {disable: [{robot: 0, time: 0}, {robot: 1, time: 0}, {robot: 2, time: 0}
   for (std::size_t i = 0; i < 3; ++i)
     for (std::size_t j = i + 1; j < 3; ++j) EXPECT_GT((a.positions()[i] - a.positions()[j]).norm(), 0.99);
 }
+
+// --- faults from the command line ----------------------------------------------------
+
+TEST(FaultsLoading, FaultsCanBeSetAndSweptFromTheCommandLine) {
+  // What scripts/robustness.sh does: faults written by --set/--param into a
+  // file that has none, and a bad one reported at the override.
+  const Scenario s = load_scenario_text(kRelay, "relay.yaml",
+                                        {parse_override("faults.message_loss.peer=1.0"),
+                                         parse_override("faults.disable=[{robot: leader, time: 5}]")});
+  ASSERT_TRUE(s.model.comms.peer_links);
+  EXPECT_DOUBLE_EQ(s.model.comms.peer_links->loss_probability, 1.0);
+  ASSERT_EQ(s.model.faults.disable.size(), 1u);
+  EXPECT_EQ(s.model.faults.disable[0].robot, 3);
+  try {
+    load_scenario_text(kRelay, "relay.yaml", {parse_override("faults.sensor_noise.sonar_sigma=-1")});
+    FAIL() << "a negative sigma loaded";
+  } catch (const ScenarioError& e) {
+    ASSERT_EQ(e.issues().size(), 1u);
+    EXPECT_EQ(e.issues()[0].key_path, "faults.sensor_noise.sonar_sigma");
+    EXPECT_NE(e.issues()[0].str().find("--set"), std::string::npos) << e.issues()[0].str();
+  }
+}
