@@ -315,7 +315,13 @@ bool Simulation::gathered_now() const {
 
 bool Simulation::graph_connected() const {
   const int n = static_cast<int>(positions_.size());
-  const double link = model_.leader_flocking.follower_range;
+  // G's links: F_R for Method B (SPEC B.2); otherwise the radio range, the
+  // only link a leaderless method has.
+  double link = model_.leader_flocking.follower_range;
+  if (model_.controller != "leader_flocking") {
+    link = kInfinity;
+    for (const RobotSpec& r : model_.robots) link = std::min(link, r.comm_range);
+  }
   // Disabled robots are not part of G: they relay nothing.
   std::vector<char> seen(disabled_.begin(), disabled_.end());
   const int active = n - static_cast<int>(std::count(seen.begin(), seen.end(), 1));
