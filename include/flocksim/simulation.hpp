@@ -75,8 +75,6 @@ class Simulation {
   bool gathered_now() const;
   /// True if robot i has been disabled by a fault.
   bool disabled(int i) const { return disabled_[static_cast<std::size_t>(i)] != 0; }
-  /// True if the neighbour graph of the active robots (link F_R, line of sight, no cut) is connected.
-  bool active_graph_connected() const { return graph_connected(); }
   /// Number of messages delivered so far.
   long long messages_delivered() const;
 
