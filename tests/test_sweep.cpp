@@ -34,6 +34,7 @@ const std::string kScenario2 = test_util::source_path("scenarios/kim2023/scenari
 constexpr const char* kHeaderTail =
     "runs,successes,success_rate,success_ci95_low,success_ci95_high,ttg_mean,ttg_median,ttg_p95,"
     "gathered_fraction_mean,clearance_min,clearance_mean,collisions_total,robot_contacts_mean,runs_with_contact,"
+    "runs_with_robot_contact,interrobot_min,"
     "leader_lost_runs,followers_connected_runs,follower_spread_mean,spacing_error_mean,heading_spread_deg_mean,polarisation_mean,wall_time_s";
 
 std::vector<std::string> lines_of(const std::string& text) {
@@ -144,6 +145,8 @@ McSummary hand_made() {
   mc.per_run[3].end_reason = "leader_lost";
   mc.per_run[3].followers_connected_final = false;
   for (std::size_t i = 0; i < 4; ++i) mc.per_run[i].follower_spread_final = 2.0 * static_cast<double>(i);
+  mc.per_run[0].min_interrobot = kInfinity;  // never within a sensing range: left out
+  for (std::size_t i = 1; i < 4; ++i) mc.per_run[i].min_interrobot = 0.25 * static_cast<double>(i);
   return mc;
 }
 
@@ -168,6 +171,8 @@ TEST(SweepCellStatistics, HandMadeBatchGivesTheExpectedFigures) {
   EXPECT_EQ(v("collisions_total"), 3.0);
   EXPECT_EQ(v("robot_contacts_mean"), 1.25);  // (0 + 2 + 0 + 3) / 4
   EXPECT_EQ(v("runs_with_contact"), 3.0);     // an obstacle or a robot contact
+  EXPECT_EQ(v("runs_with_robot_contact"), 2.0);
+  EXPECT_EQ(v("interrobot_min"), 0.25);       // the closest approach over the runs
   EXPECT_EQ(v("leader_lost_runs"), 1.0);
   EXPECT_EQ(v("followers_connected_runs"), 3.0);
   EXPECT_EQ(v("follower_spread_mean"), 3.0);  // (0 + 2 + 4 + 6) / 4

@@ -7,6 +7,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -59,6 +60,22 @@ std::string default_out(const Scenario& s, const std::string& suffix) {
 
 std::string fmt_opt(const std::optional<double>& v, const char* unit) {
   return v ? fmt::format("{:.1f} {}", *v, unit) : std::string("—");
+}
+
+// A distance for the one-line outputs: "none" when unbounded (no obstacle, or
+// no two robots ever within a sensing range), never "inf".
+std::string fmt_distance(double v, int decimals = 2) {
+  return std::isfinite(v) ? fmt::format("{:.{}f} m", v, decimals) : std::string("none");
+}
+
+// Which figures of a run apply to its method: time to goal only with a goal,
+// the gathered fraction only for Method B (eq. (2) needs a leader and F_R).
+struct Applicable {
+  bool time_to_goal = false;
+  bool gathered = false;
+};
+Applicable applicable(const Scenario& s) {
+  return {s.model.mission.goal.has_value(), s.model.controller == "leader_flocking"};
 }
 
 /// A malformed command-line argument (`--set`, `--param`): exit code 2.
@@ -150,11 +167,14 @@ int cmd_run(const std::string& path, const std::vector<ScenarioOverride>& overri
   log.commit();
   write_file_atomic(summary_path, run_summary_json(s));
   write_file_atomic((fs::path(out) / "scenario.yaml").string(), scenario_text);
-  std::cout << fmt::format("{}  seed {}  {}  end={}  steps={}  time_to_goal={}  collisions={}  min_clearance={:.2f} m  "
-                           "gathered={:.0f}%  wall={:.2f} ms\n",
-                           s.scenario, s.seed, s.success ? "SUCCESS" : "FAILURE", s.end_reason, s.steps,
-                           fmt_opt(s.time_to_goal, "s"), s.collisions, s.min_clearance, 100 * s.gathered_fraction,
-                           1e3 * s.wall_time);
+  const Applicable show = applicable(scenario);
+  std::string line = fmt::format("{}  seed {}  {}  end={}  steps={}", s.scenario, s.seed,
+                                 s.success ? "SUCCESS" : "FAILURE", s.end_reason, s.steps);
+  if (show.time_to_goal) line += fmt::format("  time_to_goal={}", fmt_opt(s.time_to_goal, "s"));
+  line += fmt::format("  collisions={}  robot_contacts={}  min_interrobot={}  min_clearance={}", s.collisions,
+                      s.robot_contacts, fmt_distance(s.min_interrobot, 3), fmt_distance(s.min_clearance));
+  if (show.gathered) line += fmt::format("  gathered={:.0f}%", 100 * s.gathered_fraction);
+  std::cout << line << fmt::format("  wall={:.2f} ms\n", 1e3 * s.wall_time);
   std::cout << "wrote " << out << "/trajectory.csv, " << summary_path << " and " << out << "/scenario.yaml\n";
   return plot ? cmd_plot(out) : 0;
 }
@@ -178,15 +198,26 @@ int cmd_mc(const std::string& path, const std::vector<ScenarioOverride>& overrid
   const McSummary mc = run_batch(scenario, runs, seed, threads, progress);
   const std::string summary_path = (fs::path(out) / "mc_summary.json").string();
   write_file_atomic(summary_path, mc_summary_json(mc));
-  std::cout << fmt::format(
-      "{:<24} {:>5} {:>9} {:>17} {:>10} {:>10} {:>10} {:>12} {:>12}\n", "scenario", "runs", "success",
-      "95% CI", "ttg mean", "ttg p95", "min clr", "gathered", "wall/run");
-  std::cout << fmt::format("{:<24} {:>5} {:>9} {:>17} {:>10} {:>10} {:>10} {:>11.0f}% {:>9.2f} ms\n", mc.scenario,
-                           mc.runs, fmt::format("{}/{}", mc.successes, mc.runs),
-                           fmt::format("[{:.2f}, {:.2f}]", mc.success_ci95[0], mc.success_ci95[1]),
-                           fmt_opt(mc.ttg_mean, "s"), fmt_opt(mc.ttg_p95, "s"),
-                           fmt::format("{:.2f} m", mc.clearance_min), 100 * mc.gathered_fraction_mean,
-                           1e3 * mc.wall_per_run_mean);
+  // Header and row of the table, with only the columns that apply to the method.
+  const Applicable show = applicable(scenario);
+  std::string header = fmt::format("{:<24} {:>5} {:>9} {:>17}", "scenario", "runs", "success", "95% CI");
+  std::string row = fmt::format("{:<24} {:>5} {:>9} {:>17}", mc.scenario, mc.runs,
+                                fmt::format("{}/{}", mc.successes, mc.runs),
+                                fmt::format("[{:.2f}, {:.2f}]", mc.success_ci95[0], mc.success_ci95[1]));
+  const auto column = [&](const std::string& name, const std::string& value, int width) {
+    header += fmt::format(" {:>{}}", name, width);
+    row += fmt::format(" {:>{}}", value, width);
+  };
+  if (show.time_to_goal) {
+    column("ttg mean", fmt_opt(mc.ttg_mean, "s"), 10);
+    column("ttg p95", fmt_opt(mc.ttg_p95, "s"), 10);
+  }
+  column("min clr", fmt_distance(mc.clearance_min), 10);
+  column("robot contact", fmt::format("{}/{} runs", mc.runs_with_robot_contact, mc.runs), 14);
+  column("min c-c", fmt_distance(mc.interrobot_min, 3), 10);
+  if (show.gathered) column("gathered", fmt::format("{:.0f}%", 100 * mc.gathered_fraction_mean), 9);
+  column("wall/run", fmt::format("{:.2f} ms", 1e3 * mc.wall_per_run_mean), 12);
+  std::cout << header << '\n' << row << '\n';
   std::cout << "wrote " << summary_path << '\n';
   return plot ? cmd_plot(out) : 0;
 }
@@ -262,18 +293,22 @@ int cmd_sweep(const std::string& path, const std::vector<ScenarioOverride>& over
   }
   std::string header;
   for (std::size_t p = 0; p < spec.params.size(); ++p) header += fmt::format("{:<{}}  ", spec.params[p].key_path, widths[p]);
-  std::cout << header << fmt::format("{:>9} {:>14} {:>10} {:>10}\n", "success", "95% CI", "ttg mean", "min clr");
+  std::cout << header
+            << fmt::format("{:>9} {:>14} {:>10} {:>10} {:>14} {:>10}\n", "success", "95% CI", "ttg mean", "min clr",
+                           "robot contact", "min c-c");
   for (const SweepCell& cell : cells) {
     std::string row;
     for (std::size_t p = 0; p < cell.values.size(); ++p) row += fmt::format("{:<{}}  ", cell.values[p], widths[p]);
     const auto figure = [&](const char* name) { return cell.figure(name).value; };
     std::cout << row
-              << fmt::format("{:>9} {:>14} {:>10} {:>10}\n",
+              << fmt::format("{:>9} {:>14} {:>10} {:>10} {:>14} {:>10}\n",
                              fmt::format("{:.0f}/{}", figure("successes").value_or(0), spec.runs),
                              fmt::format("[{:.2f}, {:.2f}]", figure("success_ci95_low").value_or(0),
                                          figure("success_ci95_high").value_or(1)),
                              fmt_opt(figure("ttg_mean"), "s"),
-                             figure("clearance_min") ? fmt::format("{:.2f} m", *figure("clearance_min")) : "—");
+                             figure("clearance_min") ? fmt::format("{:.2f} m", *figure("clearance_min")) : "none",
+                             fmt::format("{:.0f}/{} runs", figure("runs_with_robot_contact").value_or(0), spec.runs),
+                             figure("interrobot_min") ? fmt::format("{:.3f} m", *figure("interrobot_min")) : "none");
   }
   std::cout << fmt::format("wrote {}/sweep.csv and {}/sweep.json ({} cells x {} runs)\n", out, out, cells.size(),
                            spec.runs);
@@ -282,7 +317,8 @@ int cmd_sweep(const std::string& path, const std::vector<ScenarioOverride>& over
 
 int cmd_list() {
   std::cout << "controllers:\n";
-  for (const auto& c : controller_registry()) std::cout << fmt::format("  {:<20} {}\n", c.name, c.description);
+  for (const auto& c : controller_registry())
+    std::cout << fmt::format("  {:<20} {}\n  {:<20} success: {}\n", c.name, c.description, "", c.success_rule);
   std::cout << "scenarios (" << shipped_scenario_dir() << "):\n";
   for (const auto& s : shipped_scenarios()) std::cout << fmt::format("  {:<20} {}\n", s.name, s.description);
   return 0;

@@ -19,18 +19,20 @@ struct RunSummary {
   std::string scenario;
   std::uint64_t seed = 0;
   bool success = false;
-  std::string end_reason;               ///< "goal", "collision", "time_limit" or "leader_lost"
+  std::string end_reason;               ///< "goal", "collision", "robot_contact", "time_limit" or "leader_lost"
   int collisions = 0;
   int steps = 0;
   std::optional<double> time_to_goal;   ///< s
-  double min_clearance = 0.0;           ///< m (finite: capped at a large value when no obstacle)
+  double min_clearance = 0.0;           ///< m (+inf when no obstacle was ever in range: null in JSON)
   double mean_clearance = 0.0;          ///< m
-  double min_interrobot = 0.0;          ///< m
+  double min_interrobot = 0.0;          ///< min centre distance of two robots, m (+inf if never within a sensing range: null in JSON)
   double gathered_fraction = 0.0;       ///< fraction of steps with eq. (2) true
   double gathering_fraction = 0.0;      ///< fraction of steps the leader ran Algorithm 2
   double disconnected_fraction = 0.0;   ///< fraction of steps with G disconnected
   long long messages = 0;               ///< messages delivered
-  int robot_contacts = 0;               ///< robot–robot contact onsets
+  int robot_contacts = 0;               ///< robot–robot contact onsets (centres closer than r_i + r_j), both methods
+  std::optional<double> first_robot_contact_time;  ///< s of the first robot–robot contact onset
+  std::optional<double> first_collision_time;      ///< s of the first robot–obstacle contact onset
   // Faults (filled when the scenario has a faults section, zero otherwise):
   int disabled_robots = 0;              ///< robots disabled by faults during the run
   std::optional<double> leader_lost_time;  ///< s at which the leader was disabled
@@ -71,6 +73,12 @@ struct McSummary {
   std::optional<double> ttg_mean, ttg_median, ttg_p95;  ///< time to goal over successful runs, s
   double clearance_min = 0.0, clearance_mean = 0.0;     ///< of per-run min clearance, m
   double gathered_fraction_mean = 0.0;
+  long long robot_contacts_total = 0;   ///< Σ of per-run robot–robot contact onsets
+  double robot_contacts_mean = 0.0;     ///< per run
+  int runs_with_robot_contact = 0;      ///< runs with at least one robot–robot contact
+  int runs_with_collision = 0;          ///< runs with at least one robot–obstacle contact
+  double interrobot_min = 0.0, interrobot_mean = 0.0;  ///< of per-run min centre distance, m (+inf if none finite)
+  std::vector<std::pair<std::string, int>> end_reasons;  ///< runs per end_reason, in order of first appearance
   double wall_total = 0.0;         ///< s, whole batch
   double wall_per_run_mean = 0.0;  ///< s
   std::vector<RunSummary> per_run;

@@ -20,6 +20,10 @@ struct ControllerInfo {
   std::string description;                  ///< one line for `flocksim list`
   std::vector<std::string> status_columns;  ///< per-robot log columns written by Controller::status
   std::function<std::unique_ptr<Controller>(const Model&, int robot, std::uint64_t seed)> create;
+  /// True if a robot–robot body contact fails the run (and, with `contact: end_run`, ends it) as an obstacle contact does.
+  bool robot_contact_fails = false;
+  /// One line for `flocksim list`: what a successful run of this method is.
+  std::string success_rule;
 };
 
 /// Every registered controller, in a stable order.

@@ -16,8 +16,8 @@ namespace flocksim {
 class Medium;
 
 /// Why a run ended.
-enum class EndReason { Running, Goal, Collision, TimeLimit, LeaderLost };
-/// Lower-case name of an EndReason ("running", "goal", "collision", "time_limit", "leader_lost").
+enum class EndReason { Running, Goal, Collision, TimeLimit, LeaderLost, RobotContact };
+/// Lower-case name of an EndReason ("running", "goal", "collision", "time_limit", "leader_lost", "robot_contact").
 const char* to_string(EndReason r);
 
 /// Running per-run metrics (SPEC "Metrics"), updated after every step.
@@ -30,6 +30,7 @@ struct RunMetrics {
   double clearance_sum = 0.0;          ///< Σ over steps of the per-step min clearance (for the mean)
   double min_interrobot = kInfinity;   ///< min centre distance between two robots, m
   int robot_contacts = 0;              ///< robot–robot contact onsets (bodies overlapping)
+  double first_robot_contact_time = -1.0;  ///< s, -1 if none
   int gathered_steps = 0;              ///< steps where eq. (2) held (ground truth)
   int gathering_steps = 0;             ///< steps where the leader ran Algorithm 2
   double time_to_goal = -1.0;          ///< s, -1 if the goal was not reached
@@ -107,6 +108,7 @@ class Simulation {
   std::vector<double> status_;  // N × columns
   std::vector<bool> in_contact_;
   std::vector<std::pair<int, int>> pair_contacts_;  // robot pairs in contact after the last step, sorted
+  bool robot_contact_fails_ = false;  // the controller's success rule counts robot–robot contacts
   RunMetrics metrics_;
   // Scratch buffers reused every step to keep the hot path allocation-free.
   std::vector<Observation> observations_;

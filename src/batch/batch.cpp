@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "flocksim/output.hpp"
+#include "flocksim/registry.hpp"
 #include "flocksim/sa_flocking.hpp"
 #include "flocksim/sensing.hpp"
 #include "flocksim/unicycle.hpp"
@@ -102,11 +103,16 @@ RunSummary run_once(const Scenario& scenario, std::uint64_t seed, TrajectoryWrit
   s.scenario = scenario.model.name;
   s.seed = seed;
   s.end_reason = to_string(m.end);
-  // With a goal, success is reaching it; without one (Method A), completing the
-  // run with no contact of any kind.
-  s.success = scenario.model.mission.goal ? m.end == EndReason::Goal && m.collisions == 0
-                                          : m.end == EndReason::TimeLimit && m.collisions == 0 && m.robot_contacts == 0;
+  // Each method's own rule (ControllerInfo::success_rule): with a goal, success
+  // is reaching it, without one completing the run; never touching an obstacle;
+  // and, where the method says so (Method A), never touching another robot.
+  const ControllerInfo* info = find_controller(scenario.model.controller);
+  const bool robot_contact_fails = info && info->robot_contact_fails;
+  s.success = (scenario.model.mission.goal ? m.end == EndReason::Goal : m.end == EndReason::TimeLimit) &&
+              m.collisions == 0 && (!robot_contact_fails || m.robot_contacts == 0);
   s.robot_contacts = m.robot_contacts;
+  if (m.first_robot_contact_time >= 0.0) s.first_robot_contact_time = m.first_robot_contact_time;
+  if (m.first_collision_time >= 0.0) s.first_collision_time = m.first_collision_time;
   if (flock_metrics) {
     fill_flock_metrics(sim, s);
     s.initial_v_alpha = std::move(initial_v_alpha);
@@ -168,10 +174,18 @@ McSummary run_batch(const Scenario& scenario, int runs, std::uint64_t seed, int 
   if (failure) std::rethrow_exception(failure);
   mc.wall_total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  std::vector<double> ttg, clearance;
+  std::vector<double> ttg, clearance, interrobot;
   double wall_sum = 0.0, gathered_sum = 0.0;
   for (const auto& r : mc.per_run) {
     if (r.success) ++mc.successes;
+    mc.robot_contacts_total += r.robot_contacts;
+    mc.runs_with_robot_contact += r.robot_contacts > 0;
+    mc.runs_with_collision += r.collisions > 0;
+    if (std::isfinite(r.min_interrobot)) interrobot.push_back(r.min_interrobot);
+    const auto reason = std::find_if(mc.end_reasons.begin(), mc.end_reasons.end(),
+                                     [&](const auto& e) { return e.first == r.end_reason; });
+    if (reason == mc.end_reasons.end()) mc.end_reasons.emplace_back(r.end_reason, 1);
+    else ++reason->second;
     if (r.success && r.time_to_goal) ttg.push_back(*r.time_to_goal);
     if (std::isfinite(r.min_clearance)) clearance.push_back(r.min_clearance);
     wall_sum += r.wall_time;
@@ -184,6 +198,13 @@ McSummary run_batch(const Scenario& scenario, int runs, std::uint64_t seed, int 
     mc.success_ci95[1] = hi;
     mc.wall_per_run_mean = wall_sum / mc.runs;
     mc.gathered_fraction_mean = gathered_sum / mc.runs;
+    mc.robot_contacts_mean = static_cast<double>(mc.robot_contacts_total) / mc.runs;
+  }
+  if (!interrobot.empty()) {
+    mc.interrobot_min = *std::min_element(interrobot.begin(), interrobot.end());
+    mc.interrobot_mean = std::accumulate(interrobot.begin(), interrobot.end(), 0.0) / interrobot.size();
+  } else {
+    mc.interrobot_min = mc.interrobot_mean = kInfinity;
   }
   if (!ttg.empty()) {
     mc.ttg_mean = std::accumulate(ttg.begin(), ttg.end(), 0.0) / ttg.size();

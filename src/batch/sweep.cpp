@@ -225,7 +225,8 @@ SweepCell summarise_cell(const McSummary& mc, std::size_t index, std::vector<std
   cell.wall_time_s = mc.wall_total;
 
   long long collisions = 0;
-  int with_contact = 0, flock_runs = 0, leader_lost = 0, connected = 0;
+  int with_contact = 0, with_robot_contact = 0, flock_runs = 0, leader_lost = 0, connected = 0;
+  std::optional<double> interrobot_min;  // m, over the runs where it is finite
   double contacts = 0.0, spacing = 0.0, heading_spread = 0.0, polarisation = 0.0, spread = 0.0;
   for (const RunSummary& r : mc.per_run) {
     collisions += r.collisions;
@@ -234,6 +235,9 @@ SweepCell summarise_cell(const McSummary& mc, std::size_t index, std::vector<std
     spread += r.follower_spread_final;
     contacts += r.robot_contacts;
     if (r.collisions > 0 || r.robot_contacts > 0) ++with_contact;
+    with_robot_contact += r.robot_contacts > 0;
+    if (std::isfinite(r.min_interrobot))
+      interrobot_min = std::min(interrobot_min.value_or(r.min_interrobot), r.min_interrobot);
     if (r.has_flock_metrics) {
       ++flock_runs;
       spacing += r.spacing_error_final;
@@ -265,6 +269,9 @@ SweepCell summarise_cell(const McSummary& mc, std::size_t index, std::vector<std
   add("collisions_total", static_cast<double>(collisions), true);
   add("robot_contacts_mean", mean(contacts, n));
   add("runs_with_contact", with_contact, true);
+  // Robot–robot contacts alone, for both methods (Method B's success ignores them).
+  add("runs_with_robot_contact", with_robot_contact, true);
+  add("interrobot_min", interrobot_min);
   // Faults: what is left to judge when the leader is lost.
   add("leader_lost_runs", leader_lost, true);
   add("followers_connected_runs", connected, true);

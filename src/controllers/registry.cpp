@@ -39,10 +39,15 @@ const std::vector<ControllerInfo>& controller_registry() {
   static const std::vector<ControllerInfo> registry = {
       {"leader_flocking",
        "Method B (Kim 2023): 3D leader-based flocking, velocity matching + distributed BFS-tree gathering",
-       {"gathering", "mode", "hops", "parent", "epoch"}, make_leader_flocking},
+       {"gathering", "mode", "hops", "parent", "epoch"}, make_leader_flocking,
+       // Kim's criterion is the leader at the goal with no obstacle contact;
+       // robot–robot contacts are reported (summary robot_contacts) but do not count.
+       false, "the leader reaches the goal with no robot-obstacle contact (robot-robot contacts are reported, not counted)"},
       {"sa_flocking",
        "Method A (Cheng & Wang 2020): 2D SA flocking of differential-drive robots with sonar-sensed obstacles",
-       {"V_alpha", "V_beta", "target_x", "target_y", "neighbours"}, make_sa_flocking},
+       {"V_alpha", "V_beta", "target_x", "target_y", "neighbours"}, make_sa_flocking,
+       // Cheng & Wang's flock is collision-free among robots as well (SPEC A.6).
+       true, "all periods run with no robot-obstacle and no robot-robot contact (a goal, if given, must be reached)"},
   };
   return registry;
 }

@@ -37,6 +37,8 @@ ordered_json to_json(const RunSummary& s) {
   j["disconnected_fraction"] = s.disconnected_fraction;
   j["messages_delivered"] = s.messages;
   j["robot_contacts"] = s.robot_contacts;
+  j["first_robot_contact_time_s"] = number_or_null(s.first_robot_contact_time);
+  j["first_collision_time_s"] = number_or_null(s.first_collision_time);
   j["disabled_robots"] = s.disabled_robots;
   j["leader_lost_time_s"] = number_or_null(s.leader_lost_time);
   j["followers_connected_final"] = s.followers_connected_final;
@@ -72,6 +74,14 @@ std::string mc_summary_json(const McSummary& s) {
                          {"p95", number_or_null(s.ttg_p95)}};
   j["min_clearance_m"] = {{"min", number_or_null(s.clearance_min)}, {"mean", number_or_null(s.clearance_mean)}};
   j["gathered_fraction_mean"] = s.gathered_fraction_mean;
+  j["runs_with_collision"] = s.runs_with_collision;
+  j["robot_contacts"] = {{"total", s.robot_contacts_total},
+                         {"mean", s.robot_contacts_mean},
+                         {"runs_with_contact", s.runs_with_robot_contact}};
+  j["min_interrobot_m"] = {{"min", number_or_null(s.interrobot_min)}, {"mean", number_or_null(s.interrobot_mean)}};
+  ordered_json reasons = ordered_json::object();
+  for (const auto& [reason, count] : s.end_reasons) reasons[reason] = count;
+  j["end_reasons"] = std::move(reasons);
   j["wall_time_s"] = {{"total", s.wall_total}, {"per_run_mean", s.wall_per_run_mean}};
   ordered_json runs = ordered_json::array();
   for (const auto& r : s.per_run) runs.push_back(to_json(r));

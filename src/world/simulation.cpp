@@ -18,6 +18,7 @@ const char* to_string(EndReason r) {
     case EndReason::Collision: return "collision";
     case EndReason::TimeLimit: return "time_limit";
     case EndReason::LeaderLost: return "leader_lost";
+    case EndReason::RobotContact: return "robot_contact";
   }
   return "unknown";
 }
@@ -56,6 +57,7 @@ void Simulation::init(std::vector<Vec3> initial_positions) {
     }
   }
   status_columns_ = info->status_columns;
+  robot_contact_fails_ = info->robot_contact_fails;
   status_.assign(static_cast<std::size_t>(n) * status_columns_.size(), 0.0);
   in_contact_.assign(n, false);
   pair_contacts_.clear();
@@ -386,8 +388,13 @@ void Simulation::update_metrics() {
     }
   }
   std::sort(contacts.begin(), contacts.end());
+  bool robots_touched = false;
   for (const auto& c : contacts)
-    if (!std::binary_search(pair_contacts_.begin(), pair_contacts_.end(), c)) ++m.robot_contacts;
+    if (!std::binary_search(pair_contacts_.begin(), pair_contacts_.end(), c)) {
+      ++m.robot_contacts;
+      if (m.first_robot_contact_time < 0.0) m.first_robot_contact_time = time();
+      robots_touched = true;
+    }
   pair_contacts_ = std::move(contacts);
 
   if (step_ > 0) {
@@ -403,6 +410,13 @@ void Simulation::update_metrics() {
   // after the grace period, with its own reason, whatever else happens first.
   if (collided && model_.contact == ContactPolicy::EndRun) {
     m.end = EndReason::Collision;
+    return;
+  }
+  // Method A's flock must not touch itself either (SPEC A.6), so there a robot
+  // contact is a failure like an obstacle contact; Kim's rule (Method B) has
+  // none, so its contacts are only counted (ControllerInfo::robot_contact_fails).
+  if (robots_touched && robot_contact_fails_ && model_.contact == ContactPolicy::EndRun) {
+    m.end = EndReason::RobotContact;
     return;
   }
   const int leader = model_.leader_id();
