@@ -15,6 +15,7 @@
 #include <iostream>
 #include <mutex>
 #include <optional>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -46,8 +47,38 @@ constexpr int kExitFailure = 1;
 constexpr const char* kDefaultPython = "/usr/bin/python3";
 constexpr const char* kPlotPackages = "python3-matplotlib python3-numpy python3-yaml";  // Debian
 
+// Error messages quote input (paths, values, yaml-cpp's view of the text), and
+// input may be binary: control bytes, DEL and bytes that are not valid UTF-8
+// are written as \xNN so that stderr stays printable text.
+std::string printable(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
+  for (std::size_t i = 0; i < text.size();) {
+    const unsigned char c = byte(i);
+    std::size_t len = c < 0x80 ? 1 : (c & 0xE0) == 0xC0 ? 2 : (c & 0xF0) == 0xE0 ? 3 : (c & 0xF8) == 0xF0 ? 4 : 0;
+    bool valid = len > 0 && i + len <= text.size() && !(len == 2 && c < 0xC2) && !(c > 0xF4);
+    for (std::size_t k = 1; valid && k < len; ++k) valid = (byte(i + k) & 0xC0) == 0x80;
+    if (valid && len == 3) {  // no overlong forms, no UTF-16 surrogates
+      valid = !(c == 0xE0 && byte(i + 1) < 0xA0) && !(c == 0xED && byte(i + 1) >= 0xA0);
+    } else if (valid && len == 4) {
+      valid = !(c == 0xF0 && byte(i + 1) < 0x90) && !(c == 0xF4 && byte(i + 1) >= 0x90);
+    }
+    if (!valid || (len == 1 && (c < 0x20 || c == 0x7F) && c != '\t')) {
+      out += fmt::format("\\x{:02x}", c);
+      ++i;
+    } else {
+      out.append(text.substr(i, len));
+      i += len;
+    }
+  }
+  return out;
+}
+
+void print_error(std::string_view message) { std::cerr << "error: " << printable(message) << '\n'; }
+
 void print_issues(const ScenarioError& e) {
-  for (const auto& issue : e.issues()) std::cerr << "error: " << issue.str() << '\n';
+  for (const auto& issue : e.issues()) print_error(issue.str());
   std::cerr << fmt::format("{} error{} found\n", e.issues().size(), e.issues().size() == 1 ? "" : "s");
 }
 
@@ -78,10 +109,32 @@ Applicable applicable(const Scenario& s) {
   return {s.model.mission.goal.has_value(), s.model.controller == "leader_flocking"};
 }
 
-/// A malformed command-line argument (`--set`, `--param`): exit code 2.
+/// A malformed command-line argument (`--set`, `--param`, `--out`): exit code 2.
 struct BadArgument : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+// `--out DIR` (or a plot's RUN_DIR/figures) must be a directory or creatable as
+// one: checked before anything is written, so that a regular file named there
+// (or on the way there) is left untouched and the user gets a plain reason.
+void require_directory_path(const fs::path& dir, const std::string& what) {
+  std::error_code ec;
+  for (fs::path p = dir; !p.empty(); p = p.parent_path()) {
+    const fs::file_status st = fs::status(p, ec);
+    if (fs::exists(st) && !fs::is_directory(st))
+      throw BadArgument(p == dir ? fmt::format("{} {}: exists and is not a directory", what, dir.string())
+                                 : fmt::format("{} {}: {} is not a directory", what, dir.string(), p.string()));
+    if (fs::exists(st) || p == p.parent_path()) break;
+  }
+}
+
+// Creates the output directory, with a plain message (exit 1) if the system refuses.
+void create_out_dir(const fs::path& dir, const std::string& what) {
+  require_directory_path(dir, what);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw std::runtime_error(fmt::format("cannot create the directory {} ({}): {}", dir.string(), what, ec.message()));
+}
 
 std::vector<ScenarioOverride> parse_overrides(const std::vector<std::string>& texts) {
   std::vector<ScenarioOverride> overrides;
@@ -141,9 +194,21 @@ int run_python_module(const std::string& package, const std::vector<std::string>
   return code == 0 || code == kExitBadInput ? code : kExitFailure;
 }
 
-int cmd_plot(const std::string& dir) { return run_python_module("flocksim_plot", {dir}, kPlotPackages); }
+int cmd_plot(const std::string& dir) {
+  // The figures go to RUN_DIR/figures/: a file of that name must not be overwritten.
+  std::error_code ec;
+  if (fs::is_directory(dir, ec)) require_directory_path(fs::path(dir) / "figures", "the figures directory");
+  return run_python_module("flocksim_plot", {dir}, kPlotPackages);
+}
 
 int cmd_view(const std::string& dir, const std::string& out, std::optional<long long> max_robot_steps) {
+  if (!out.empty()) {
+    std::error_code ec;
+    if (fs::is_directory(out, ec)) throw BadArgument(fmt::format("--out {}: is a directory; name the HTML file to write", out));
+    const fs::path parent = fs::path(out).parent_path();
+    if (!parent.empty() && !fs::is_directory(parent, ec))
+      throw BadArgument(fmt::format("--out {}: {} is not an existing directory", out, parent.string()));
+  }
   std::vector<std::string> args = {dir};
   if (!out.empty()) args.insert(args.end(), {"--out", out});
   if (max_robot_steps) args.insert(args.end(), {"--max-robot-steps", std::to_string(*max_robot_steps)});
@@ -160,7 +225,7 @@ int cmd_run(const std::string& path, const std::vector<ScenarioOverride>& overri
   const std::uint64_t seed = seed_opt.value_or(scenario.seed);
   if (out.empty()) out = default_out(scenario, fmt::format("-seed{}", seed));
   draw_deployment(scenario, seed);  // fail on a bad deployment before creating anything
-  fs::create_directories(out);
+  create_out_dir(out, "--out");
   const std::string summary_path = (fs::path(out) / "summary.json").string();
   TrajectoryWriter log((fs::path(out) / "trajectory.csv").string());
   const RunSummary s = run_once(scenario, seed, &log);
@@ -184,7 +249,7 @@ int cmd_mc(const std::string& path, const std::vector<ScenarioOverride>& overrid
   const Scenario scenario = load_scenario_file(path, overrides);
   const std::uint64_t seed = seed_opt.value_or(scenario.seed);
   if (out.empty()) out = default_out(scenario, "-mc");
-  fs::create_directories(out);
+  create_out_dir(out, "--out");
   const bool tty = isatty(STDERR_FILENO) != 0;
   std::mutex print_mutex;
   auto progress = [&](int done, int total) {
@@ -260,6 +325,7 @@ int cmd_sweep(const std::string& path, const std::vector<ScenarioOverride>& over
   spec.runs = runs;
   spec.seed = seed_opt.value_or(base.seed);
   if (out.empty()) out = default_out(base, "_sweep");
+  require_directory_path(out, "--out");
 
   const std::string message = fmt::format(
       "\nflocksim sweep: interrupted. Finished cells are kept in {}/cells; run the same command again to resume.\n", out);
@@ -272,14 +338,14 @@ int cmd_sweep(const std::string& path, const std::vector<ScenarioOverride>& over
   options.out_dir = out;
   options.threads = threads;
   options.force = force;
-  options.notice = [](const std::string& m) { std::cerr << "note: " << m << '\n'; };
+  options.notice = [](const std::string& m) { std::cerr << "note: " << printable(m) << '\n'; };
   options.progress = [&](std::size_t done, std::size_t total, const SweepCell& cell, bool loaded) {
     std::string assignment;
     for (std::size_t p = 0; p < cell.values.size(); ++p)
       assignment += fmt::format("{}{}={}", p ? " " : "", spec.params[p].key_path, cell.values[p]);
     const auto successes = cell.figure("successes").value.value_or(0);
     const auto rate = cell.figure("success_rate").value.value_or(0);
-    std::cerr << fmt::format("cell {}/{}  {}  success {:.0f}/{} ({:.0f}%){}\n", done, total, assignment, successes,
+    std::cerr << fmt::format("cell {}/{}  {}  success {:.0f}/{} ({:.0f}%){}\n", done, total, printable(assignment), successes,
                              spec.runs, 100 * rate, loaded ? "  (read from its cell file)" : "");
   };
   const std::vector<SweepCell> cells = run_sweep(spec, options);
@@ -434,13 +500,17 @@ int main(int argc, char** argv) {
     print_issues(e);
     return kExitBadInput;
   } catch (const BadArgument& e) {
-    std::cerr << "error: " << e.what() << '\n';
+    print_error(e.what());
     return kExitBadInput;
   } catch (const SweepError& e) {
-    std::cerr << "error: " << e.what() << '\n';
+    print_error(e.what());
     return kExitBadInput;
+  } catch (const fs::filesystem_error& e) {
+    // What the system refused, on which path, without the library's prefix.
+    print_error(e.path1().empty() ? e.code().message() : fmt::format("{}: {}", e.path1().string(), e.code().message()));
+    return kExitFailure;
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << '\n';
+    print_error(e.what());
     return kExitFailure;
   }
   return kExitFailure;

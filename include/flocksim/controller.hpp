@@ -57,6 +57,9 @@ class Controller {
   /// Writes the controller's loggable state, one value per status column of its
   /// registry entry (e.g. gathering flag, mode, hop count, parent).
   virtual void status(std::span<double> out) const = 0;
+  /// Shown the observation of the initial state once, before the first decide(),
+  /// so that status() describes step 0 (the first log row); changes nothing decide() does.
+  virtual void observe_initial(const Observation& obs) { (void)obs; }
 };
 
 }  // namespace flocksim

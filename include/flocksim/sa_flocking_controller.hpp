@@ -19,6 +19,8 @@ class SaFlockingController final : public Controller {
   Decision decide(const Observation& obs) override;
   /// Status columns: V_alpha, V_beta, target_x, target_y, neighbours.
   void status(std::span<double> out) const override;
+  /// V_α, V_β of the initial state over the sensed neighbours (no state is shared yet).
+  void observe_initial(const Observation& obs) override;
 
   /// Groups sensed obstacle points (world frame) into obstacles: single linkage
   /// with gap `gap` (m), since a sonar reports points, not obstacle identities.
@@ -33,6 +35,7 @@ class SaFlockingController final : public Controller {
   std::map<int, StateShareMsg> heard_;  // latest shared state of every other robot
   PotentialValue potential_{};
   Eigen::Vector2d target_{0, 0};
+  int status_neighbours_ = 0;  // robots V_α of the status was taken over
 };
 
 /// Position of the virtual c-agent at time t (s), m: v_r along the waypoints, or along

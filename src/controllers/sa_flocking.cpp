@@ -83,8 +83,20 @@ Decision SaFlockingController::decide(const Observation& obs) {
   inputs.obstacle_point_groups = cluster_points(points, p_.obstacle_cluster_gap);
   if (p_.c_agent) inputs.c_agent = c_agent_position(p_, obs.time);
 
-  potential_ = evaluate_potential(self, inputs, p_.search);
   target_ = anneal(self, inputs, p_.search, rng_);  // Algorithm 1
+  // The logged V_α (status only): over A_i, or, before any shared state has
+  // arrived (the decision at step 0), over the sensed neighbours, so that the
+  // log does not drop to 0 between the initial state and the first shares.
+  status_neighbours_ = static_cast<int>(heard_.size());
+  if (heard_.empty() && !obs.neighbours.empty()) {
+    PotentialInputs sensed = inputs;
+    for (const NeighbourReading& r : obs.neighbours)
+      sensed.neighbours.emplace_back(self.x() + r.relative_position.x(), self.y() + r.relative_position.y());
+    status_neighbours_ = static_cast<int>(obs.neighbours.size());
+    potential_ = evaluate_potential(self, sensed, p_.search);
+  } else {
+    potential_ = evaluate_potential(self, inputs, p_.search);
+  }
 
   const UnicyclePose pose{self.x(), self.y(), theta};
   const double mean_speed = heard_.empty() ? obs.speed : speed_sum / static_cast<double>(heard_.size());
@@ -113,12 +125,30 @@ Decision SaFlockingController::decide(const Observation& obs) {
   return out;
 }
 
+void SaFlockingController::observe_initial(const Observation& obs) {
+  // Eqs. (6), (9) on the initial state, as the robot sees it: its sensed
+  // neighbours stand in for A_i (empty until the first shares arrive); no
+  // target is chosen yet, so r* is the robot's own position.
+  const Vec3 self3 = obs.position.value_or(Vec3::Zero());
+  const Eigen::Vector2d self(self3.x(), self3.y());
+  PotentialInputs inputs;
+  for (const NeighbourReading& r : obs.neighbours)
+    inputs.neighbours.emplace_back(self.x() + r.relative_position.x(), self.y() + r.relative_position.y());
+  std::vector<Eigen::Vector2d> points;
+  for (const Vec3& e : obs.obstacle_echoes) points.emplace_back(self.x() + e.x(), self.y() + e.y());
+  inputs.obstacle_point_groups = cluster_points(points, p_.obstacle_cluster_gap);
+  if (p_.c_agent) inputs.c_agent = c_agent_position(p_, obs.time);
+  potential_ = evaluate_potential(self, inputs, p_.search);
+  target_ = self;
+  status_neighbours_ = static_cast<int>(obs.neighbours.size());
+}
+
 void SaFlockingController::status(std::span<double> out) const {
   out[0] = potential_.alpha;
   out[1] = potential_.beta;
   out[2] = target_.x();
   out[3] = target_.y();
-  out[4] = static_cast<double>(heard_.size());
+  out[4] = static_cast<double>(status_neighbours_);
 }
 
 }  // namespace flocksim

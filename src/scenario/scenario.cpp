@@ -10,10 +10,12 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <charconv>
 #include <climits>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
@@ -1431,13 +1433,28 @@ Scenario load_scenario_text(std::string_view yaml, const std::string& name) {
 }
 
 std::string read_scenario_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
+  const auto fail = [&](const std::string& message, int line = 0, int column = 0) {
+    throw ScenarioError({ScenarioIssue{path, line, column, "", message}});
+  };
   std::error_code ec;
-  if (!in || std::filesystem::is_directory(path, ec)) throw ScenarioError({ScenarioIssue{path, 0, 0, "", "cannot open file"}});
+  if (std::filesystem::is_directory(path, ec)) fail("is a directory, not a scenario file");
+  errno = 0;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail(fmt::format("cannot open file: {}", errno ? std::strerror(errno) : "unknown error"));
   std::ostringstream text;
   text << in.rdbuf();
-  if (in.bad()) throw ScenarioError({ScenarioIssue{path, 0, 0, "", "cannot read file"}});
-  return text.str();
+  if (in.bad()) fail("cannot read file");
+  std::string content = text.str();
+  if (content.empty()) fail("the file is empty: a scenario is a YAML map of keys (name, controller, time, swarm, ...)");
+  // A NUL byte never belongs in YAML text: say so, where, instead of letting
+  // the parser quote binary bytes back.
+  if (const auto nul = content.find('\0'); nul != std::string::npos) {
+    const auto line_start = content.rfind('\n', nul);
+    const int line = 1 + static_cast<int>(std::count(content.begin(), content.begin() + static_cast<std::ptrdiff_t>(nul), '\n'));
+    const int column = static_cast<int>(nul - (line_start == std::string::npos ? 0 : line_start + 1)) + 1;
+    fail("not a text file (a NUL byte): a scenario is a YAML text file", line, column);
+  }
+  return content;
 }
 
 Scenario load_scenario_file(const std::string& path) { return load_scenario_text(read_scenario_file(path), path); }

@@ -91,6 +91,15 @@ void Simulation::init(std::vector<Vec3> initial_positions) {
   step_ = 0;
   metrics_ = RunMetrics{};
   apply_faults();
+  // The step-0 log row: each controller's status from its observation of the
+  // initial state. Noise-free, so the sensor RNG streams (and the run) are
+  // exactly as without it; observations_ is refilled by the first step().
+  for (int i = 0; i < n; ++i) {
+    if (disabled_[static_cast<std::size_t>(i)]) continue;
+    sense(i, observations_[i]);
+    controllers_[i]->observe_initial(observations_[i]);
+    controllers_[i]->status(std::span<double>(status_).subspan(i * status_columns_.size(), status_columns_.size()));
+  }
   update_metrics();
 }
 
