@@ -2,6 +2,7 @@
 
 #include "flocksim/batch.hpp"
 #include "flocksim/output.hpp"
+#include "flocksim/registry.hpp"
 #include "test_helpers.hpp"
 
 using namespace flocksim;
@@ -58,4 +59,104 @@ TEST(Batch, SummaryJsonHasTheDocumentedFields) {
     EXPECT_NE(json.find(key), std::string::npos) << key;
   EXPECT_EQ(json.find("inf"), std::string::npos);
   EXPECT_EQ(json.find("nan"), std::string::npos);
+}
+
+// --- robot contacts and the success rule of each method ----------------------
+
+namespace {
+
+const std::string kMobilesimPath = test_util::source_path("scenarios/cheng2020/mobilesim.yaml");
+const std::string kScenario2Path = test_util::source_path("scenarios/kim2023/scenario2.yaml");
+
+// The scenario's own deployment, with robot 1 moved to 0.2·r from robot 0's
+// centre: bodies overlapping from step 0, whatever the controllers do.
+std::vector<Vec3> touching(const Scenario& s) {
+  std::vector<Vec3> p = draw_deployment(s, s.seed);
+  p[1] = p[0] + Vec3(0.2 * s.model.robots[0].body_radius, 0, 0);
+  return p;
+}
+
+}  // namespace
+
+TEST(Outcomes, MethodAEndsOnARobotContactUnlessContactsAreResolved) {
+  Scenario s = load_scenario_file(kMobilesimPath);
+  Simulation sim(s.model, s.seed, touching(s));
+  EXPECT_TRUE(sim.finished());
+  EXPECT_EQ(sim.metrics().end, EndReason::RobotContact);
+  EXPECT_STREQ(to_string(sim.metrics().end), "robot_contact");
+  EXPECT_EQ(sim.metrics().robot_contacts, 1);
+  EXPECT_EQ(sim.metrics().first_robot_contact_time, 0.0);
+  EXPECT_NEAR(sim.metrics().min_interrobot, 0.2 * 0.165, 1e-12);
+
+  s.model.contact = ContactPolicy::Resolve;
+  Simulation resolved(s.model, s.seed, touching(s));
+  EXPECT_FALSE(resolved.finished());  // counted, pushed apart, the run goes on
+  EXPECT_EQ(resolved.metrics().robot_contacts, 1);
+}
+
+TEST(Outcomes, MethodBCountsRobotContactsButTheyDoNotFail) {
+  const Scenario s = load_scenario_file(kScenario2Path);
+  Simulation sim(s.model, s.seed, touching(s));
+  EXPECT_FALSE(sim.finished());
+  EXPECT_EQ(sim.metrics().robot_contacts, 1);
+  sim.run();
+  EXPECT_EQ(sim.metrics().end, EndReason::Goal);
+  EXPECT_GE(sim.metrics().robot_contacts, 1);
+  EXPECT_GE(sim.metrics().first_robot_contact_time, 0.0);
+}
+
+TEST(Outcomes, SuccessRulesAreTheRegistrysAndUnchangedForShippedRuns) {
+  ASSERT_TRUE(find_controller("sa_flocking")->robot_contact_fails);
+  ASSERT_FALSE(find_controller("leader_flocking")->robot_contact_fails);
+  for (const auto& c : controller_registry()) EXPECT_FALSE(c.success_rule.empty()) << c.name;
+  // A shipped Method B run has robot–robot contacts and still succeeds.
+  const Scenario b = load_scenario_file(kScenario2Path);
+  const RunSummary rb = run_once(b, b.seed);
+  EXPECT_TRUE(rb.success);
+  EXPECT_EQ(rb.end_reason, "goal");
+  EXPECT_GT(rb.robot_contacts, 0);
+  ASSERT_TRUE(rb.first_robot_contact_time);
+  EXPECT_FALSE(rb.first_collision_time);
+  const std::string json = run_summary_json(rb);
+  for (const char* key : {"\"robot_contacts\"", "\"min_interrobot_m\"", "\"first_robot_contact_time_s\"",
+                          "\"first_collision_time_s\""})
+    EXPECT_NE(json.find(key), std::string::npos) << key;
+}
+
+TEST(Outcomes, McSummaryCountsContactsAndEndReasons) {
+  const Scenario s = load_scenario_file(kScenario2Path);
+  const McSummary mc = run_batch(s, 4, 5, 2);
+  long long total = 0;
+  int with = 0, reasons = 0;
+  double closest = kInfinity;
+  for (const auto& r : mc.per_run) {
+    total += r.robot_contacts;
+    with += r.robot_contacts > 0;
+    closest = std::min(closest, r.min_interrobot);
+  }
+  EXPECT_EQ(mc.robot_contacts_total, total);
+  EXPECT_DOUBLE_EQ(mc.robot_contacts_mean, total / 4.0);
+  EXPECT_EQ(mc.runs_with_robot_contact, with);
+  EXPECT_EQ(mc.interrobot_min, closest);
+  for (const auto& [reason, count] : mc.end_reasons) reasons += count;
+  EXPECT_EQ(reasons, 4);
+}
+
+TEST(Outcomes, MethodAStatusAtStepZeroIsTheInitialPotential) {
+  const Scenario s = load_scenario_file(kMobilesimPath);
+  Simulation sim(s.model, s.seed, draw_deployment(s, s.seed));
+  const std::vector<double> expected = flock_v_alpha(sim.positions(), s.model.sa_flocking.search.desired_spacing);
+  ASSERT_EQ(sim.status_columns().at(0), "V_alpha");
+  ASSERT_EQ(sim.status_columns().at(4), "neighbours");
+  for (int i = 0; i < 5; ++i) {
+    EXPECT_NEAR(sim.status(i)[0], expected[static_cast<std::size_t>(i)], 1e-9 * expected[static_cast<std::size_t>(i)]) << i;
+    EXPECT_EQ(sim.status(i)[4], 4.0) << i;
+    // No target yet: r* is the robot's own position.
+    EXPECT_EQ(sim.status(i)[2], sim.positions()[static_cast<std::size_t>(i)].x()) << i;
+    EXPECT_EQ(sim.status(i)[3], sim.positions()[static_cast<std::size_t>(i)].y()) << i;
+  }
+  // The first decision is taken before any shared state arrived: its logged
+  // V_α is still over the sensed robots, not 0.
+  sim.step();
+  for (int i = 0; i < 5; ++i) EXPECT_GT(sim.status(i)[0], 10.0) << i;
 }

@@ -1,8 +1,13 @@
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <sstream>
 
 #include "test_helpers.hpp"
 
@@ -212,4 +217,202 @@ TEST(Cli, McAppliesSet) {
   EXPECT_GT(a["successes"].get<int>(), 0);
   EXPECT_EQ(b["successes"].get<int>(), 0);
   for (const auto& r : b["per_run"]) EXPECT_EQ(r["steps"].get<int>(), 5);
+}
+
+// --- outcomes: the one-line outputs, contacts, step 0 ------------------------
+
+namespace {
+
+const std::string kMobilesim = flocksim::test_util::source_path("scenarios/cheng2020/mobilesim.yaml");
+// Robots 3 and 4 start 0.2 m apart (bodies of 0.165 m overlap): a contact at
+// step 0, whatever the controller then does.
+const std::string kMobilesimTouching = "--set 'swarm.deployment.positions=[[0,2],[0,1],[0,0],[0,-1],[0,-1.2]]'";
+const std::string kScenario2Touching =
+    "--set 'swarm.deployment={positions: [[0,0,0],[0.1,0,0],[3,0,0],[0,3,0],[3,3,0]]}'";
+
+std::string first_line(const std::string& text) { return text.substr(0, text.find('\n')); }
+
+}  // namespace
+
+TEST(CliOutcomes, MethodAFailsByRobotContactAndSaysSo) {
+  const auto out = flocksim::test_util::fresh_dir("cli_a_contact");
+  const auto r = run_cli("run " + kMobilesim + " " + kMobilesimTouching + " --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string line = first_line(r.output);
+  EXPECT_NE(line.find("FAILURE"), std::string::npos) << line;
+  EXPECT_NE(line.find("end=robot_contact"), std::string::npos) << line;
+  EXPECT_NE(line.find("robot_contacts=1"), std::string::npos) << line;
+  EXPECT_NE(line.find("min_interrobot=0.200 m"), std::string::npos) << line;
+  // Only Method A's figures: no goal, no gathering (eq. (2) is Method B's).
+  EXPECT_EQ(line.find("gathered"), std::string::npos) << line;
+  EXPECT_EQ(line.find("time_to_goal"), std::string::npos) << line;
+  const auto j = nlohmann::json::parse(flocksim::test_util::read_file((out / "summary.json").string()));
+  EXPECT_FALSE(j["success"].get<bool>());
+  EXPECT_EQ(j["end_reason"], "robot_contact");
+  EXPECT_EQ(j["robot_contacts"].get<int>(), 1);
+  EXPECT_EQ(j["first_robot_contact_time_s"].get<double>(), 0.0);
+  EXPECT_NEAR(j["min_interrobot_m"].get<double>(), 0.2, 1e-12);
+}
+
+TEST(CliOutcomes, MethodBCountsRobotContactsWithoutFailing) {
+  const auto out = flocksim::test_util::fresh_dir("cli_b_contact");
+  const auto r = run_cli("run " + kScenario2 + " " + kScenario2Touching + " --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string line = first_line(r.output);
+  EXPECT_NE(line.find("SUCCESS"), std::string::npos) << line;  // Kim's rule has no robot contact
+  EXPECT_NE(line.find("end=goal"), std::string::npos) << line;
+  EXPECT_NE(line.find("time_to_goal="), std::string::npos) << line;
+  EXPECT_NE(line.find("gathered="), std::string::npos) << line;
+  EXPECT_NE(line.find("min_interrobot=0.100 m"), std::string::npos) << line;
+  const auto j = nlohmann::json::parse(flocksim::test_util::read_file((out / "summary.json").string()));
+  EXPECT_TRUE(j["success"].get<bool>());
+  EXPECT_GE(j["robot_contacts"].get<int>(), 1);
+  EXPECT_NE(line.find(fmt::format("robot_contacts={}", j["robot_contacts"].get<int>())), std::string::npos) << line;
+  EXPECT_EQ(j["first_robot_contact_time_s"].get<double>(), 0.0);
+}
+
+TEST(CliOutcomes, UnboundedFiguresPrintNoneNotInf) {
+  const auto out = flocksim::test_util::fresh_dir("cli_none");
+  const auto r = run_cli("run " + kMobilesim + " --set 'world.obstacles=[]' --set time.max_steps=4 --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string line = first_line(r.output);
+  EXPECT_NE(line.find("min_clearance=none"), std::string::npos) << line;
+  EXPECT_EQ(line.find("inf"), std::string::npos) << line;
+  const auto m = run_cli("mc " + kMobilesim + " --set 'world.obstacles=[]' --set time.max_steps=4 --runs 2 --out " +
+                         out.string());
+  ASSERT_EQ(m.exit_code, 0) << m.output;
+  EXPECT_EQ(m.output.find("inf"), std::string::npos) << m.output;
+  EXPECT_EQ(m.output.find("gathered"), std::string::npos) << m.output;
+  EXPECT_NE(m.output.find("none"), std::string::npos) << m.output;
+}
+
+TEST(CliOutcomes, McSummaryAggregatesContactsAndEndReasons) {
+  const auto out = flocksim::test_util::fresh_dir("cli_mc_contacts");
+  const auto r = run_cli("mc " + kScenario2 + " " + kScenario2Touching + " --runs 3 --threads 2 --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("3/3 runs"), std::string::npos) << r.output;  // every run starts touching
+  const auto j = nlohmann::json::parse(flocksim::test_util::read_file((out / "mc_summary.json").string()));
+  int total = 0, with_contact = 0, reasons = 0;
+  double closest = 1e300;
+  for (const auto& run : j["per_run"]) {
+    total += run["robot_contacts"].get<int>();
+    with_contact += run["robot_contacts"].get<int>() > 0;
+    closest = std::min(closest, run["min_interrobot_m"].get<double>());
+  }
+  EXPECT_EQ(j["robot_contacts"]["total"].get<int>(), total);
+  EXPECT_DOUBLE_EQ(j["robot_contacts"]["mean"].get<double>(), total / 3.0);
+  EXPECT_EQ(j["robot_contacts"]["runs_with_contact"].get<int>(), with_contact);
+  EXPECT_EQ(with_contact, 3);
+  EXPECT_DOUBLE_EQ(j["min_interrobot_m"]["min"].get<double>(), closest);
+  EXPECT_EQ(j["runs_with_collision"].get<int>(), 0);
+  for (const auto& [reason, count] : j["end_reasons"].items()) reasons += count.get<int>();
+  EXPECT_EQ(reasons, 3);
+  EXPECT_EQ(j["end_reasons"]["goal"].get<int>(), j["successes"].get<int>());
+}
+
+TEST(CliOutcomes, ListSaysWhatSuccessMeansForEachController) {
+  const auto r = run_cli("list");
+  ASSERT_EQ(r.exit_code, 0);
+  const auto b = r.output.find("leader_flocking"), a = r.output.find("sa_flocking");
+  ASSERT_NE(b, std::string::npos);
+  ASSERT_NE(a, std::string::npos);
+  EXPECT_NE(r.output.find("success:", b), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("success:", a), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("no robot-robot contact", a), std::string::npos) << r.output;
+}
+
+TEST(CliOutcomes, TrajectoryStepZeroLogsTheInitialPotentials) {
+  const auto out = flocksim::test_util::fresh_dir("cli_step0");
+  ASSERT_EQ(run_cli("run " + kMobilesim + " --set time.max_steps=2 --out " + out.string()).exit_code, 0);
+  const auto j = nlohmann::json::parse(flocksim::test_util::read_file((out / "summary.json").string()));
+  std::istringstream csv(flocksim::test_util::read_file((out / "trajectory.csv").string()));
+  std::string header;
+  std::getline(csv, header);
+  ASSERT_EQ(header.substr(header.rfind(",V_alpha,")), ",V_alpha,V_beta,target_x,target_y,neighbours");
+  for (int i = 0; i < 5; ++i) {
+    std::string row;
+    ASSERT_TRUE(std::getline(csv, row));
+    std::vector<std::string> cells;
+    std::istringstream fields(row);
+    for (std::string c; std::getline(fields, c, ',');) cells.push_back(c);
+    ASSERT_EQ(cells.size(), 18u) << row;
+    EXPECT_EQ(cells[0], "0") << row;
+    const double logged = std::stod(cells[13]), expected = j["initial_V_alpha"][i].get<double>();
+    EXPECT_NEAR(logged, expected, 1e-5 * expected) << row;  // %g: six significant digits
+    EXPECT_EQ(cells[17], "4") << row;  // every other robot sensed
+  }
+}
+
+// --- bad input that used to get through -----------------------------------
+
+TEST(CliBadInput, OutNamingARegularFileIsExitTwoAndLeavesTheFileUntouched) {
+  const auto dir = flocksim::test_util::fresh_dir("cli_out_file");
+  const fs::path file = dir / "taken";
+  const std::string content = "do not touch\n";
+  {
+    std::ofstream(file) << content;
+  }
+  const std::vector<std::string> commands = {
+      "run " + kScenario2, "mc " + kScenario2 + " --runs 2", "sweep " + kScenario2 + " --param swarm.count=3,4 --runs 1"};
+  for (const std::string& target : {file.string(), (file / "sub").string()}) {
+    for (const auto& c : commands) {
+      const auto r = run_cli(c + " --out " + target);
+      EXPECT_EQ(r.exit_code, 2) << c << "\n" << r.output;
+      EXPECT_NE(r.output.find("error: --out " + target + ": "), std::string::npos) << r.output;
+      EXPECT_NE(r.output.find("is not a directory"), std::string::npos) << r.output;
+      EXPECT_EQ(r.output.find("filesystem error"), std::string::npos) << r.output;
+      EXPECT_EQ(flocksim::test_util::read_file(file.string()), content) << c;
+    }
+  }
+  for (const auto& e : fs::directory_iterator(dir)) EXPECT_EQ(e.path(), file) << "left behind: " << e.path();
+
+  // plot writes into RUN_DIR/figures; view's --out is a file, not a directory.
+  const auto run_dir = flocksim::test_util::fresh_dir("cli_out_plot");
+  ASSERT_EQ(run_cli("run " + kScenario2 + " --out " + run_dir.string()).exit_code, 0);
+  {
+    std::ofstream(run_dir / "figures") << content;
+  }
+  const auto p = run_cli("plot " + run_dir.string());
+  EXPECT_EQ(p.exit_code, 2) << p.output;
+  EXPECT_NE(p.output.find("is not a directory"), std::string::npos) << p.output;
+  EXPECT_EQ(flocksim::test_util::read_file((run_dir / "figures").string()), content);
+  const auto v = run_cli("view " + run_dir.string() + " --out " + dir.string());
+  EXPECT_EQ(v.exit_code, 2) << v.output;
+  EXPECT_NE(v.output.find("is a directory"), std::string::npos) << v.output;
+  const auto f = run_cli("view " + file.string());
+  EXPECT_EQ(f.exit_code, 2) << f.output;
+  EXPECT_EQ(flocksim::test_util::read_file(file.string()), content);
+}
+
+TEST(CliBadInput, DirectoryEmptyAndBinaryScenariosAreNamedAndEscaped) {
+  const auto dir = flocksim::test_util::fresh_dir("cli_bad_files");
+  const auto d = run_cli("validate " + dir.string());
+  EXPECT_EQ(d.exit_code, 2);
+  EXPECT_NE(d.output.find(dir.string() + ": is a directory"), std::string::npos) << d.output;
+
+  const fs::path empty = dir / "empty.yaml";
+  std::ofstream(empty).close();
+  const auto e = run_cli("run " + empty.string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(e.exit_code, 2);
+  EXPECT_NE(e.output.find("empty.yaml: the file is empty"), std::string::npos) << e.output;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+
+  const fs::path nul = dir / "nul.yaml";
+  std::ofstream(nul, std::ios::binary) << std::string("name: x\nseed: 1\x00\x01", 17);
+  const auto n = run_cli("validate " + nul.string());
+  EXPECT_EQ(n.exit_code, 2);
+  EXPECT_NE(n.output.find("nul.yaml:2:8: not a text file"), std::string::npos) << n.output;
+
+  // No NUL, but control bytes and bytes that are not UTF-8, in a value the
+  // loader quotes back: they come out as \xNN; valid UTF-8 stays as it is.
+  const fs::path raw = dir / "raw.yaml";
+  std::ofstream(raw, std::ios::binary) << "controller: \"a\x01\x1b\"\n\xff\xfe: 1\ndescription: caf\xc3\xa9\n";
+  const auto b = run_cli("validate " + raw.string());
+  EXPECT_EQ(b.exit_code, 2);
+  EXPECT_NE(b.output.find("\\xff\\xfe"), std::string::npos) << b.output;
+  EXPECT_NE(b.output.find("a\\x01\\x1b"), std::string::npos) << b.output;
+  for (const unsigned char c : b.output) {
+    EXPECT_TRUE(c == '\n' || (c >= 0x20 && c != 0x7f)) << "raw byte " << int(c) << " in:\n" << b.output;
+    EXPECT_TRUE(c != 0xff && c != 0xfe) << b.output;
+  }
 }
