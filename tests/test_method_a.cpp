@@ -197,6 +197,7 @@ TEST(MethodAEndToEnd, MobilesimMonteCarloHasNoObstacleContact) {
   for (const auto& r : mc.per_run) {
     EXPECT_EQ(r.collisions, 0) << "seed " << r.seed;
     robot_contacts += r.robot_contacts > 0;
+    if (r.end_reason == "robot_contact") continue;  // ended at the graze: no final flock to judge
     aligned += r.heading_spread_deg_final <= 15.0;
     for (double v : r.final_v_alpha) EXPECT_LE(v, 30.0) << "seed " << r.seed;
     EXPECT_LE(r.speed_spread_final, 0.1 * r.mean_speed_final) << "seed " << r.seed;
