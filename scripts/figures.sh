@@ -50,3 +50,7 @@ for s in ("mobilesim", "migration"):
           f"median heading spread {statistics.median(x['heading_spread_deg_final'] for x in runs):.1f} deg, "
           f"wall per run {1000 * m['wall_time_s']['per_run_mean']:.0f} ms")
 PY
+
+# Fig. 5's V_αk and Fig. 7's V_β peak against ours (the potentials table).
+echo
+/usr/bin/python3 scripts/paper_potentials.py "$out/mobilesim"
