@@ -165,7 +165,7 @@ struct Model {
   double dt = 1.0;                     ///< step, s, > 0
   int max_steps = 1000;                ///< time limit, steps, >= 1
   double process_noise_sigma = 0.5;    ///< σ of the N(0, σ²I) position noise per step, m, >= 0
-  ContactPolicy contact = ContactPolicy::EndRun;  ///< contact handling (world.contact): obstacles, and robots where the method fails on them
+  ContactPolicy contact = ContactPolicy::EndRun;  ///< robot–obstacle contact handling (world.contact)
   World world;
   std::vector<RobotSpec> robots;       ///< N >= 2 robots
   CommsConfig comms;
