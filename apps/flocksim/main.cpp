@@ -7,6 +7,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -14,6 +15,7 @@
 #include <iostream>
 #include <mutex>
 #include <optional>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -45,8 +47,38 @@ constexpr int kExitFailure = 1;
 constexpr const char* kDefaultPython = "/usr/bin/python3";
 constexpr const char* kPlotPackages = "python3-matplotlib python3-numpy python3-yaml";  // Debian
 
+// Error messages quote input (paths, values, yaml-cpp's view of the text), and
+// input may be binary: control bytes, DEL and bytes that are not valid UTF-8
+// are written as \xNN so that stderr stays printable text.
+std::string printable(std::string_view text) {
+  std::string out;
+  out.reserve(text.size());
+  const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
+  for (std::size_t i = 0; i < text.size();) {
+    const unsigned char c = byte(i);
+    std::size_t len = c < 0x80 ? 1 : (c & 0xE0) == 0xC0 ? 2 : (c & 0xF0) == 0xE0 ? 3 : (c & 0xF8) == 0xF0 ? 4 : 0;
+    bool valid = len > 0 && i + len <= text.size() && !(len == 2 && c < 0xC2) && !(c > 0xF4);
+    for (std::size_t k = 1; valid && k < len; ++k) valid = (byte(i + k) & 0xC0) == 0x80;
+    if (valid && len == 3) {  // no overlong forms, no UTF-16 surrogates
+      valid = !(c == 0xE0 && byte(i + 1) < 0xA0) && !(c == 0xED && byte(i + 1) >= 0xA0);
+    } else if (valid && len == 4) {
+      valid = !(c == 0xF0 && byte(i + 1) < 0x90) && !(c == 0xF4 && byte(i + 1) >= 0x90);
+    }
+    if (!valid || (len == 1 && (c < 0x20 || c == 0x7F) && c != '\t')) {
+      out += fmt::format("\\x{:02x}", c);
+      ++i;
+    } else {
+      out.append(text.substr(i, len));
+      i += len;
+    }
+  }
+  return out;
+}
+
+void print_error(std::string_view message) { std::cerr << "error: " << printable(message) << '\n'; }
+
 void print_issues(const ScenarioError& e) {
-  for (const auto& issue : e.issues()) std::cerr << "error: " << issue.str() << '\n';
+  for (const auto& issue : e.issues()) print_error(issue.str());
   std::cerr << fmt::format("{} error{} found\n", e.issues().size(), e.issues().size() == 1 ? "" : "s");
 }
 
@@ -61,10 +93,48 @@ std::string fmt_opt(const std::optional<double>& v, const char* unit) {
   return v ? fmt::format("{:.1f} {}", *v, unit) : std::string("—");
 }
 
-/// A malformed command-line argument (`--set`, `--param`): exit code 2.
+// A distance for the one-line outputs: "none" when unbounded (no obstacle, or
+// no two robots ever within a sensing range), never "inf".
+std::string fmt_distance(double v, int decimals = 2) {
+  return std::isfinite(v) ? fmt::format("{:.{}f} m", v, decimals) : std::string("none");
+}
+
+// Which figures of a run apply to its method: time to goal only with a goal,
+// the gathered fraction only for Method B (eq. (2) needs a leader and F_R).
+struct Applicable {
+  bool time_to_goal = false;
+  bool gathered = false;
+};
+Applicable applicable(const Scenario& s) {
+  return {s.model.mission.goal.has_value(), s.model.controller == "leader_flocking"};
+}
+
+/// A malformed command-line argument (`--set`, `--param`, `--out`): exit code 2.
 struct BadArgument : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+// `--out DIR` (or a plot's RUN_DIR/figures) must be a directory or creatable as
+// one: checked before anything is written, so that a regular file named there
+// (or on the way there) is left untouched and the user gets a plain reason.
+void require_directory_path(const fs::path& dir, const std::string& what) {
+  std::error_code ec;
+  for (fs::path p = dir; !p.empty(); p = p.parent_path()) {
+    const fs::file_status st = fs::status(p, ec);
+    if (fs::exists(st) && !fs::is_directory(st))
+      throw BadArgument(p == dir ? fmt::format("{} {}: exists and is not a directory", what, dir.string())
+                                 : fmt::format("{} {}: {} is not a directory", what, dir.string(), p.string()));
+    if (fs::exists(st) || p == p.parent_path()) break;
+  }
+}
+
+// Creates the output directory, with a plain message (exit 1) if the system refuses.
+void create_out_dir(const fs::path& dir, const std::string& what) {
+  require_directory_path(dir, what);
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec) throw std::runtime_error(fmt::format("cannot create the directory {} ({}): {}", dir.string(), what, ec.message()));
+}
 
 std::vector<ScenarioOverride> parse_overrides(const std::vector<std::string>& texts) {
   std::vector<ScenarioOverride> overrides;
@@ -124,9 +194,21 @@ int run_python_module(const std::string& package, const std::vector<std::string>
   return code == 0 || code == kExitBadInput ? code : kExitFailure;
 }
 
-int cmd_plot(const std::string& dir) { return run_python_module("flocksim_plot", {dir}, kPlotPackages); }
+int cmd_plot(const std::string& dir) {
+  // The figures go to RUN_DIR/figures/: a file of that name must not be overwritten.
+  std::error_code ec;
+  if (fs::is_directory(dir, ec)) require_directory_path(fs::path(dir) / "figures", "the figures directory");
+  return run_python_module("flocksim_plot", {dir}, kPlotPackages);
+}
 
 int cmd_view(const std::string& dir, const std::string& out, std::optional<long long> max_robot_steps) {
+  if (!out.empty()) {
+    std::error_code ec;
+    if (fs::is_directory(out, ec)) throw BadArgument(fmt::format("--out {}: is a directory; name the HTML file to write", out));
+    const fs::path parent = fs::path(out).parent_path();
+    if (!parent.empty() && !fs::is_directory(parent, ec))
+      throw BadArgument(fmt::format("--out {}: {} is not an existing directory", out, parent.string()));
+  }
   std::vector<std::string> args = {dir};
   if (!out.empty()) args.insert(args.end(), {"--out", out});
   if (max_robot_steps) args.insert(args.end(), {"--max-robot-steps", std::to_string(*max_robot_steps)});
@@ -143,18 +225,21 @@ int cmd_run(const std::string& path, const std::vector<ScenarioOverride>& overri
   const std::uint64_t seed = seed_opt.value_or(scenario.seed);
   if (out.empty()) out = default_out(scenario, fmt::format("-seed{}", seed));
   draw_deployment(scenario, seed);  // fail on a bad deployment before creating anything
-  fs::create_directories(out);
+  create_out_dir(out, "--out");
   const std::string summary_path = (fs::path(out) / "summary.json").string();
   TrajectoryWriter log((fs::path(out) / "trajectory.csv").string());
   const RunSummary s = run_once(scenario, seed, &log);
   log.commit();
   write_file_atomic(summary_path, run_summary_json(s));
   write_file_atomic((fs::path(out) / "scenario.yaml").string(), scenario_text);
-  std::cout << fmt::format("{}  seed {}  {}  end={}  steps={}  time_to_goal={}  collisions={}  min_clearance={:.2f} m  "
-                           "gathered={:.0f}%  wall={:.2f} ms\n",
-                           s.scenario, s.seed, s.success ? "SUCCESS" : "FAILURE", s.end_reason, s.steps,
-                           fmt_opt(s.time_to_goal, "s"), s.collisions, s.min_clearance, 100 * s.gathered_fraction,
-                           1e3 * s.wall_time);
+  const Applicable show = applicable(scenario);
+  std::string line = fmt::format("{}  seed {}  {}  end={}  steps={}", s.scenario, s.seed,
+                                 s.success ? "SUCCESS" : "FAILURE", s.end_reason, s.steps);
+  if (show.time_to_goal) line += fmt::format("  time_to_goal={}", fmt_opt(s.time_to_goal, "s"));
+  line += fmt::format("  collisions={}  robot_contacts={}  min_interrobot={}  min_clearance={}", s.collisions,
+                      s.robot_contacts, fmt_distance(s.min_interrobot, 3), fmt_distance(s.min_clearance));
+  if (show.gathered) line += fmt::format("  gathered={:.0f}%", 100 * s.gathered_fraction);
+  std::cout << line << fmt::format("  wall={:.2f} ms\n", 1e3 * s.wall_time);
   std::cout << "wrote " << out << "/trajectory.csv, " << summary_path << " and " << out << "/scenario.yaml\n";
   return plot ? cmd_plot(out) : 0;
 }
@@ -164,7 +249,7 @@ int cmd_mc(const std::string& path, const std::vector<ScenarioOverride>& overrid
   const Scenario scenario = load_scenario_file(path, overrides);
   const std::uint64_t seed = seed_opt.value_or(scenario.seed);
   if (out.empty()) out = default_out(scenario, "-mc");
-  fs::create_directories(out);
+  create_out_dir(out, "--out");
   const bool tty = isatty(STDERR_FILENO) != 0;
   std::mutex print_mutex;
   auto progress = [&](int done, int total) {
@@ -178,15 +263,26 @@ int cmd_mc(const std::string& path, const std::vector<ScenarioOverride>& overrid
   const McSummary mc = run_batch(scenario, runs, seed, threads, progress);
   const std::string summary_path = (fs::path(out) / "mc_summary.json").string();
   write_file_atomic(summary_path, mc_summary_json(mc));
-  std::cout << fmt::format(
-      "{:<24} {:>5} {:>9} {:>17} {:>10} {:>10} {:>10} {:>12} {:>12}\n", "scenario", "runs", "success",
-      "95% CI", "ttg mean", "ttg p95", "min clr", "gathered", "wall/run");
-  std::cout << fmt::format("{:<24} {:>5} {:>9} {:>17} {:>10} {:>10} {:>10} {:>11.0f}% {:>9.2f} ms\n", mc.scenario,
-                           mc.runs, fmt::format("{}/{}", mc.successes, mc.runs),
-                           fmt::format("[{:.2f}, {:.2f}]", mc.success_ci95[0], mc.success_ci95[1]),
-                           fmt_opt(mc.ttg_mean, "s"), fmt_opt(mc.ttg_p95, "s"),
-                           fmt::format("{:.2f} m", mc.clearance_min), 100 * mc.gathered_fraction_mean,
-                           1e3 * mc.wall_per_run_mean);
+  // Header and row of the table, with only the columns that apply to the method.
+  const Applicable show = applicable(scenario);
+  std::string header = fmt::format("{:<24} {:>5} {:>9} {:>17}", "scenario", "runs", "success", "95% CI");
+  std::string row = fmt::format("{:<24} {:>5} {:>9} {:>17}", mc.scenario, mc.runs,
+                                fmt::format("{}/{}", mc.successes, mc.runs),
+                                fmt::format("[{:.2f}, {:.2f}]", mc.success_ci95[0], mc.success_ci95[1]));
+  const auto column = [&](const std::string& name, const std::string& value, int width) {
+    header += fmt::format(" {:>{}}", name, width);
+    row += fmt::format(" {:>{}}", value, width);
+  };
+  if (show.time_to_goal) {
+    column("ttg mean", fmt_opt(mc.ttg_mean, "s"), 10);
+    column("ttg p95", fmt_opt(mc.ttg_p95, "s"), 10);
+  }
+  column("min clr", fmt_distance(mc.clearance_min), 10);
+  column("robot contact", fmt::format("{}/{} runs", mc.runs_with_robot_contact, mc.runs), 14);
+  column("min c-c", fmt_distance(mc.interrobot_min, 3), 10);
+  if (show.gathered) column("gathered", fmt::format("{:.0f}%", 100 * mc.gathered_fraction_mean), 9);
+  column("wall/run", fmt::format("{:.2f} ms", 1e3 * mc.wall_per_run_mean), 12);
+  std::cout << header << '\n' << row << '\n';
   std::cout << "wrote " << summary_path << '\n';
   return plot ? cmd_plot(out) : 0;
 }
@@ -229,6 +325,7 @@ int cmd_sweep(const std::string& path, const std::vector<ScenarioOverride>& over
   spec.runs = runs;
   spec.seed = seed_opt.value_or(base.seed);
   if (out.empty()) out = default_out(base, "_sweep");
+  require_directory_path(out, "--out");
 
   const std::string message = fmt::format(
       "\nflocksim sweep: interrupted. Finished cells are kept in {}/cells; run the same command again to resume.\n", out);
@@ -241,14 +338,14 @@ int cmd_sweep(const std::string& path, const std::vector<ScenarioOverride>& over
   options.out_dir = out;
   options.threads = threads;
   options.force = force;
-  options.notice = [](const std::string& m) { std::cerr << "note: " << m << '\n'; };
+  options.notice = [](const std::string& m) { std::cerr << "note: " << printable(m) << '\n'; };
   options.progress = [&](std::size_t done, std::size_t total, const SweepCell& cell, bool loaded) {
     std::string assignment;
     for (std::size_t p = 0; p < cell.values.size(); ++p)
       assignment += fmt::format("{}{}={}", p ? " " : "", spec.params[p].key_path, cell.values[p]);
     const auto successes = cell.figure("successes").value.value_or(0);
     const auto rate = cell.figure("success_rate").value.value_or(0);
-    std::cerr << fmt::format("cell {}/{}  {}  success {:.0f}/{} ({:.0f}%){}\n", done, total, assignment, successes,
+    std::cerr << fmt::format("cell {}/{}  {}  success {:.0f}/{} ({:.0f}%){}\n", done, total, printable(assignment), successes,
                              spec.runs, 100 * rate, loaded ? "  (read from its cell file)" : "");
   };
   const std::vector<SweepCell> cells = run_sweep(spec, options);
@@ -262,18 +359,22 @@ int cmd_sweep(const std::string& path, const std::vector<ScenarioOverride>& over
   }
   std::string header;
   for (std::size_t p = 0; p < spec.params.size(); ++p) header += fmt::format("{:<{}}  ", spec.params[p].key_path, widths[p]);
-  std::cout << header << fmt::format("{:>9} {:>14} {:>10} {:>10}\n", "success", "95% CI", "ttg mean", "min clr");
+  std::cout << header
+            << fmt::format("{:>9} {:>14} {:>10} {:>10} {:>14} {:>10}\n", "success", "95% CI", "ttg mean", "min clr",
+                           "robot contact", "min c-c");
   for (const SweepCell& cell : cells) {
     std::string row;
     for (std::size_t p = 0; p < cell.values.size(); ++p) row += fmt::format("{:<{}}  ", cell.values[p], widths[p]);
     const auto figure = [&](const char* name) { return cell.figure(name).value; };
     std::cout << row
-              << fmt::format("{:>9} {:>14} {:>10} {:>10}\n",
+              << fmt::format("{:>9} {:>14} {:>10} {:>10} {:>14} {:>10}\n",
                              fmt::format("{:.0f}/{}", figure("successes").value_or(0), spec.runs),
                              fmt::format("[{:.2f}, {:.2f}]", figure("success_ci95_low").value_or(0),
                                          figure("success_ci95_high").value_or(1)),
                              fmt_opt(figure("ttg_mean"), "s"),
-                             figure("clearance_min") ? fmt::format("{:.2f} m", *figure("clearance_min")) : "—");
+                             figure("clearance_min") ? fmt::format("{:.2f} m", *figure("clearance_min")) : "none",
+                             fmt::format("{:.0f}/{} runs", figure("runs_with_robot_contact").value_or(0), spec.runs),
+                             figure("interrobot_min") ? fmt::format("{:.3f} m", *figure("interrobot_min")) : "none");
   }
   std::cout << fmt::format("wrote {}/sweep.csv and {}/sweep.json ({} cells x {} runs)\n", out, out, cells.size(),
                            spec.runs);
@@ -282,7 +383,8 @@ int cmd_sweep(const std::string& path, const std::vector<ScenarioOverride>& over
 
 int cmd_list() {
   std::cout << "controllers:\n";
-  for (const auto& c : controller_registry()) std::cout << fmt::format("  {:<20} {}\n", c.name, c.description);
+  for (const auto& c : controller_registry())
+    std::cout << fmt::format("  {:<20} {}\n  {:<20} success: {}\n", c.name, c.description, "", c.success_rule);
   std::cout << "scenarios (" << shipped_scenario_dir() << "):\n";
   for (const auto& s : shipped_scenarios()) std::cout << fmt::format("  {:<20} {}\n", s.name, s.description);
   return 0;
@@ -398,13 +500,17 @@ int main(int argc, char** argv) {
     print_issues(e);
     return kExitBadInput;
   } catch (const BadArgument& e) {
-    std::cerr << "error: " << e.what() << '\n';
+    print_error(e.what());
     return kExitBadInput;
   } catch (const SweepError& e) {
-    std::cerr << "error: " << e.what() << '\n';
+    print_error(e.what());
     return kExitBadInput;
+  } catch (const fs::filesystem_error& e) {
+    // What the system refused, on which path, without the library's prefix.
+    print_error(e.path1().empty() ? e.code().message() : fmt::format("{}: {}", e.path1().string(), e.code().message()));
+    return kExitFailure;
   } catch (const std::exception& e) {
-    std::cerr << "error: " << e.what() << '\n';
+    print_error(e.what());
     return kExitFailure;
   }
   return kExitFailure;
