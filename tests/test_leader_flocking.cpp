@@ -6,12 +6,16 @@
 #include <cmath>
 #include <deque>
 #include <map>
+#include <numbers>
+#include <string>
 #include <set>
 #include <vector>
 
 #include <Eigen/Geometry>  // Vec3::cross (core.hpp brings only Eigen/Core)
 
 #include "flocksim/leader_flocking.hpp"
+#include "flocksim/sensing.hpp"
+#include "flocksim/world.hpp"
 #include "kim_harness.hpp"
 
 namespace flocksim {
@@ -205,6 +209,236 @@ TEST(LeaderGuidance, CirclesAnOffCentreSphere) {
 
 TEST(LeaderGuidance, CirclesOnAHorizontalRoute) {
   fly_around({{Vec3(120, 0, 4), 35.0}}, Vec3(250, 0, 0));
+}
+
+// ---------------------------------------------------------------------------
+// Circling plane (CirclingPlane, docs/method-b.md): goals in an obstacle's
+// vertical shadow. A generated family of layouts flown by the guidance alone
+// in closed loop against the real World and sonar (sense_sonar).
+
+struct Layout {
+  std::string kind;  // "above", "below", "beside", "start-above", "start-below"
+  ::flocksim::World world;
+  Vec3 start, goal;
+  double sigma;
+};
+
+std::vector<Layout> shadow_family() {
+  std::vector<Layout> family;
+  Rng rng(2023);
+  const double radii[] = {15.0, 25.0, 40.0};
+  const char* kinds[] = {"above", "below", "beside", "start-above", "start-below"};
+  for (const char* kind_c : kinds) {
+    const std::string kind = kind_c;
+    for (double r : radii)
+      for (int box = 0; box < 2; ++box)
+        for (double sigma : {0.0, 0.5}) {
+          const Vec3 centre(rng.uniform(60, 140), rng.uniform(60, 140), rng.uniform(-40, 40));
+          Vec3 u = Vec3::UnitZ();  // from the obstacle centre to the goal
+          if (kind == "below" || kind == "start-below") u = -Vec3::UnitZ();
+          if (kind == "beside") {
+            const double a = rng.uniform(0, 2 * std::numbers::pi);
+            u = Vec3(std::cos(a), std::sin(a), 0.0);
+          }
+          const Vec3 goal = centre + (r + rng.uniform(30, 50)) * u;
+          Vec3 start;
+          if (kind.starts_with("start")) {
+            // Goal straight above/below the start (d₁ = d₂ = 0), the obstacle
+            // on the line, exactly centred or a few metres off it.
+            const Vec3 off = box ? Vec3::Zero() : Vec3(rng.uniform(-3, 3), rng.uniform(-3, 3), 0.0);
+            start = centre - (r + rng.uniform(40, 80)) * u + off;
+          } else {
+            // The start on the far side, the line to the goal through the
+            // obstacle, tilted up to 40° from the axis centre–goal.
+            const double tilt = rng.uniform(0.0, 40.0) * std::numbers::pi / 180.0, az = rng.uniform(0, 2 * std::numbers::pi);
+            Vec3 side = u.cross(Vec3::UnitX());
+            if (side.norm() < 0.5) side = u.cross(Vec3::UnitY());
+            side.normalize();
+            const Vec3 side2 = u.cross(side);
+            const Vec3 w = std::cos(tilt) * u + std::sin(tilt) * (std::cos(az) * side + std::sin(az) * side2);
+            start = centre - (r + rng.uniform(40, 80)) * w;
+          }
+          std::vector<::flocksim::Sphere> spheres;
+          std::vector<::flocksim::Box> boxes;
+          if (box) boxes.push_back({centre - Vec3::Constant(r), centre + Vec3::Constant(r)});
+          else spheres.push_back({centre, r});
+          family.push_back({kind, ::flocksim::World(spheres, boxes), start, goal, sigma});
+        }
+  }
+  return family;
+}
+
+struct FlightResult {
+  bool reached = false;
+  bool collided = false;
+  int steps = 0;
+};
+
+FlightResult fly(const Layout& l, LeaderGuidance::Params gp, std::uint64_t seed, int max_steps = 800) {
+  LeaderGuidance g(gp);
+  Rng rng(seed);
+  Vec3 p = l.start;
+  std::vector<Vec3> echoes;
+  FlightResult out;
+  for (int k = 0; k < max_steps; ++k) {
+    sense_sonar(p, gp.sonar_range, l.world, echoes);
+    const Vec3 v = g.update(p, l.goal, echoes);
+    EXPECT_TRUE(is_finite(v));
+    p += gp.dt * v;
+    if (l.sigma > 0.0) p += l.sigma * Vec3(rng.normal(), rng.normal(), rng.normal());
+    out.steps = k + 1;
+    if (l.world.clearance(p) <= 0.5) out.collided = true;
+    if ((p - l.goal).norm() <= gp.max_speed * gp.dt) {
+      out.reached = true;
+      break;
+    }
+  }
+  return out;
+}
+
+struct FamilyRates {
+  int runs = 0, reached = 0, collided = 0;
+  std::map<std::string, std::pair<int, int>> by_kind;  // reached, runs
+};
+
+FamilyRates fly_family(CirclingPlane plane, ClearLineTest line) {
+  LeaderGuidance::Params gp = guidance_params();
+  gp.circling_plane = plane;
+  gp.clear_line = line;
+  FamilyRates rates;
+  std::uint64_t seed = 1;
+  for (const Layout& l : shadow_family()) {
+    const FlightResult r = fly(l, gp, seed++);
+    ++rates.runs;
+    rates.reached += r.reached && !r.collided;
+    rates.collided += r.collided;
+    auto& [ok, n] = rates.by_kind[l.kind];
+    ok += r.reached && !r.collided;
+    ++n;
+  }
+  return rates;
+}
+
+std::string describe(const FamilyRates& r) {
+  std::string s = std::to_string(r.reached) + "/" + std::to_string(r.runs) + " reached (";
+  for (const auto& [kind, c] : r.by_kind) s += kind + " " + std::to_string(c.first) + "/" + std::to_string(c.second) + ", ";
+  return s + std::to_string(r.collided) + " collided)";
+}
+
+TEST(CirclingPlane, FixedPlaneReachesGoalsInAndOutOfAnObstaclesShadow) {
+  ASSERT_EQ(shadow_family().size(), 60u);
+  for (ClearLineTest line : {ClearLineTest::EchoPoints, ClearLineTest::TangentPlanes}) {
+    const FamilyRates fixed = fly_family(CirclingPlane::Fixed, line);
+    std::printf("[ family   ] fixed plane, %s clear line: %s\n",
+                line == ClearLineTest::EchoPoints ? "echo-point" : "tangent-plane", describe(fixed).c_str());
+    EXPECT_GE(fixed.reached, 0.95 * fixed.runs) << describe(fixed);
+    EXPECT_EQ(fixed.collided, 0);
+  }
+}
+
+TEST(CirclingPlane, PaperPlaneLivelocksInTheShadow) {
+  const FamilyRates paper = fly_family(CirclingPlane::Paper, ClearLineTest::EchoPoints);
+  std::printf("[ family   ] paper plane: %s\n", describe(paper).c_str());
+  // Kim's rule as printed: with D straight above or below the obstacle the
+  // normal of eq. (11) flips at every crossing of the vertical through D.
+  const auto [above_ok, above_n] = paper.by_kind.at("above");
+  const auto [below_ok, below_n] = paper.by_kind.at("below");
+  EXPECT_LE(above_ok + below_ok, (above_n + below_n) / 2) << describe(paper);
+  EXPECT_EQ(paper.by_kind.at("beside").first, paper.by_kind.at("beside").second) << "off the shadow the paper's rule works";
+}
+
+TEST(CirclingPlane, FixedNormalFallsBackForAVerticalGoal) {
+  // Ordinary goal: eq. (11)'s normal.
+  EXPECT_NEAR((fixed_circling_normal(Vec3(-20, 0, 0), Vec3(100, 0, 30), Vec3::Zero()) - Vec3(0, -1, 0)).norm(), 0.0, 1e-12);
+  // Goal 1° off vertical: the plane through r_N's horizontal part instead.
+  const Vec3 d(0.0, 100.0 * std::tan(std::numbers::pi / 180.0), 100.0);
+  EXPECT_NEAR((fixed_circling_normal(Vec3(0, 0, -5) + Vec3(10, 0, 0), d, Vec3::Zero()) - Vec3(0, -1, 0)).norm(), 0.0, 1e-12);
+  // r_N vertical too: the last horizontal motion, then the x–z plane.
+  EXPECT_NEAR((fixed_circling_normal(Vec3(0, 0, -20), Vec3(0, 0, 100), Vec3(0, 3, 0)) - Vec3(1, 0, 0)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR((fixed_circling_normal(Vec3(0, 0, -20), Vec3(0, 0, 100), Vec3(0, 0, 3)) - Vec3(0, -1, 0)).norm(), 0.0, 1e-12);
+  // The paper's circling_direction is the in-plane rule with eq. (11)'s normal.
+  Rng rng(7);
+  for (int i = 0; i < 100; ++i) {
+    const Vec3 r_n = random_vec(rng, 30), d = random_vec(rng, 200);
+    EXPECT_EQ(circling_direction(r_n, d), circling_direction_in_plane(r_n, Vec3(d.y(), -d.x(), 0.0), d));
+  }
+}
+
+TEST(CirclingPlane, HeldPlaneKeepsTheSenseOfCirclingUnderTheGoal) {
+  // Leader under a sphere whose top shadows D: with the plane held, r_C does
+  // not reverse when the leader crosses the vertical through D.
+  LeaderGuidance::Params gp = guidance_params();
+  gp.circling_plane = CirclingPlane::Fixed;
+  LeaderGuidance g(gp);
+  const Vec3 centre(0, 0, 0), goal(0, 0, 80);
+  const double radius = 30;
+  auto echo = [&](const Vec3& p) { return std::vector<Vec3>{centre + radius * (p - centre).normalized() - p}; };
+  const Vec3 v1 = g.update(Vec3(-2, 0, -52), goal, echo(Vec3(-2, 0, -52)));  // first step below R_c: circling starts
+  ASSERT_EQ(g.mode(), LeaderMotion::Circle);
+  const Vec3 v2 = g.update(Vec3(2, 0, -52), goal, echo(Vec3(2, 0, -52)));  // across the vertical through D
+  ASSERT_EQ(g.mode(), LeaderMotion::Circle);
+  EXPECT_GT(v1.dot(v2), 0.0) << "the held plane keeps the direction";
+  LeaderGuidance paper(guidance_params());
+  const Vec3 w1 = paper.update(Vec3(-2, 0, -52), goal, echo(Vec3(-2, 0, -52)));
+  const Vec3 w2 = paper.update(Vec3(2, 0, -52), goal, echo(Vec3(2, 0, -52)));
+  EXPECT_LT(w1.dot(w2), 0.0) << "eq. (11)'s plane flips: the paper's rule reverses";
+}
+
+// ---------------------------------------------------------------------------
+// Clear-line test (SPEC B.6 item 3, ClearLineTest)
+
+TEST(ClearLine, TangentPlanesSeeTheFaceTheEchoPointMisses) {
+  // Leader 25 m above a wide flat box top (closest point straight below); the
+  // goal lies beyond, 75° off the downward normal. Within the 40 m sonar clip
+  // the segment comes to 25 − 40·cos 75° ≈ 14.6 m of the face (< R_c = 24),
+  // but the echo point is 25·sin 75° ≈ 24.1 m from it.
+  const ::flocksim::World world({}, {{Vec3(-500, -500, -100), Vec3(500, 500, 0)}});
+  const Vec3 p(0, 0, 25);
+  const double a = 75.0 * std::numbers::pi / 180.0;
+  const Vec3 goal = p + 200.0 * Vec3(std::sin(a), 0.0, -std::cos(a));
+  std::vector<Vec3> echoes;
+  sense_sonar(p, 40.0, world, echoes);
+  ASSERT_EQ(echoes.size(), 1u);
+  // Ground truth along the clipped segment.
+  double closest = kInfinity;
+  for (double t = 0; t <= 40.0; t += 0.1) closest = std::min(closest, world.clearance(p + t * (goal - p).normalized()));
+  EXPECT_LT(closest, 24.0);
+
+  LeaderGuidance::Params gp = guidance_params();
+  EXPECT_TRUE(LeaderGuidance(gp).line_to_goal_clear(p, goal, echoes)) << "echo points: the paper as implemented";
+  gp.clear_line = ClearLineTest::TangentPlanes;
+  EXPECT_FALSE(LeaderGuidance(gp).line_to_goal_clear(p, goal, echoes));
+  // Heading away from (or along) the face is clear for both, and anything
+  // within R_c is never clear.
+  const Vec3 away = p + 200.0 * Vec3(1, 0, 0.01);
+  EXPECT_TRUE(LeaderGuidance(gp).line_to_goal_clear(p, away, echoes));
+  EXPECT_FALSE(LeaderGuidance(gp).line_to_goal_clear(Vec3(0, 0, 20), away, {Vec3(0, 0, -20)}));
+}
+
+TEST(ClearLine, TangentPlanesAreConservativeOnAFamilyOfSpheresAndBoxes) {
+  // Whenever the tangent-plane test says clear, the true obstacles are
+  // farther than R_c from the clipped segment (obstacles are convex).
+  LeaderGuidance::Params gp = guidance_params();
+  gp.clear_line = ClearLineTest::TangentPlanes;
+  const LeaderGuidance g(gp);
+  Rng rng(99);
+  int clear = 0;
+  for (int i = 0; i < 400; ++i) {
+    const Vec3 c = random_vec(rng, 30);
+    const double r = rng.uniform(5, 30);
+    const ::flocksim::World world = i % 2 ? ::flocksim::World({{c, r}}, {})
+                                          : ::flocksim::World({}, {{c - Vec3::Constant(r), c + Vec3::Constant(r)}});
+    const Vec3 p = c + (r + rng.uniform(20, 39)) * random_vec(rng, 1).normalized();  // within sonar range
+    const Vec3 goal = p + rng.uniform(10, 200) * random_vec(rng, 1).normalized();
+    std::vector<Vec3> echoes;
+    sense_sonar(p, gp.sonar_range, world, echoes);
+    if (!g.line_to_goal_clear(p, goal, echoes)) continue;
+    ++clear;
+    const double len = std::min((goal - p).norm(), gp.sonar_range);
+    for (double t = 0; t <= len; t += 0.25)
+      ASSERT_GT(world.clearance(p + t * (goal - p).normalized()), g.circling_threshold() - 1e-9) << "case " << i;
+  }
+  EXPECT_GT(clear, 40);  // the test is not vacuous
 }
 
 // ---------------------------------------------------------------------------

@@ -101,6 +101,9 @@ TEST(ScenarioDefaults, MinimalTextTakesEveryDocumentedDefault) {
   EXPECT_EQ(p.announce_expiry_steps, 3);
   EXPECT_EQ(p.tree_timeout_steps, 0);
   EXPECT_EQ(p.gather_timeout_steps, 0);
+  EXPECT_EQ(p.circling_plane, CirclingPlane::Paper);
+  EXPECT_EQ(p.clear_line, ClearLineTest::EchoPoints);
+  EXPECT_DOUBLE_EQ(m.mission.stall_timeout, 600.0);
 
   EXPECT_TRUE(m.deployment.leader_position.isZero());
   EXPECT_DOUBLE_EQ(m.deployment.follower_half_width, 5.0);  // F_R / 2
@@ -385,6 +388,20 @@ TEST(ScenarioErrors, StringWhereNumberExpected) {
   expect_single("time:\n  dt: .inf\n" + std::string(kMinimal), "time.dt", 2, "expected a number");
   expect_single("time:\n  dt: 1e400\n" + std::string(kMinimal), "time.dt", 2, "expected a finite number, got '1e400'");
   expect_single("seed: []\n" + std::string(kMinimal), "seed", 1, "got an empty list");
+}
+
+TEST(ScenarioGuidanceKeys, CirclingPlaneClearLineAndStallTimeout) {
+  const Scenario s = load_scenario_text(std::string(kMinimal) + "  stall_timeout: 0\n" +
+                                        "leader_flocking:\n  circling_plane: fixed\n  clear_line: tangent_planes\n");
+  EXPECT_EQ(s.model.leader_flocking.circling_plane, CirclingPlane::Fixed);
+  EXPECT_EQ(s.model.leader_flocking.clear_line, ClearLineTest::TangentPlanes);
+  EXPECT_DOUBLE_EQ(s.model.mission.stall_timeout, 0.0);
+  const std::string base = kMinimal;
+  expect_single(base + "leader_flocking:\n  circling_plane: sideways\n", "leader_flocking.circling_plane", 6,
+                "must be one of 'paper', 'fixed'");
+  expect_single(base + "leader_flocking:\n  clear_line: exact\n", "leader_flocking.clear_line", 6,
+                "must be one of 'echo_points', 'tangent_planes'");
+  expect_single(base + "  stall_timeout: -1\n", "mission.stall_timeout", 5, "must be >= 0");
 }
 
 TEST(ScenarioErrors, WrongShapes) {

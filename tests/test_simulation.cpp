@@ -62,6 +62,40 @@ TEST(Simulation, OpenWaterReachesGoalAndFollowersMatchLeaderWithOneStepDelay) {
   EXPECT_EQ(sim.metrics().collisions, 0);
 }
 
+// Scenario 1 with its first sphere moved under the goal: D in the sphere's
+// vertical shadow (docs/method-b.md, circling_plane).
+Scenario shadow_scenario(const std::string& plane, const std::string& stall_timeout) {
+  return load_scenario_file(test_util::source_path("scenarios/kim2023/scenario1.yaml"),
+                            {parse_override("world.obstacles[0].sphere.center=[200,200,150]"),
+                             parse_override("leader_flocking.circling_plane=" + plane),
+                             parse_override("leader_flocking.clear_line=echo_points"),
+                             parse_override("mission.stall_timeout=" + stall_timeout)});
+}
+
+TEST(Simulation, ShadowLivelockOfThePaperRuleEndsStalledWellBeforeTheTimeLimit) {
+  const Scenario paper = shadow_scenario("paper", "300");
+  ASSERT_EQ(paper.model.max_steps, 1500);
+  const McSummary mc = run_batch(paper, 4, 1, 1);
+  for (const RunSummary& r : mc.per_run) {
+    EXPECT_EQ(r.end_reason, "stalled") << "seed " << r.seed;
+    EXPECT_FALSE(r.success);
+    EXPECT_LT(r.steps, 700) << "seed " << r.seed;  // best distance reached by ~t = 200 s, then 300 s without progress
+  }
+  EXPECT_EQ(mc.end_reasons.at("stalled"), 4);
+  const std::string json = mc_summary_json(mc);
+  EXPECT_NE(json.find("\"end_reasons\": {\n    \"stalled\": 4\n  }"), std::string::npos) << json;
+
+  // The same layout with the plane held from onset reaches the goal.
+  const McSummary fixed = run_batch(shadow_scenario("fixed", "300"), 4, 1, 1);
+  EXPECT_EQ(fixed.successes, 4);
+  EXPECT_EQ(fixed.end_reasons.at("goal"), 4);
+
+  // stall_timeout 0 switches the test off: the livelock runs to the time limit.
+  const RunSummary off = run_once(shadow_scenario("paper", "0"), 1);
+  EXPECT_EQ(off.end_reason, "time_limit");
+  EXPECT_EQ(off.steps, 1500);
+}
+
 TEST(Simulation, SameSeedGivesIdenticalTrajectoryFile) {
   const Scenario s = load_scenario_file(test_util::source_path("scenarios/kim2023/scenario1.yaml"));
   const std::string a = trajectory_of(s, 11, "det_a");

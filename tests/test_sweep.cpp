@@ -34,7 +34,7 @@ const std::string kScenario2 = test_util::source_path("scenarios/kim2023/scenari
 constexpr const char* kHeaderTail =
     "runs,successes,success_rate,success_ci95_low,success_ci95_high,ttg_mean,ttg_median,ttg_p95,"
     "gathered_fraction_mean,clearance_min,clearance_mean,collisions_total,robot_contacts_mean,runs_with_contact,"
-    "leader_lost_runs,followers_connected_runs,follower_spread_mean,spacing_error_mean,heading_spread_deg_mean,polarisation_mean,wall_time_s";
+    "leader_lost_runs,stalled_runs,followers_connected_runs,follower_spread_mean,spacing_error_mean,heading_spread_deg_mean,polarisation_mean,wall_time_s";
 
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> lines;

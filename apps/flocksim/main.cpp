@@ -187,6 +187,9 @@ int cmd_mc(const std::string& path, const std::vector<ScenarioOverride>& overrid
                            fmt_opt(mc.ttg_mean, "s"), fmt_opt(mc.ttg_p95, "s"),
                            fmt::format("{:.2f} m", mc.clearance_min), 100 * mc.gathered_fraction_mean,
                            1e3 * mc.wall_per_run_mean);
+  std::string reasons;
+  for (const auto& [reason, count] : mc.end_reasons) reasons += fmt::format("{}{} {}", reasons.empty() ? "" : ", ", reason, count);
+  if (!reasons.empty()) std::cout << "end reasons: " << reasons << '\n';
   std::cout << "wrote " << summary_path << '\n';
   return plot ? cmd_plot(out) : 0;
 }

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -19,7 +20,7 @@ struct RunSummary {
   std::string scenario;
   std::uint64_t seed = 0;
   bool success = false;
-  std::string end_reason;               ///< "goal", "collision", "time_limit" or "leader_lost"
+  std::string end_reason;               ///< "goal", "collision", "time_limit", "leader_lost" or "stalled"
   int collisions = 0;
   int steps = 0;
   std::optional<double> time_to_goal;   ///< s
@@ -73,6 +74,7 @@ struct McSummary {
   double gathered_fraction_mean = 0.0;
   double wall_total = 0.0;         ///< s, whole batch
   double wall_per_run_mean = 0.0;  ///< s
+  std::map<std::string, int> end_reasons;  ///< runs per RunSummary::end_reason ("goal", "stalled", ...)
   std::vector<RunSummary> per_run;
 };
 

@@ -16,6 +16,16 @@ namespace flocksim {
 /// r_N = leader − closest obstacle point, d = goal − leader, both in metres.
 Vec3 circling_direction(const Vec3& r_n, const Vec3& d);
 
+/// r_C of SPEC B.6 in the vertical plane of the given (horizontal, non-zero)
+/// normal n instead of eq. (11)'s: (n × r_N)/‖n × r_N‖, same degenerate cases.
+Vec3 circling_direction_in_plane(const Vec3& r_n, const Vec3& n, const Vec3& d);
+
+/// Unit normal of the circling plane chosen at onset by CirclingPlane::Fixed:
+/// eq. (11)'s (d₂, −d₁, 0) unless d is within ~3° of vertical; then the plane
+/// through r_N's horizontal part, else through `heading` (the leader's last
+/// horizontal motion), else the x–z plane. Inputs in m (heading any scale).
+Vec3 fixed_circling_normal(const Vec3& r_n, const Vec3& d, const Vec3& heading);
+
 /// Leader motion modes of SPEC B.6.
 enum class LeaderMotion { Seek = 0, Circle = 1, Escape = 2 };
 
@@ -30,6 +40,8 @@ class LeaderGuidance {
     double safety_margin = 21.0;  ///< SM = L_R + ε, m
     double escape_radius = 10.0;  ///< η·F_R, m
     double sonar_range = 40.0;    ///< m
+    CirclingPlane circling_plane = CirclingPlane::Paper;   ///< plane rule of circling (model.hpp)
+    ClearLineTest clear_line = ClearLineTest::EchoPoints;  ///< clear-line exit test (model.hpp)
   };
   explicit LeaderGuidance(Params p) : p_(p) {}
 
@@ -39,14 +51,19 @@ class LeaderGuidance {
   LeaderMotion mode() const { return mode_; }
   /// R_c = SM + S_N·dt, m.
   double circling_threshold() const { return p_.safety_margin + p_.max_speed * p_.dt; }
-
- private:
+  /// The clear-line test of SPEC B.6 item 3 (public for tests): is the segment
+  /// position→goal, clipped to the sonar range, farther than R_c from every
+  /// sensed obstacle? Echoes relative to position, m.
   bool line_to_goal_clear(const Vec3& position, const Vec3& goal, const std::vector<Vec3>& echoes) const;
 
+ private:
   Params p_;
   LeaderMotion mode_ = LeaderMotion::Seek;
   double circle_start_goal_distance_ = kInfinity;  // ‖u_N(k_o) − D‖
   double previous_obstacle_distance_ = kInfinity;  // ‖r_N(k−1)‖
+  bool plane_fixed_ = false;        // CirclingPlane::Fixed: a plane is held
+  Vec3 plane_normal_ = Vec3::Zero();
+  Vec3 last_command_ = Vec3::Zero();  // m/s, for the plane of a vertical d
 };
 
 /// Follower modes of Algorithm 2.

@@ -117,6 +117,19 @@ struct Deployment {
 struct Mission {
   std::optional<Vec3> goal;      ///< goal D, m
   double goal_tolerance = 3.0;   ///< run succeeds when the leader is within this of D, m, > 0
+  double stall_timeout = 600.0;  ///< run ends "stalled" when the leader's best distance to D has not shrunk by goal_tolerance for this long, s, >= 0 (0 = off)
+};
+
+/// Which vertical plane the Method B leader circles an obstacle in (SPEC B.6 item 2).
+enum class CirclingPlane {
+  Paper,  ///< recomputed every step from d (eq. (11)); livelocks when the goal is straight above/below the obstacle
+  Fixed,  ///< chosen at circling onset and kept until circling ends (docs/method-b.md)
+};
+
+/// What the clear-line exit of circling measures the segment u_N–D against (SPEC B.6 item 3).
+enum class ClearLineTest {
+  EchoPoints,     ///< the echo points themselves (paper as implemented)
+  TangentPlanes,  ///< each sensed obstacle's extent: the half-space beyond the tangent plane at its echo
 };
 
 /// Parameters of leader-based flocking (Method B, SPEC B.3–B.6).
@@ -136,6 +149,8 @@ struct LeaderFlockingParams {
   int roster_timeout_steps = 0;   ///< improvement: while gathering, a follower unheard this long is left out of eq. (2)/(3); 0 = never (paper)
   bool parent_heartbeat = false;  ///< improvement: a tree parent whose heartbeat went stale counts as a broken link (a silent, disabled parent)
   bool cohere_when_leader_silent = false;  ///< when the leader's commands stop, followers keep their links (F_R/2 springs) instead of stopping
+  CirclingPlane circling_plane = CirclingPlane::Paper;      ///< improvement: Fixed keeps the circling plane from onset to exit
+  ClearLineTest clear_line = ClearLineTest::EchoPoints;     ///< improvement: TangentPlanes tests against the sensed obstacles' extent
 };
 
 /// Parameters of SA flocking (Method A, SPEC A.2–A.5).

@@ -16,8 +16,8 @@ namespace flocksim {
 class Medium;
 
 /// Why a run ended.
-enum class EndReason { Running, Goal, Collision, TimeLimit, LeaderLost };
-/// Lower-case name of an EndReason ("running", "goal", "collision", "time_limit", "leader_lost").
+enum class EndReason { Running, Goal, Collision, TimeLimit, LeaderLost, Stalled };
+/// Lower-case name of an EndReason ("running", "goal", "collision", "time_limit", "leader_lost", "stalled").
 const char* to_string(EndReason r);
 
 /// Running per-run metrics (SPEC "Metrics"), updated after every step.
@@ -36,6 +36,8 @@ struct RunMetrics {
   int disconnected_steps = 0;          ///< steps where the neighbour graph G was disconnected (active robots)
   double leader_lost_time = -1.0;      ///< s at which the leader was disabled, -1 if never
   int disabled_robots = 0;             ///< robots disabled by faults so far
+  double best_goal_distance = kInfinity;  ///< smallest leader–goal distance that counted as progress, m
+  double last_progress_time = 0.0;     ///< s at which best_goal_distance was last lowered (Mission::stall_timeout)
 };
 
 /// Mutable state of a run: poses, controller memory, message queues, RNGs.

@@ -29,6 +29,7 @@ comms:
   loss_probability: 0.1
 mission:
   goal: [150, 0, 0]
+  stall_timeout: 0   # the soak is meant to stall: keep it running all 50,000 steps
 leader_flocking:
   follower_range: 10
   leader_range: 20

@@ -172,6 +172,7 @@ McSummary run_batch(const Scenario& scenario, int runs, std::uint64_t seed, int 
   double wall_sum = 0.0, gathered_sum = 0.0;
   for (const auto& r : mc.per_run) {
     if (r.success) ++mc.successes;
+    ++mc.end_reasons[r.end_reason];
     if (r.success && r.time_to_goal) ttg.push_back(*r.time_to_goal);
     if (std::isfinite(r.min_clearance)) clearance.push_back(r.min_clearance);
     wall_sum += r.wall_time;

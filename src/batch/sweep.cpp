@@ -225,11 +225,12 @@ SweepCell summarise_cell(const McSummary& mc, std::size_t index, std::vector<std
   cell.wall_time_s = mc.wall_total;
 
   long long collisions = 0;
-  int with_contact = 0, flock_runs = 0, leader_lost = 0, connected = 0;
+  int with_contact = 0, flock_runs = 0, leader_lost = 0, stalled = 0, connected = 0;
   double contacts = 0.0, spacing = 0.0, heading_spread = 0.0, polarisation = 0.0, spread = 0.0;
   for (const RunSummary& r : mc.per_run) {
     collisions += r.collisions;
     leader_lost += r.end_reason == "leader_lost";
+    stalled += r.end_reason == "stalled";
     connected += r.followers_connected_final;
     spread += r.follower_spread_final;
     contacts += r.robot_contacts;
@@ -267,6 +268,7 @@ SweepCell summarise_cell(const McSummary& mc, std::size_t index, std::vector<std
   add("runs_with_contact", with_contact, true);
   // Faults: what is left to judge when the leader is lost.
   add("leader_lost_runs", leader_lost, true);
+  add("stalled_runs", stalled, true);  // no progress for mission.stall_timeout
   add("followers_connected_runs", connected, true);
   add("follower_spread_mean", mean(spread, n));
   // Method A only (RunSummary::has_flock_metrics): empty for Method B cells.

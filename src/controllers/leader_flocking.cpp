@@ -44,6 +44,8 @@ LeaderGuidance::Params guidance_params(const LeaderFlockingParams& p, const Robo
   g.escape_radius = p.eta * p.follower_range;    // η·F_R
   // The clear-line test can only look as far as the sonar the robot really has.
   g.sonar_range = self.sonar_range > 0.0 ? self.sonar_range : p.sonar_range;
+  g.circling_plane = p.circling_plane;
+  g.clear_line = p.clear_line;
   return g;
 }
 
@@ -52,19 +54,10 @@ LeaderGuidance::Params guidance_params(const LeaderFlockingParams& p, const Robo
 // ---------------------------------------------------------------------------
 // Circling direction (SPEC B.6 item 2, eqs. (11)–(21)).
 
-Vec3 circling_direction(const Vec3& r_n, const Vec3& d) {
+Vec3 circling_direction_in_plane(const Vec3& r_n, const Vec3& n, const Vec3& d) {
   const double rn = r_n.norm();
   // (c) No obstacle vector: nothing to be perpendicular to; go toward the goal.
   if (!(rn > 1e-12)) return safe_normalized(d, kUp);
-
-  // Normal of the vertical plane through the leader and the goal, eq. (11).
-  Vec3 n(d.y(), -d.x(), 0.0);
-  if (!(n.norm() > kParallelTol * d.norm()) || !(n.norm() > 1e-12)) {
-    // (a) Goal straight above/below (or reached): every vertical plane contains
-    // it. Use the one that also contains r_N, so circling stays a 2D problem.
-    n = Vec3(r_n.y(), -r_n.x(), 0.0);
-    if (!(n.norm() > kParallelTol * rn)) n = Vec3(0.0, -1.0, 0.0);  // r_N vertical too: the x–z plane
-  }
 
   // r_C = N × r_N / ‖N × r_N‖ is in the plane (⟂ N), ⟂ r_N, and satisfies
   // N·(r_C × r_N) = ((N·r_N)² − ‖N‖²‖r_N‖²)/‖N × r_N‖ < 0, i.e. the paper's
@@ -82,6 +75,37 @@ Vec3 circling_direction(const Vec3& r_n, const Vec3& d) {
   return safe_normalized(Vec3(d.x(), d.y(), 0.0), Vec3(1.0, 0.0, 0.0));
 }
 
+Vec3 circling_direction(const Vec3& r_n, const Vec3& d) {
+  const double rn = r_n.norm();
+  if (!(rn > 1e-12)) return safe_normalized(d, kUp);  // (c)
+
+  // Normal of the vertical plane through the leader and the goal, eq. (11).
+  Vec3 n(d.y(), -d.x(), 0.0);
+  if (!(n.norm() > kParallelTol * d.norm()) || !(n.norm() > 1e-12)) {
+    // (a) Goal straight above/below (or reached): every vertical plane contains
+    // it. Use the one that also contains r_N, so circling stays a 2D problem.
+    n = Vec3(r_n.y(), -r_n.x(), 0.0);
+    if (!(n.norm() > kParallelTol * rn)) n = Vec3(0.0, -1.0, 0.0);  // r_N vertical too: the x–z plane
+  }
+  return circling_direction_in_plane(r_n, n, d);
+}
+
+Vec3 fixed_circling_normal(const Vec3& r_n, const Vec3& d, const Vec3& heading) {
+  // Below this ratio of horizontal part to length a vector is "near vertical"
+  // (≈ 2.9°): its horizontal direction is then mostly noise, and the plane
+  // through it would be an accident of the last noise sample.
+  constexpr double kNearVertical = 0.05;
+  auto normal_of = [](const Vec3& v) { return Vec3(v.y(), -v.x(), 0.0); };  // plane containing v's horizontal part
+  const Vec3 from_d = normal_of(d);
+  if (from_d.norm() > kNearVertical * d.norm() && from_d.norm() > 1e-12) return from_d.normalized();  // eq. (11)
+  const Vec3 from_rn = normal_of(r_n);
+  if (from_rn.norm() > kNearVertical * r_n.norm() && from_rn.norm() > 1e-12) return from_rn.normalized();
+  const Vec3 from_heading = normal_of(heading);
+  if (from_heading.norm() > kNearVertical * heading.norm() && from_heading.norm() > 1e-12)
+    return from_heading.normalized();
+  return Vec3(0.0, -1.0, 0.0);  // the x–z plane
+}
+
 // ---------------------------------------------------------------------------
 // Leader guidance (SPEC B.6).
 
@@ -94,6 +118,16 @@ bool LeaderGuidance::line_to_goal_clear(const Vec3& position, const Vec3& goal,
   const Vec3 dir = safe_normalized(d, Vec3::Zero());
   const double rc = circling_threshold();
   for (const Vec3& e : echoes) {
+    if (p_.clear_line == ClearLineTest::TangentPlanes) {
+      // The echo is the obstacle's closest point, so the (convex) obstacle lies
+      // beyond the plane through e normal to e: every sensed obstacle is at
+      // least that half-space's distance from the segment, ‖e‖ − t·(dir·ê),
+      // smallest at one end. The echo point alone misses the rest of a face.
+      const double rho = e.norm();
+      if (!(rho > rc)) return false;
+      if (rho - len * std::max(0.0, dir.dot(e) / rho) <= rc) return false;
+      continue;
+    }
     const double t = std::clamp(e.dot(dir), 0.0, len);
     if ((e - t * dir).norm() <= rc) return false;
   }
@@ -121,7 +155,9 @@ Vec3 LeaderGuidance::update(const Vec3& position, const Vec3& goal, const std::v
   // Emergency escape (SPEC B.6 item 4, eq. (24)) overrides everything.
   if (dist < p_.escape_radius) {
     mode_ = LeaderMotion::Escape;
-    return p_.max_speed * safe_normalized(r_n, -safe_normalized(d, kUp));
+    // A held circling plane survives the escape: circling resumes in it.
+    last_command_ = p_.max_speed * safe_normalized(r_n, -safe_normalized(d, kUp));
+    return last_command_;
   }
 
   bool left_circle = false;
@@ -151,12 +187,35 @@ Vec3 LeaderGuidance::update(const Vec3& position, const Vec3& goal, const std::v
     }
   }
 
-  if (mode_ == LeaderMotion::Circle) return p_.circling_speed * circling_direction(r_n, d);
+  // The held plane is dropped only once the obstacle is passed (outside R_c and
+  // behind, or out of sonar range). An exit alone is not enough: an early exit
+  // (e.g. by the echo-point clear-line test) followed by a re-entry beyond the
+  // vertical through D would take eq. (11)'s flipped normal and reverse again.
+  if (mode_ == LeaderMotion::Seek && (echoes.empty() || (dist >= rc && r_n.dot(d) > 0.0))) plane_fixed_ = false;
+
+  if (mode_ == LeaderMotion::Circle) {
+    if (p_.circling_plane == CirclingPlane::Paper) {
+      last_command_ = p_.circling_speed * circling_direction(r_n, d);
+    } else {
+      // Eq. (11)'s plane flips its normal whenever the leader crosses the
+      // vertical line through D, reversing r_C: below an obstacle that shadows
+      // D the leader then swings back and forth for ever. Holding the onset
+      // plane keeps the sense of circling (docs/method-b.md).
+      if (!plane_fixed_) {
+        plane_normal_ = fixed_circling_normal(r_n, d, last_command_);
+        plane_fixed_ = true;
+      }
+      last_command_ = p_.circling_speed * circling_direction_in_plane(r_n, plane_normal_, d);
+    }
+    return last_command_;
+  }
 
   // Goal seeking, eq. (7); the speed is capped so the leader stops on D
   // instead of overshooting it (s = min(S_N, ‖d‖/dt)).
-  if (!(goal_distance > 1e-12)) return Vec3::Zero();
-  return std::min(p_.max_speed, goal_distance / p_.dt) * (d / goal_distance);
+  last_command_ = Vec3::Zero();
+  if (!(goal_distance > 1e-12)) return last_command_;
+  last_command_ = std::min(p_.max_speed, goal_distance / p_.dt) * (d / goal_distance);
+  return last_command_;
 }
 
 // ---------------------------------------------------------------------------

@@ -67,6 +67,9 @@ std::string mc_summary_json(const McSummary& s) {
   j["successes"] = s.successes;
   j["success_rate"] = s.success_rate;
   j["success_ci95"] = {s.success_ci95[0], s.success_ci95[1]};
+  ordered_json reasons = ordered_json::object();
+  for (const auto& [reason, count] : s.end_reasons) reasons[reason] = count;
+  j["end_reasons"] = std::move(reasons);
   j["time_to_goal_s"] = {{"mean", number_or_null(s.ttg_mean)},
                          {"median", number_or_null(s.ttg_median)},
                          {"p95", number_or_null(s.ttg_p95)}};

@@ -263,11 +263,12 @@ const std::vector<std::pair<std::string, std::vector<std::string>>>& schema() {
         "c_agent"}},
       {"sa_flocking.c_agent", {"speed", "heading_deg", "start", "waypoints", "gain"}},
       {"comms", {"delay_steps", "loss_probability"}},
-      {"mission", {"goal", "goal_tolerance"}},
+      {"mission", {"goal", "goal_tolerance", "stall_timeout"}},
       {"leader_flocking",
        {"follower_range", "leader_range", "eta", "epsilon", "sonar_range", "meeting_distance", "circling_speed",
         "gather_end_factor", "command_timeout_steps", "announce_expiry_steps", "tree_timeout_steps",
-        "gather_timeout_steps", "roster_timeout_steps", "parent_heartbeat", "leader_silent"}},
+        "gather_timeout_steps", "roster_timeout_steps", "parent_heartbeat", "leader_silent", "circling_plane",
+        "clear_line"}},
       {"faults", {"disable", "cuts", "message_loss", "message_delay_steps", "sensor_noise", "drift",
                   "leader_loss_grace"}},
       {"faults.disable[]", {"robot", "time"}},
@@ -1187,6 +1188,12 @@ void Loader::load(const YAML::Node& root) {
       choice(lf, "parent_heartbeat", "off", {"off", "on"}, " (off: the paper, a link breaks only when not sensed)");
   Field<std::string> leader_silent =
       choice(lf, "leader_silent", "stop", {"stop", "cohere"}, " (what followers do when the leader's commands stop)");
+  Field<std::string> circling_plane =
+      choice(lf, "circling_plane", lf_defaults.circling_plane == CirclingPlane::Fixed ? "fixed" : "paper",
+             {"paper", "fixed"}, " (paper: eq. (11) every step; fixed: the plane chosen at circling onset)");
+  Field<std::string> clear_line =
+      choice(lf, "clear_line", lf_defaults.clear_line == ClearLineTest::TangentPlanes ? "tangent_planes" : "echo_points",
+             {"echo_points", "tangent_planes"}, " (what the clear-line exit of circling measures against)");
 
   // --- swarm ---------------------------------------------------------------
   const Section swarm = open(top, "swarm", keys_of("swarm"));
@@ -1238,6 +1245,8 @@ void Loader::load(const YAML::Node& root) {
   params.roster_timeout_steps = static_cast<int>(roster_timeout.value);
   params.parent_heartbeat = parent_heartbeat.value == "on";
   params.cohere_when_leader_silent = leader_silent.value == "cohere";
+  params.circling_plane = circling_plane.value == "fixed" ? CirclingPlane::Fixed : CirclingPlane::Paper;
+  params.clear_line = clear_line.value == "tangent_planes" ? ClearLineTest::TangentPlanes : ClearLineTest::EchoPoints;
 
   // --- deployment ----------------------------------------------------------
   const Section deployment = open(swarm, "deployment", keys_of("swarm.deployment"));
@@ -1288,6 +1297,9 @@ void Loader::load(const YAML::Node& root) {
   derive(tolerance, leader_max_speed.value * dt.value, leader_max_speed.ok && dt.ok);
   check(tolerance, tolerance.value > 0.0, "must be > 0");
   model.mission.goal_tolerance = tolerance.value;
+  Field<double> stall_timeout = number(mission, "stall_timeout", Mission{}.stall_timeout);
+  check(stall_timeout, stall_timeout.value >= 0.0, "must be >= 0 (s; 0 = off)");
+  model.mission.stall_timeout = stall_timeout.value;
 
   // --- Method A: unicycle robots, sensors, SA parameters ------------------
   if (method_a) {

@@ -18,6 +18,7 @@ const char* to_string(EndReason r) {
     case EndReason::Collision: return "collision";
     case EndReason::TimeLimit: return "time_limit";
     case EndReason::LeaderLost: return "leader_lost";
+    case EndReason::Stalled: return "stalled";
   }
   return "unknown";
 }
@@ -411,11 +412,23 @@ void Simulation::update_metrics() {
       m.end = EndReason::LeaderLost;
     return;
   }
-  if (model_.mission.goal && leader >= 0 &&
-      (positions_[leader] - *model_.mission.goal).norm() <= model_.mission.goal_tolerance) {
-    m.end = EndReason::Goal;
-    m.time_to_goal = time();
-    return;
+  if (model_.mission.goal && leader >= 0) {
+    const double goal_distance = (positions_[leader] - *model_.mission.goal).norm();
+    if (goal_distance <= model_.mission.goal_tolerance) {
+      m.end = EndReason::Goal;
+      m.time_to_goal = time();
+      return;
+    }
+    // Progress = the best distance so far shrinks by a goal tolerance; a
+    // livelocked or trapped leader then ends the run long before max_steps.
+    if (goal_distance <= m.best_goal_distance - model_.mission.goal_tolerance) {
+      m.best_goal_distance = goal_distance;
+      m.last_progress_time = time();
+    } else if (model_.mission.stall_timeout > 0.0 &&
+               time() - m.last_progress_time >= model_.mission.stall_timeout - 1e-9) {
+      m.end = EndReason::Stalled;
+      return;
+    }
   }
   if (step_ >= model_.max_steps) m.end = EndReason::TimeLimit;
 }
