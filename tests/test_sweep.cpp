@@ -143,6 +143,7 @@ McSummary hand_made() {
   // The last run lost its leader, and its followers drifted apart.
   mc.per_run[3].end_reason = "leader_lost";
   mc.per_run[3].followers_connected_final = false;
+  mc.per_run[2].end_reason = "stalled";  // no progress for mission.stall_timeout
   for (std::size_t i = 0; i < 4; ++i) mc.per_run[i].follower_spread_final = 2.0 * static_cast<double>(i);
   return mc;
 }
@@ -169,6 +170,7 @@ TEST(SweepCellStatistics, HandMadeBatchGivesTheExpectedFigures) {
   EXPECT_EQ(v("robot_contacts_mean"), 1.25);  // (0 + 2 + 0 + 3) / 4
   EXPECT_EQ(v("runs_with_contact"), 3.0);     // an obstacle or a robot contact
   EXPECT_EQ(v("leader_lost_runs"), 1.0);
+  EXPECT_EQ(v("stalled_runs"), 1.0);
   EXPECT_EQ(v("followers_connected_runs"), 3.0);
   EXPECT_EQ(v("follower_spread_mean"), 3.0);  // (0 + 2 + 4 + 6) / 4
   // Means over the three runs that have Method A figures.
@@ -215,7 +217,7 @@ TEST(SweepTables, CsvHasOneRowPerCellAndEmptyUndefinedFields) {
   ASSERT_EQ(lines.size(), 3u);
   EXPECT_EQ(lines[0], std::string("swarm.count,") + kHeaderTail);
   EXPECT_EQ(lines[1],
-            "5,4,2,0.5,0.15003898915214947,0.8499610108478506,15,15,19.5,0.625,1.5,2.25,3,1.25,3,1,3,3,"
+            "5,4,2,0.5,0.15003898915214947,0.8499610108478506,15,15,19.5,0.625,1.5,2.25,3,1.25,3,1,1,3,3,"
             "0.20000000000000004,20,0.8000000000000002,3.5");
   // A quote is doubled inside a quoted field; undefined figures are empty.
   EXPECT_EQ(lines[2].substr(0, lines[2].find(',', 8)), "\"a\"\"b\",1");
