@@ -136,6 +136,28 @@ TEST(Cli, McSummaryIsIndependentOfThreadsAndRunSeedsReproduce) {
   EXPECT_EQ(single, a["per_run"][2]);
 }
 
+TEST(Cli, StalledRunsAreNamedOnTheRunLineAndCountedByMc) {
+  // Scenario 1 with D in a sphere's vertical shadow: the paper's circling rule
+  // livelocks, and the stall test ends the run (docs/method-b.md).
+  const std::string shadow = flocksim::test_util::source_path("scenarios/kim2023/scenario1.yaml") +
+                             " --set 'world.obstacles[0].sphere.center=[200,200,150]'"
+                             " --set leader_flocking.circling_plane=paper --set mission.stall_timeout=300";
+  const auto out = flocksim::test_util::fresh_dir("cli_stalled");
+  const auto r = run_cli("run " + shadow + " --seed 1 --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("FAILURE  end=stalled"), std::string::npos) << r.output;
+  const auto summary = nlohmann::json::parse(flocksim::test_util::read_file((out / "summary.json").string()));
+  EXPECT_EQ(summary["end_reason"], "stalled");
+  EXPECT_LT(summary["steps"].get<int>(), 1500);
+
+  const auto mc_out = flocksim::test_util::fresh_dir("cli_stalled_mc");
+  const auto m = run_cli("mc " + shadow + " --runs 3 --out " + mc_out.string());
+  ASSERT_EQ(m.exit_code, 0) << m.output;
+  EXPECT_NE(m.output.find("end reasons: stalled 3"), std::string::npos) << m.output;
+  const auto mc = nlohmann::json::parse(flocksim::test_util::read_file((mc_out / "mc_summary.json").string()));
+  EXPECT_EQ(mc["end_reasons"], nlohmann::json({{"stalled", 3}}));
+}
+
 TEST(Cli, ViewWritesASelfContainedReplayOrExitsTwo) {
   const auto out = flocksim::test_util::fresh_dir("cli_view");
   ASSERT_EQ(run_cli("run " + kScenario2 + " --out " + out.string()).exit_code, 0);
