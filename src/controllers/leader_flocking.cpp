@@ -155,7 +155,8 @@ Vec3 LeaderGuidance::update(const Vec3& position, const Vec3& goal, const std::v
   // Emergency escape (SPEC B.6 item 4, eq. (24)) overrides everything.
   if (dist < p_.escape_radius) {
     mode_ = LeaderMotion::Escape;
-    // A held circling plane survives the escape: circling resumes in it.
+    // A held circling plane (CirclingPlane::Fixed) survives the escape, so
+    // circling resumes in it; last_command_ only seeds a later plane choice.
     last_command_ = p_.max_speed * safe_normalized(r_n, -safe_normalized(d, kUp));
     return last_command_;
   }
