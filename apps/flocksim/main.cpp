@@ -283,6 +283,9 @@ int cmd_mc(const std::string& path, const std::vector<ScenarioOverride>& overrid
   if (show.gathered) column("gathered", fmt::format("{:.0f}%", 100 * mc.gathered_fraction_mean), 9);
   column("wall/run", fmt::format("{:.2f} ms", 1e3 * mc.wall_per_run_mean), 12);
   std::cout << header << '\n' << row << '\n';
+  std::string reasons;
+  for (const auto& [reason, count] : mc.end_reasons) reasons += fmt::format("{}{} {}", reasons.empty() ? "" : ", ", reason, count);
+  if (!reasons.empty()) std::cout << "end reasons: " << reasons << '\n';
   std::cout << "wrote " << summary_path << '\n';
   return plot ? cmd_plot(out) : 0;
 }

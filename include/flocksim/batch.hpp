@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -19,7 +20,7 @@ struct RunSummary {
   std::string scenario;
   std::uint64_t seed = 0;
   bool success = false;
-  std::string end_reason;               ///< "goal", "collision", "robot_contact", "time_limit" or "leader_lost"
+  std::string end_reason;               ///< "goal", "collision", "robot_contact", "time_limit", "leader_lost" or "stalled"
   int collisions = 0;
   int steps = 0;
   std::optional<double> time_to_goal;   ///< s
@@ -78,9 +79,9 @@ struct McSummary {
   int runs_with_robot_contact = 0;      ///< runs with at least one robot–robot contact
   int runs_with_collision = 0;          ///< runs with at least one robot–obstacle contact
   double interrobot_min = 0.0, interrobot_mean = 0.0;  ///< of per-run min centre distance, m (+inf if none finite)
-  std::vector<std::pair<std::string, int>> end_reasons;  ///< runs per end_reason, in order of first appearance
   double wall_total = 0.0;         ///< s, whole batch
   double wall_per_run_mean = 0.0;  ///< s
+  std::map<std::string, int> end_reasons;  ///< runs per RunSummary::end_reason ("goal", "stalled", ...)
   std::vector<RunSummary> per_run;
 };
 

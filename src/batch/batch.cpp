@@ -182,10 +182,7 @@ McSummary run_batch(const Scenario& scenario, int runs, std::uint64_t seed, int 
     mc.runs_with_robot_contact += r.robot_contacts > 0;
     mc.runs_with_collision += r.collisions > 0;
     if (std::isfinite(r.min_interrobot)) interrobot.push_back(r.min_interrobot);
-    const auto reason = std::find_if(mc.end_reasons.begin(), mc.end_reasons.end(),
-                                     [&](const auto& e) { return e.first == r.end_reason; });
-    if (reason == mc.end_reasons.end()) mc.end_reasons.emplace_back(r.end_reason, 1);
-    else ++reason->second;
+    ++mc.end_reasons[r.end_reason];
     if (r.success && r.time_to_goal) ttg.push_back(*r.time_to_goal);
     if (std::isfinite(r.min_clearance)) clearance.push_back(r.min_clearance);
     wall_sum += r.wall_time;

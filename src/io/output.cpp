@@ -69,6 +69,9 @@ std::string mc_summary_json(const McSummary& s) {
   j["successes"] = s.successes;
   j["success_rate"] = s.success_rate;
   j["success_ci95"] = {s.success_ci95[0], s.success_ci95[1]};
+  ordered_json reasons = ordered_json::object();
+  for (const auto& [reason, count] : s.end_reasons) reasons[reason] = count;
+  j["end_reasons"] = std::move(reasons);
   j["time_to_goal_s"] = {{"mean", number_or_null(s.ttg_mean)},
                          {"median", number_or_null(s.ttg_median)},
                          {"p95", number_or_null(s.ttg_p95)}};
@@ -79,9 +82,6 @@ std::string mc_summary_json(const McSummary& s) {
                          {"mean", s.robot_contacts_mean},
                          {"runs_with_contact", s.runs_with_robot_contact}};
   j["min_interrobot_m"] = {{"min", number_or_null(s.interrobot_min)}, {"mean", number_or_null(s.interrobot_mean)}};
-  ordered_json reasons = ordered_json::object();
-  for (const auto& [reason, count] : s.end_reasons) reasons[reason] = count;
-  j["end_reasons"] = std::move(reasons);
   j["wall_time_s"] = {{"total", s.wall_total}, {"per_run_mean", s.wall_per_run_mean}};
   ordered_json runs = ordered_json::array();
   for (const auto& r : s.per_run) runs.push_back(to_json(r));
