@@ -24,6 +24,7 @@ struct SonarRingSpec {
   int rays_per_sonar = 7;            ///< rays fanned over each cone, >= 1
   double min_range = 0.1;            ///< closer returns are discarded, m
   double max_range = 5.0;            ///< farther returns are discarded, m
+  bool see_robots = true;            ///< other robots' bodies (discs of body_radius) echo too, as in MobileSim and on the real robots
 };
 
 /// Physical and sensing parameters of one robot.
@@ -57,6 +58,7 @@ struct CommsConfig {
   double loss_probability = 0.0;  ///< independent drop probability per delivery, [0, 1]
   std::optional<LinkQuality> leader_links;  ///< overrides the above on links touching the leader
   std::optional<LinkQuality> peer_links;    ///< overrides the above on links between two non-leaders
+  bool line_of_sight = true;      ///< an obstacle on the segment sender–receiver blocks the message (comms.line_of_sight)
 
   /// Quality of a link, by whether one of its ends is the leader.
   LinkQuality link(bool leader_end) const {
@@ -138,8 +140,15 @@ struct LeaderFlockingParams {
   bool cohere_when_leader_silent = false;  ///< when the leader's commands stop, followers keep their links (F_R/2 springs) instead of stopping
 };
 
+/// sa_flocking.mode: which defaults every Method A key starts from (sa_flocking_defaults).
+enum class SaMode {
+  Paper,     ///< the paper's mechanics: no addition beyond Cheng & Wang 2020
+  Flocksim,  ///< the measured additions on (docs/method-a.md §10): the default
+};
+
 /// Parameters of SA flocking (Method A, SPEC A.2–A.5).
 struct SaFlockingParams {
+  SaMode mode = SaMode::Paper;      ///< the defaults these values started from
   SaParams search;                  ///< potentials and Algorithm 1 (sa_flocking.hpp)
   double share_period = 1.0;        ///< T_share: robots broadcast their state this often, s, > 0
   double k_w = 1.0;                 ///< heading gain of eq. (15), 1/s, > 0
@@ -150,7 +159,18 @@ struct SaFlockingParams {
   bool speed_regulate = false;      ///< improvement: v = v_ref + k_regulate·‖δr‖·cos θ_e in [0, v_max] (v_ref = v_r with a c-agent, else the neighbours' mean)
   double k_regulate = 0.5;          ///< gain of the regulating speed law, 1/s, >= 0
   bool idle_heading_consensus = false;  ///< improvement: when ‖δr‖ < rho_min turn toward the neighbours' mean heading instead of keeping the heading
-  double obstacle_cluster_gap = 0.3;  ///< sonar points closer than this are one obstacle, m, > 0
+  double obstacle_cluster_gap = 0.3;  ///< sonar points closer than this are one obstacle, m, >= 0 (0: every echo is its own obstacle)
+  /// Shared states older than this leave A_i, s, >= 0; 0 = never (the paper keeps the last values)
+  double neighbour_expiry = 0.0;
+  /// Flocksim: sonar echoes within body_radius + robot_echo_margin of a neighbour's (predicted)
+  /// shared position are that robot, not an obstacle, and are dropped from O_i
+  bool robot_echo_filter = false;
+  double robot_echo_margin = 0.15;  ///< m, >= 0 (covers the staleness of a shared position)
+  /// Flocksim safety layer: SA targets that bring the robot within safety_distance of a neighbour are
+  /// pulled back, and forward speed toward a close neighbour or sonar echo is limited (docs/method-a.md §10)
+  bool safety = false;
+  double safety_distance = 0.45;   ///< centre-to-centre stop distance to a neighbour, m, > 0 (2·0.165 m bodies + 0.12 m)
+  double safety_time = 2.0;        ///< the gap beyond safety_distance is closed no faster than gap/safety_time, s, > 0
   bool c_agent = false;             ///< group objective on (SPEC A.5); off for the paper reproduction
   double c_agent_speed = 0.0;       ///< v_r, m/s, >= 0
   double c_agent_heading = 0.0;     ///< direction when no waypoints are given, rad

@@ -19,6 +19,10 @@ class SaFlockingController final : public Controller {
   Decision decide(const Observation& obs) override;
   /// Status columns: V_alpha, V_beta, target_x, target_y, neighbours.
   void status(std::span<double> out) const override;
+  /// Sonar echoes dropped as robots by the last decide (robot_echo_filter).
+  int robot_echoes() const { return robot_echoes_; }
+  /// Size of A_i after the last decide.
+  int neighbour_count() const { return static_cast<int>(heard_.size()); }
 
   /// Groups sensed obstacle points (world frame) into obstacles: single linkage
   /// with gap `gap` (m), since a sonar reports points, not obstacle identities.
@@ -30,10 +34,24 @@ class SaFlockingController final : public Controller {
   RobotSpec self_;
   int share_every_steps_;
   Rng rng_;
+  // Shared positions dead-reckoned to `now` (s) along the shared heading and speed, m.
+  std::vector<Eigen::Vector2d> predicted_neighbours(double now) const;
+  // Safety layer (p_.safety): the SA target pulled back from neighbours, and the forward speed cap, m/s.
+  Eigen::Vector2d safe_target(const Eigen::Vector2d& self, const Eigen::Vector2d& target,
+                              const std::vector<Eigen::Vector2d>& neighbours) const;
+  double safe_speed(const Eigen::Vector2d& self, double theta, const std::vector<Eigen::Vector2d>& neighbours,
+                    const std::vector<Vec3>& echoes) const;
+
   std::map<int, StateShareMsg> heard_;  // latest shared state of every other robot
+  int robot_echoes_ = 0;
   PotentialValue potential_{};
   Eigen::Vector2d target_{0, 0};
 };
+
+/// The defaults of every Method A parameter in `mode` (sa_flocking.mode): Paper is the
+/// paper's mechanics, Flocksim turns on every addition together (docs/method-a.md §10).
+/// The loader applies it first, then each key written in the scenario on top.
+SaFlockingParams sa_flocking_defaults(SaMode mode);
 
 /// Position of the virtual c-agent at time t (s), m: v_r along the waypoints, or along
 /// the heading when there are none (SPEC A.5 group objective).

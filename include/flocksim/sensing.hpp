@@ -49,6 +49,26 @@ void validate_sonar_ring(const SonarRing& ring);
 void sense_sonar_ring(const Vec3& position, double heading_rad, const SonarRing& ring, const World& world,
                       std::vector<Vec3>& out);
 
+/// Other robots as sonar targets: robot j is a disc of radii[j] (m) at positions[j]
+/// (its xy), found through `grid` (which must index `positions`); `self` is skipped.
+struct SonarRobotTargets {
+  const std::vector<Vec3>* positions = nullptr;
+  const std::vector<double>* radii = nullptr;
+  const SpatialGrid* grid = nullptr;
+  int self = -1;
+  double max_radius = 0.0;  ///< largest of radii, m
+};
+
+/// sense_sonar_ring where every ray also stops at the nearest robot disc of `robots`
+/// (a real sonar cannot tell a robot from an obstacle). Only robots within max_range +
+/// max_radius are tested, so a step costs O(N·k) for N robots with k near each.
+void sense_sonar_ring(const Vec3& position, double heading_rad, const SonarRing& ring, const World& world,
+                      const SonarRobotTargets& robots, std::vector<Vec3>& out);
+
+/// Distance along the unit xy-direction `dir` from `origin` to where the ray enters the
+/// disc (centre, radius), m; 0 when origin is inside; kInfinity on a miss (z ignored).
+double ray_enter_disc(const Vec3& origin, const Vec3& dir, const Vec3& centre, double radius);
+
 /// Measurement noise (faults.sensor_noise): adds N(0, σ_n²I) to every relative
 /// position in `neighbours` (z untouched when `planar`; distances recomputed)
 /// and N(0, σ_s²) to the range of every echo along its direction, a range
@@ -61,7 +81,8 @@ void perturb_readings(double neighbour_sigma, double sonar_sigma, bool planar, R
 bool neighbour_graph_connected(const std::vector<Vec3>& positions, double link_range, const World& world);
 
 /// The message medium: a message sent at step k reaches every receiver within the
-/// sender's comm range with line of sight (evaluated at send time), and is read at
+/// sender's comm range, with line of sight when CommsConfig::line_of_sight (evaluated
+/// at send time), and is read at
 /// step k + 1 + delay_steps unless lost (independent Bernoulli per delivery);
 /// delay and loss are those of the link's class (CommsConfig::link).
 class Medium {

@@ -103,6 +103,8 @@ class Simulation {
   std::unique_ptr<Medium> medium_;
   SpatialGrid grid_;
   double grid_cell_ = 1.0;
+  std::vector<double> body_radii_;  // per robot, for robots as sonar targets
+  double max_body_radius_ = 0.0;
   std::vector<std::string> status_columns_;
   std::vector<double> status_;  // N × columns
   std::vector<bool> in_contact_;

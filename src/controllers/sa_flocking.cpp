@@ -55,6 +55,37 @@ std::vector<std::vector<Eigen::Vector2d>> SaFlockingController::cluster_points(
   return groups;
 }
 
+SaFlockingParams sa_flocking_defaults(SaMode mode) {
+  SaFlockingParams p;  // the struct's defaults are the paper's mechanics
+  p.mode = mode;
+  if (mode == SaMode::Paper) {
+    // A sonar gives points, not obstacle identities: every echo is its own obstacle k of eq. (9).
+    p.obstacle_cluster_gap = 0.0;
+    return p;
+  }
+  // Every addition beyond the paper, measured in docs/method-a.md §10.
+  p.k_w = 0.5;
+  p.rho_min = 0.25;
+  p.obstacle_cluster_gap = 0.3;
+  p.neighbour_expiry = 3.0 * p.share_period;
+  p.robot_echo_filter = true;
+  p.safety = true;
+  // (obstacle_distance: surface is applied by the loader, which knows the body radius.)
+  return p;
+}
+
+std::vector<Eigen::Vector2d> SaFlockingController::predicted_neighbours(double now) const {
+  std::vector<Eigen::Vector2d> out;
+  out.reserve(heard_.size());
+  for (const auto& [id, s] : heard_) {
+    // Dead reckoning from the shared pose: the state is up to T_share (plus delay) old.
+    const double age = std::max(0.0, now - s.time);
+    out.emplace_back(s.position.x() + s.speed * age * std::cos(s.heading),
+                     s.position.y() + s.speed * age * std::sin(s.heading));
+  }
+  return out;
+}
+
 Decision SaFlockingController::decide(const Observation& obs) {
   Decision out;
   // Robots of Method A localise themselves (they share their positions, SPEC A.2).
@@ -67,6 +98,10 @@ Decision SaFlockingController::decide(const Observation& obs) {
       auto it = heard_.find(m.sender);
       if (it == heard_.end() || it->second.time <= s->time) heard_[m.sender] = *s;
     }
+  // A robot that stopped sharing (out of range, powered off) must not stay in A_i
+  // at its last position for ever: past the expiry it leaves the neighbour set.
+  if (p_.neighbour_expiry > 0.0)
+    std::erase_if(heard_, [&](const auto& kv) { return obs.time - kv.second.time > p_.neighbour_expiry; });
   if (obs.step % share_every_steps_ == 0)
     out.outbox.push_back({-1, kBroadcast, StateShareMsg{self3, theta, obs.speed, obs.time}});
 
@@ -77,14 +112,33 @@ Decision SaFlockingController::decide(const Observation& obs) {
     inputs.neighbours.emplace_back(s.position.x(), s.position.y());
     speed_sum += s.speed;
   }
+  const bool need_prediction = p_.robot_echo_filter || p_.safety;
+  const std::vector<Eigen::Vector2d> predicted =
+      need_prediction ? predicted_neighbours(obs.time) : std::vector<Eigen::Vector2d>{};
   std::vector<Eigen::Vector2d> points;
   points.reserve(obs.obstacle_echoes.size());
-  for (const Vec3& e : obs.obstacle_echoes) points.emplace_back(self.x() + e.x(), self.y() + e.y());
+  robot_echoes_ = 0;
+  for (const Vec3& e : obs.obstacle_echoes) {
+    const Eigen::Vector2d q(self.x() + e.x(), self.y() + e.y());
+    if (p_.robot_echo_filter) {
+      // An echo on the body of a robot whose position was shared is that robot:
+      // it is already in V_α, and as an obstacle it would repel twice.
+      const double reach = self_.body_radius + p_.robot_echo_margin;
+      bool robot = false;
+      for (const Eigen::Vector2d& n : predicted) robot = robot || (q - n).squaredNorm() < reach * reach;
+      if (robot) {
+        ++robot_echoes_;
+        continue;
+      }
+    }
+    points.push_back(q);
+  }
   inputs.obstacle_point_groups = cluster_points(points, p_.obstacle_cluster_gap);
   if (p_.c_agent) inputs.c_agent = c_agent_position(p_, obs.time);
 
   potential_ = evaluate_potential(self, inputs, p_.search);
   target_ = anneal(self, inputs, p_.search, rng_);  // Algorithm 1
+  if (p_.safety) target_ = safe_target(self, target_, predicted);
 
   const UnicyclePose pose{self.x(), self.y(), theta};
   const double mean_speed = heard_.empty() ? obs.speed : speed_sum / static_cast<double>(heard_.size());
@@ -110,7 +164,54 @@ Decision SaFlockingController::decide(const Observation& obs) {
     out.command.forward_speed = speed_law(mean_speed, (self - target_).norm(), p_.k_v, p_.v_max,  // eq. (17)
                                           heading_error, p_.speed_cos_scaled);
   }
+  if (p_.safety) {
+    const double cap = safe_speed(self, theta, predicted, obs.obstacle_echoes);
+    out.command.forward_speed = std::min(out.command.forward_speed, cap);
+  }
   return out;
+}
+
+Eigen::Vector2d SaFlockingController::safe_target(const Eigen::Vector2d& self, const Eigen::Vector2d& target,
+                                                  const std::vector<Eigen::Vector2d>& neighbours) const {
+  // A target is safe if it brings no neighbour closer than safety_distance, or,
+  // for a neighbour already closer, no closer than now (so moving away stays allowed).
+  auto safe = [&](const Eigen::Vector2d& p) {
+    for (const Eigen::Vector2d& n : neighbours) {
+      const double limit = std::min(p_.safety_distance, (self - n).norm());
+      if ((p - n).norm() < limit) return false;
+    }
+    return true;
+  };
+  // Pulled back along self → r* to the farthest safe point (ten samples), else
+  // self, where eq. (15) keeps the heading and the speed cap holds the robot.
+  constexpr int kSamples = 10;
+  for (int k = kSamples; k >= 1; --k) {
+    const Eigen::Vector2d p = self + (target - self) * (static_cast<double>(k) / kSamples);
+    if (safe(p)) return p;
+  }
+  return self;
+}
+
+double SaFlockingController::safe_speed(const Eigen::Vector2d& self, double theta,
+                                        const std::vector<Eigen::Vector2d>& neighbours,
+                                        const std::vector<Vec3>& echoes) const {
+  // A unicycle closes on a body only through its forward speed: with the component
+  // v·cos φ toward each close neighbour limited to (gap)/safety_time, two robots
+  // together close the gap at most exponentially and never reach safety_distance.
+  const Eigen::Vector2d h(std::cos(theta), std::sin(theta));
+  double cap = kInfinity;
+  auto limit = [&](const Eigen::Vector2d& rel, double stop) {
+    const double r = rel.norm();
+    if (!(r > 1e-12)) return;
+    const double c = rel.dot(h) / r;  // cos φ
+    if (c <= 0.0) return;             // behind: driving forward opens the gap
+    cap = std::min(cap, std::max(0.0, r - stop) / (p_.safety_time * c));
+  };
+  for (const Eigen::Vector2d& n : neighbours) limit(n - self, p_.safety_distance);
+  // The sonar is fresh where shared states are stale, and it also sees robots
+  // missing from A_i (silent, expired) and obstacles: an echo is a body surface.
+  for (const Vec3& e : echoes) limit(Eigen::Vector2d(e.x(), e.y()), p_.safety_distance - self_.body_radius);
+  return cap;
 }
 
 void SaFlockingController::status(std::span<double> out) const {

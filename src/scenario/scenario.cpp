@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "flocksim/registry.hpp"
+#include "flocksim/sa_flocking_controller.hpp"
 #include "flocksim/sensing.hpp"
 #include "flocksim/unicycle.hpp"
 #include "loader.hpp"
@@ -253,16 +254,17 @@ const std::vector<std::pair<std::string, std::vector<std::string>>>& schema() {
       {"swarm", {"count", "max_speed", "leader_max_speed", "body_radius", "process_noise_sigma", "deployment",
                  "kinematics", "wheel_base", "wheel_max_speed", "obstacle_sensor", "sonar_ring",
                  "ideal_sensor_range", "comm_range"}},
-      {"swarm.sonar_ring", {"bearings_deg", "cone_deg", "rays_per_sonar", "min_range", "max_range"}},
+      {"swarm.sonar_ring", {"bearings_deg", "cone_deg", "rays_per_sonar", "min_range", "max_range", "see_robots"}},
       {"swarm.deployment", {"leader", "follower_half_width", "max_redraws", "positions", "heading_deg",
                             "headings_deg", "initial_speed"}},
       {"sa_flocking",
        {"desired_spacing", "obstacle_range", "t0", "t_min", "alpha", "iterations", "step", "proposal", "best",
         "share_period", "k_w", "k_v", "v_max", "rho_min", "speed_law", "idle_heading", "obstacle_cluster_gap",
-        "obstacle_distance", "k_regulate",
+        "obstacle_distance", "k_regulate", "mode", "neighbour_expiry", "robot_echo_filter", "robot_echo_margin",
+        "safety", "safety_distance", "safety_time",
         "c_agent"}},
       {"sa_flocking.c_agent", {"speed", "heading_deg", "start", "waypoints", "gain"}},
-      {"comms", {"delay_steps", "loss_probability"}},
+      {"comms", {"delay_steps", "loss_probability", "line_of_sight"}},
       {"mission", {"goal", "goal_tolerance"}},
       {"leader_flocking",
        {"follower_range", "leader_range", "eta", "epsilon", "sonar_range", "meeting_distance", "circling_speed",
@@ -994,6 +996,9 @@ void Loader::load_method_a(const Section& top, const Section& swarm, int count, 
   ring.rays_per_sonar = static_cast<int>(rays.value);
   ring.min_range = min_range.value;
   ring.max_range = max_range.value;
+  ring.see_robots =
+      choice(ring_section, "see_robots", "true", {"true", "false"}, " (true: robots echo, as in MobileSim)").value ==
+      "true";
 
   // --- initial headings and speed (SPEC A.6: θ = 0, v = 0.02 m/s) -----------
   const Section deployment = open(swarm, "deployment", keys_of("swarm.deployment"));
@@ -1015,7 +1020,13 @@ void Loader::load_method_a(const Section& top, const Section& swarm, int count, 
   // --- sa_flocking (SPEC A.3–A.5) -------------------------------------------
   const Section sa = open(top, "sa_flocking", keys_of("sa_flocking"));
   SaFlockingParams& p = model.sa_flocking;
-  const SaFlockingParams d;
+  // The mode sets every default at once (sa_flocking_defaults); each key written
+  // below still overrides it.
+  Field<std::string> mode =
+      choice(sa, "mode", "flocksim", {"paper", "flocksim"}, " (paper: no addition beyond the paper)");
+  const bool flocksim = mode.value == "flocksim";
+  const SaFlockingParams d = sa_flocking_defaults(flocksim ? SaMode::Flocksim : SaMode::Paper);
+  p.mode = d.mode;
   auto positive = [&](std::string_view key, double fallback, double& out) {
     Field<double> f = number(sa, key, fallback);
     check(f, f.value > 0.0, "must be > 0");
@@ -1031,7 +1042,20 @@ void Loader::load_method_a(const Section& top, const Section& swarm, int count, 
   positive("k_w", d.k_w, p.k_w);
   positive("v_max", d.v_max, p.v_max);
   positive("rho_min", d.rho_min, p.rho_min);
-  positive("obstacle_cluster_gap", d.obstacle_cluster_gap, p.obstacle_cluster_gap);
+  Field<double> gap = number(sa, "obstacle_cluster_gap", d.obstacle_cluster_gap);
+  check(gap, gap.value >= 0.0, "must be >= 0 (0: every echo is its own obstacle)");
+  p.obstacle_cluster_gap = gap.value;
+  // Flocksim forgets a neighbour after three missed shares, whatever T_share is.
+  Field<double> expiry = number(sa, "neighbour_expiry", flocksim ? 3.0 * p.share_period : 0.0);
+  check(expiry, expiry.value >= 0.0, "must be >= 0 (0: never, the paper)");
+  p.neighbour_expiry = expiry.value;
+  p.robot_echo_filter = choice(sa, "robot_echo_filter", d.robot_echo_filter ? "on" : "off", {"on", "off"}).value == "on";
+  Field<double> echo_margin = number(sa, "robot_echo_margin", d.robot_echo_margin);
+  check(echo_margin, echo_margin.value >= 0.0, "must be >= 0");
+  p.robot_echo_margin = echo_margin.value;
+  p.safety = choice(sa, "safety", d.safety ? "on" : "off", {"on", "off"}).value == "on";
+  positive("safety_distance", d.safety_distance, p.safety_distance);
+  positive("safety_time", d.safety_time, p.safety_time);
   Field<double> alpha = number(sa, "alpha", d.search.alpha);
   check(alpha, alpha.value > 0.0 && alpha.value < 1.0, "must be in (0, 1)");
   p.search.alpha = alpha.value;
@@ -1053,7 +1077,7 @@ void Loader::load_method_a(const Section& top, const Section& swarm, int count, 
   Field<std::string> idle_heading = choice(sa, "idle_heading", "keep", {"keep", "consensus"}, " (keep: SPEC A.5)");
   p.idle_heading_consensus = idle_heading.value == "consensus";
   Field<std::string> obstacle_distance =
-      choice(sa, "obstacle_distance", "centre", {"centre", "surface"}, " (centre: the paper)");
+      choice(sa, "obstacle_distance", flocksim ? "surface" : "centre", {"centre", "surface"}, " (centre: the paper)");
   const bool from_surface = obstacle_distance.value == "surface";
   if (dt_ok) {
     Field<double> share = number(sa, "share_period", d.share_period);
@@ -1274,6 +1298,10 @@ void Loader::load(const YAML::Node& root) {
   check(loss, loss.value >= 0.0 && loss.value <= 1.0, "must be in [0, 1]");
   model.comms.delay_steps = static_cast<int>(delay.value);
   model.comms.loss_probability = loss.value;
+  // Kim's acoustic links need line of sight (SPEC B.2); Method A shares its state over a
+  // network that walls do not stop (SPEC A.2), so its default is off.
+  model.comms.line_of_sight =
+      choice(comms, "line_of_sight", method_a ? "false" : "true", {"true", "false"}).value == "true";
   load_faults(top, static_cast<int>(count.value), count.ok, method_a);
 
   // --- mission -------------------------------------------------------------

@@ -51,7 +51,9 @@ void Medium::send(int sender, std::vector<Message>& outbox, int step, const std:
     if (cut_ && std::binary_search(cut_->begin(), cut_->end(), std::pair<int, int>(std::min(sender, j), std::max(sender, j))))
       return false;
     const Vec3& pj = positions[static_cast<std::size_t>(j)];
-    return (pj - origin).norm() < range && !world.segment_blocked(origin, pj);
+    // A radio link through an obstacle is a scenario choice (comms.line_of_sight):
+    // Kim's acoustic links need it, Method A's network does not.
+    return (pj - origin).norm() < range && !(config_.line_of_sight && world.segment_blocked(origin, pj));
   };
 
   // The broadcast audience is the same for every message of this outbox, so it

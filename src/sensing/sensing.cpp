@@ -81,11 +81,18 @@ void validate_ring(const SonarRing& ring) {
 }
 
 void sense_ring(const Vec3& position, double heading_rad, const SonarRing& ring, const World& world,
-                std::vector<Vec3>& out) {
+                const SonarRobotTargets* robots, std::vector<Vec3>& out) {
   out.clear();
   validate_ring(ring);
   if (!is_finite(position) || !std::isfinite(heading_rad)) {
     throw std::invalid_argument("sense_sonar_ring: position and heading must be finite");
+  }
+  // The robots a ray could reach, found once per ring through the grid.
+  thread_local std::vector<int> near;
+  near.clear();
+  if (robots != nullptr && robots->grid != nullptr && robots->positions != nullptr && robots->radii != nullptr) {
+    robots->grid->query(position, ring.max_range + robots->max_radius + 1e-9, near);
+    std::erase(near, robots->self);
   }
   const int rays = ring.rays_per_sonar;
   for (const double bearing : ring.bearings_rad) {
@@ -97,7 +104,10 @@ void sense_ring(const Vec3& position, double heading_rad, const SonarRing& ring,
       const Vec3 dir(std::cos(angle), std::sin(angle), 0.0);
       // Searching only up to the nearest hit so far keeps later rays cheap; a tie
       // is not "<", so the first ray keeps it.
-      const double t = world.ray_cast(position, dir, std::min(nearest, ring.max_range));
+      double t = world.ray_cast(position, dir, std::min(nearest, ring.max_range));
+      for (int j : near)
+        t = std::min(t, ray_enter_disc(position, dir, (*robots->positions)[static_cast<std::size_t>(j)],
+                                       (*robots->radii)[static_cast<std::size_t>(j)]));
       if (t < nearest) {
         nearest = t;
         nearest_dir = dir;
@@ -115,7 +125,23 @@ void validate_sonar_ring(const SonarRing& ring) { validate_ring(ring); }
 
 void sense_sonar_ring(const Vec3& position, double heading_rad, const SonarRing& ring, const World& world,
                       std::vector<Vec3>& out) {
-  sense_ring(position, heading_rad, ring, world, out);
+  sense_ring(position, heading_rad, ring, world, nullptr, out);
+}
+
+void sense_sonar_ring(const Vec3& position, double heading_rad, const SonarRing& ring, const World& world,
+                      const SonarRobotTargets& robots, std::vector<Vec3>& out) {
+  sense_ring(position, heading_rad, ring, world, &robots, out);
+}
+
+double ray_enter_disc(const Vec3& origin, const Vec3& dir, const Vec3& centre, double radius) {
+  const double fx = origin.x() - centre.x(), fy = origin.y() - centre.y();
+  const double c = fx * fx + fy * fy - radius * radius;
+  if (c <= 0.0) return 0.0;  // inside (bodies overlapping): the sonar is blind there
+  const double b = fx * dir.x() + fy * dir.y();
+  if (b >= 0.0) return kInfinity;  // moving away from the centre, and outside
+  const double disc = b * b - c;
+  if (disc < 0.0) return kInfinity;
+  return -b - std::sqrt(disc);
 }
 
 void perturb_readings(double neighbour_sigma, double sonar_sigma, bool planar, Rng& rng,

@@ -85,6 +85,18 @@ void Simulation::init(std::vector<Vec3> initial_positions) {
   grid_cell_ = kInfinity;
   for (const auto& r : model_.robots) grid_cell_ = std::min(grid_cell_, r.sensing_range);
   if (!(grid_cell_ > 0.0) || !std::isfinite(grid_cell_)) grid_cell_ = 1.0;
+  body_radii_.clear();
+  max_body_radius_ = 0.0;
+  for (const auto& r : model_.robots) {
+    body_radii_.push_back(r.body_radius);
+    max_body_radius_ = std::max(max_body_radius_, r.body_radius);
+  }
+  // A sonar ring that sees robots queries the grid to its range: cells of that size
+  // keep a step O(N·k) even with Method A's unlimited radio range (queries are exact,
+  // so the cell size changes no result).
+  for (const auto& r : model_.robots)
+    if (r.use_sonar_ring && r.sonar_ring.see_robots && r.sonar_ring.max_range > 0.0)
+      grid_cell_ = std::min(grid_cell_, r.sonar_ring.max_range + 2.0 * max_body_radius_);
   grid_.build(positions_, grid_cell_);
   step_ = 0;
   metrics_ = RunMetrics{};
@@ -111,7 +123,10 @@ void Simulation::sense(int i, Observation& obs) const {
   sense_neighbours(i, spec.sensing_range, positions_, model_.world, grid_, scratch_, obs.neighbours);
   if (!active_cuts_.empty())
     std::erase_if(obs.neighbours, [&](const NeighbourReading& r) { return cut(i, r.id); });
-  if (spec.use_sonar_ring)
+  if (spec.use_sonar_ring && spec.sonar_ring.see_robots)
+    sense_sonar_ring(positions_[i], headings_[i], spec.sonar_ring, model_.world,
+                     SonarRobotTargets{&positions_, &body_radii_, &grid_, i, max_body_radius_}, obs.obstacle_echoes);
+  else if (spec.use_sonar_ring)
     sense_sonar_ring(positions_[i], headings_[i], spec.sonar_ring, model_.world, obs.obstacle_echoes);
   else if (spec.sonar_range > 0.0)
     sense_sonar(positions_[i], spec.sonar_range, model_.world, obs.obstacle_echoes);
