@@ -1,5 +1,6 @@
 // Method A (Cheng & Wang 2020) through the whole stack: scenario keys, the
 // engine's unicycle robots and sonar ring, the controller, the summaries.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,6 +17,9 @@ namespace {
 
 const std::string kMobilesim = test_util::source_path("scenarios/cheng2020/mobilesim.yaml");
 const std::string kMigration = test_util::source_path("scenarios/cheng2020/migration.yaml");
+// summary.json of the shipped mobilesim run before sa_flocking.mode existed (commit a7e64d8).
+constexpr double kOldMobilesimMinInterrobot = 0.3507453482980033;  // m
+constexpr double kOldMobilesimHeadingSpread = 9.614279436975256;   // deg
 
 constexpr const char* kMinimal = R"(
 controller: sa_flocking
@@ -65,7 +69,7 @@ TEST(MethodAScenario, DefaultsAreTheAmigoBotAndTable1) {
   EXPECT_EQ(m.sa_flocking.search.iterations, 20);
   EXPECT_EQ(m.sa_flocking.search.proposal, SaParams::Proposal::Symmetric);
   EXPECT_EQ(m.sa_flocking.search.best, SaParams::Best::TrueBest);
-  EXPECT_DOUBLE_EQ(m.sa_flocking.search.obstacle_surface_offset, 0.0);
+  EXPECT_DOUBLE_EQ(m.sa_flocking.search.obstacle_surface_offset, 0.165);  // mode flocksim: obstacle_distance surface
   EXPECT_FALSE(m.mission.goal.has_value());
   EXPECT_EQ(m.deployment.positions[2], Vec3(0, -1, 0));
 }
@@ -144,6 +148,154 @@ TEST(MethodAController, SharesItsStateEveryTShareAndUsesOnlyWhatArrived) {
   c.status(status);
   EXPECT_EQ(status[4], 1.0);
   EXPECT_NEAR(status[0], inter_robot_potential(1.0, 1.0), 1e-12);  // V_ij at d_r: 2 + ln 1
+}
+
+namespace {
+Observation observation_at(int step, double dt, const Vec3& position, double heading, double speed) {
+  Observation obs;
+  obs.self = 0;
+  obs.step = step;
+  obs.time = step * dt;
+  obs.dt = dt;
+  obs.position = position;
+  obs.heading = heading;
+  obs.speed = speed;
+  return obs;
+}
+RobotSpec amigobot() {
+  RobotSpec r;
+  r.body_radius = 0.165;
+  r.kinematics = Kinematics::Unicycle;
+  r.localised = true;
+  return r;
+}
+}  // namespace
+
+TEST(MethodAController, NeighboursExpireAfterTheConfiguredAge) {
+  for (const double expiry : {0.0, 3.0}) {
+    SaFlockingParams p;
+    p.neighbour_expiry = expiry;
+    SaFlockingController c(p, amigobot(), 0.5, 1);
+    std::vector<Message> inbox = {Message{1, kBroadcast, StateShareMsg{Vec3(0, 1, 0), 0.0, 0.0, 0.0}}};
+    Observation first = observation_at(0, 0.5, Vec3::Zero(), 0.0, 0.0);
+    first.inbox = inbox;
+    c.decide(first);
+    EXPECT_EQ(c.neighbour_count(), 1);
+    // Robot 1 goes silent: at 3 s it is still in A_i, at 3.5 s only the paper keeps it.
+    c.decide(observation_at(6, 0.5, Vec3::Zero(), 0.0, 0.0));
+    EXPECT_EQ(c.neighbour_count(), 1) << expiry;
+    c.decide(observation_at(7, 0.5, Vec3::Zero(), 0.0, 0.0));
+    EXPECT_EQ(c.neighbour_count(), expiry > 0.0 ? 0 : 1) << expiry;
+  }
+}
+
+TEST(MethodAController, RobotEchoesAreToldFromObstacleEchoes) {
+  SaFlockingParams p;
+  p.robot_echo_filter = true;
+  SaFlockingController c(p, amigobot(), 0.5, 1);
+  // Robot 1 shared (1, 0) at t = 0 moving +x at 0.05 m/s; at t = 1 s it is near (1.05, 0).
+  const std::vector<Message> inbox = {Message{1, kBroadcast, StateShareMsg{Vec3(1, 0, 0), 0.0, 0.05, 0.0}}};
+  Observation obs = observation_at(2, 0.5, Vec3::Zero(), 0.0, 0.0);
+  obs.inbox = inbox;
+  // An echo on robot 1's near surface, one on an obstacle to the left.
+  obs.obstacle_echoes = {Vec3(1.05 - 0.165, 0.0, 0.0), Vec3(0.0, 1.0, 0.0)};
+  c.decide(obs);
+  EXPECT_EQ(c.robot_echoes(), 1);
+  std::vector<double> status(5);
+  c.status(status);
+  EXPECT_NEAR(status[1], obstacle_potential(1.0, 1.0), 1e-12);  // only the obstacle is in V_β (= 0 at d_s)
+  // Without the filter (the paper) both echoes are obstacles.
+  SaFlockingController paper(SaFlockingParams{}, amigobot(), 0.5, 1);
+  paper.decide(obs);
+  EXPECT_EQ(paper.robot_echoes(), 0);
+  paper.status(status);
+  EXPECT_GT(status[1], 0.0);
+}
+
+TEST(MethodAController, SafetyLayerStopsForwardMotionTowardACloseNeighbour) {
+  SaFlockingParams p;
+  p.safety = true;
+  p.v_max = 0.05;
+  auto speed_with_neighbour_at = [&](const Vec3& at, bool safety) {
+    SaFlockingParams q = p;
+    q.safety = safety;
+    SaFlockingController c(q, amigobot(), 0.5, 3);
+    Observation obs = observation_at(0, 0.5, Vec3::Zero(), 0.0, 0.05);
+    const std::vector<Message> inbox = {Message{1, kBroadcast, StateShareMsg{at, 0.0, 0.05, 0.0}}};
+    obs.inbox = inbox;
+    return c.decide(obs).command.forward_speed;
+  };
+  // Closer than safety_distance straight ahead: no forward motion at all.
+  EXPECT_EQ(speed_with_neighbour_at(Vec3(0.4, 0, 0), true), 0.0);
+  // 0.5 m ahead: the gap to 0.45 m closes no faster than 0.05 m / 2 s.
+  EXPECT_LE(speed_with_neighbour_at(Vec3(0.5, 0, 0), true), 0.025 + 1e-12);
+  // Behind, the robot may drive away; without the layer eq. (17) keeps >= the mean speed.
+  EXPECT_GT(speed_with_neighbour_at(Vec3(-0.4, 0, 0), true), 0.04);
+  EXPECT_GE(speed_with_neighbour_at(Vec3(0.4, 0, 0), false), 0.05 - 1e-12);
+  // A sonar echo ahead (e.g. a silent robot not in A_i) stops it too.
+  SaFlockingController c(p, amigobot(), 0.5, 3);
+  Observation obs = observation_at(0, 0.5, Vec3::Zero(), 0.0, 0.05);
+  obs.obstacle_echoes = {Vec3(0.2, 0.0, 0.0)};
+  EXPECT_EQ(c.decide(obs).command.forward_speed, 0.0);
+}
+
+TEST(MethodAScenario, ModeSetsEveryDefaultAndKeysOverrideIt) {
+  const Scenario flocksim = load_scenario_text(kMinimal);
+  const SaFlockingParams& f = flocksim.model.sa_flocking;
+  EXPECT_EQ(f.mode, SaMode::Flocksim);
+  EXPECT_DOUBLE_EQ(f.k_w, 0.5);
+  EXPECT_DOUBLE_EQ(f.rho_min, 0.25);
+  EXPECT_DOUBLE_EQ(f.v_max, 0.05);
+  EXPECT_DOUBLE_EQ(f.obstacle_cluster_gap, 0.3);
+  EXPECT_DOUBLE_EQ(f.neighbour_expiry, 3.0);
+  EXPECT_TRUE(f.robot_echo_filter);
+  EXPECT_TRUE(f.safety);
+  EXPECT_DOUBLE_EQ(f.search.obstacle_surface_offset, 0.165);
+  EXPECT_FALSE(flocksim.model.comms.line_of_sight);  // Method A's network
+  EXPECT_TRUE(flocksim.model.robots[0].sonar_ring.see_robots);
+
+  const Scenario paper = load_scenario_text(std::string(kMinimal) + "sa_flocking: {mode: paper}\n");
+  const SaFlockingParams& q = paper.model.sa_flocking;
+  EXPECT_EQ(q.mode, SaMode::Paper);
+  EXPECT_DOUBLE_EQ(q.k_w, 1.0);
+  EXPECT_DOUBLE_EQ(q.rho_min, 0.05);
+  EXPECT_DOUBLE_EQ(q.v_max, 0.05);
+  EXPECT_DOUBLE_EQ(q.obstacle_cluster_gap, 0.0);
+  EXPECT_DOUBLE_EQ(q.neighbour_expiry, 0.0);
+  EXPECT_FALSE(q.robot_echo_filter);
+  EXPECT_FALSE(q.safety);
+  EXPECT_DOUBLE_EQ(q.search.obstacle_surface_offset, 0.0);
+  EXPECT_FALSE(paper.model.comms.line_of_sight);
+
+  // Single keys on top of either mode; the flocksim expiry follows T_share.
+  const Scenario mixed = load_scenario_text(std::string(kMinimal) +
+                                            "sa_flocking: {mode: paper, safety: on, k_w: 0.7}\n"
+                                            "comms: {line_of_sight: true}\n");
+  EXPECT_TRUE(mixed.model.sa_flocking.safety);
+  EXPECT_FALSE(mixed.model.sa_flocking.robot_echo_filter);
+  EXPECT_DOUBLE_EQ(mixed.model.sa_flocking.k_w, 0.7);
+  EXPECT_TRUE(mixed.model.comms.line_of_sight);
+  const Scenario slow = load_scenario_text(std::string(kMinimal) + "sa_flocking: {share_period: 2.0}\n");
+  EXPECT_DOUBLE_EQ(slow.model.sa_flocking.neighbour_expiry, 6.0);
+  EXPECT_THAT(issues_of(std::string(kMinimal) + "sa_flocking: {mode: fast}\n"), ::testing::HasSubstr("sa_flocking.mode"));
+  EXPECT_THAT(issues_of(std::string(kMinimal) + "sa_flocking: {neighbour_expiry: -1}\n"),
+              ::testing::HasSubstr("sa_flocking.neighbour_expiry"));
+  EXPECT_THAT(issues_of(std::string(kMinimal) + "comms: {line_of_sight: maybe}\n"),
+              ::testing::HasSubstr("comms.line_of_sight"));
+}
+
+TEST(MethodAScenario, MethodBKeepsLineOfSightAndTheOldResultsStayReachable) {
+  const Scenario kim = load_scenario_file(test_util::source_path("scenarios/kim2023/scenario1.yaml"));
+  EXPECT_TRUE(kim.model.comms.line_of_sight);  // SPEC B.2: links need line of sight
+  // Mode paper, clusters of 0.3 m and a sonar blind to robots is the Method A of
+  // before sa_flocking.mode: the shipped mobilesim run then keeps its old numbers.
+  const Scenario old = load_scenario_file(kMobilesim, {parse_override("sa_flocking.mode=paper"),
+                                                       parse_override("sa_flocking.obstacle_cluster_gap=0.3"),
+                                                       parse_override("swarm.sonar_ring.see_robots=false")});
+  const RunSummary r = run_once(old, old.seed);
+  EXPECT_EQ(r.robot_contacts, 0);
+  EXPECT_NEAR(r.min_interrobot, kOldMobilesimMinInterrobot, 1e-12);
+  EXPECT_NEAR(r.heading_spread_deg_final, kOldMobilesimHeadingSpread, 1e-9);
 }
 
 TEST(MethodAController, CAgentMovesAlongWaypointsAtVr) {
@@ -239,4 +391,59 @@ TEST(MethodAEndToEnd, SameSeedSameTrajectoryAndNoNonFiniteValues) {
   EXPECT_NE(files[0].find(",heading,"), std::string::npos);
   EXPECT_NE(files[0].find(",V_alpha,V_beta,"), std::string::npos);
   EXPECT_EQ(files[0].find("nan"), std::string::npos);
+}
+
+// --- the generated family (docs/method-a.md §10) ------------------------------
+
+#include "method_a_family.hpp"
+
+namespace {
+// 64 formations × 3 seeds, 100 periods each: about 190 runs.
+constexpr int kFamilyCases = 64, kFamilySeeds = 3, kFamilySteps = 100;
+}  // namespace
+
+TEST(MethodAFamily, FlocksimModeKeepsRobotsApartOverGeneratedFormations) {
+  const auto cases = method_a_family::generate(kFamilyCases, 2026, kFamilySteps);
+  const auto t = method_a_family::run(cases, kFamilySeeds, 2, {"sa_flocking.mode=flocksim"});
+  std::string failures;
+  for (const auto& f : t.failures) failures += "\n  " + f;
+  std::printf("[family] flocksim: %d runs, robot contact in %d, obstacle contact in %d, min centre distance %.3f m\n",
+              t.runs, t.robot_contact_runs, t.obstacle_contact_runs, t.min_interrobot);
+  EXPECT_EQ(t.runs, kFamilyCases * kFamilySeeds);
+  EXPECT_LE(t.robot_contact_runs * 100, t.runs) << "more than 1 % of runs with robot contact:" << failures;
+}
+
+// The family has teeth: without the safety layer (the paper's mechanics, and
+// flocksim with only the safety layer off) robots touch in a few of its first cases.
+TEST(MethodAFamily, PaperModeTouchesOnTheSameFamily) {
+  const auto cases = method_a_family::generate(16, 2026, kFamilySteps);
+  const auto paper = method_a_family::run(cases, 2, 2, {"sa_flocking.mode=paper"});
+  std::printf("[family] paper, first 16 cases: %d runs, robot contact in %d (min %.3f m)\n", paper.runs,
+              paper.robot_contact_runs, paper.min_interrobot);
+  EXPECT_GE(paper.robot_contact_runs, 3);
+}
+
+// The measurement of docs/method-a.md §10 (slow; run by hand with
+// --gtest_also_run_disabled_tests): every variant on the whole family.
+TEST(MethodAFamily, DISABLED_MeasureVariants) {
+  const auto cases = method_a_family::generate(kFamilyCases, 2026, kFamilySteps);
+  const std::vector<std::pair<const char*, std::vector<std::string>>> variants = {
+      {"paper", {"sa_flocking.mode=paper"}},
+      {"flocksim", {"sa_flocking.mode=flocksim"}},
+      {"flocksim, safety off", {"sa_flocking.mode=flocksim", "sa_flocking.safety=off"}},
+      {"paper + safety on", {"sa_flocking.mode=paper", "sa_flocking.safety=on"}},
+      {"flocksim, echo filter off", {"sa_flocking.mode=flocksim", "sa_flocking.robot_echo_filter=off"}},
+      {"flocksim, sonar blind to robots", {"sa_flocking.mode=flocksim", "swarm.sonar_ring.see_robots=false"}},
+      {"flocksim, k_w 1", {"sa_flocking.mode=flocksim", "sa_flocking.k_w=1"}},
+      {"flocksim, rho_min 0.05", {"sa_flocking.mode=flocksim", "sa_flocking.rho_min=0.05"}},
+      {"flocksim, centre distance", {"sa_flocking.mode=flocksim", "sa_flocking.obstacle_distance=centre"}},
+      {"flocksim, no clustering", {"sa_flocking.mode=flocksim", "sa_flocking.obstacle_cluster_gap=0"}},
+      {"flocksim, no expiry", {"sa_flocking.mode=flocksim", "sa_flocking.neighbour_expiry=0"}},
+      {"flocksim, safety, sonar blind", {"sa_flocking.mode=flocksim", "sa_flocking.safety=off", "swarm.sonar_ring.see_robots=false"}},
+  };
+  for (const auto& [name, overrides] : variants) {
+    const auto t = method_a_family::run(cases, kFamilySeeds, 2, overrides);
+    std::printf("[family] %-22s %d runs, robot contact in %d, obstacle contact in %d, min centre distance %.3f m\n",
+                name, t.runs, t.robot_contact_runs, t.obstacle_contact_runs, t.min_interrobot);
+  }
 }

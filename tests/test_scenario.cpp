@@ -351,7 +351,7 @@ TEST(ScenarioErrors, KeyInTheWrongSectionNamesItsHome) {
 
 TEST(ScenarioErrors, UnknownKeyWithoutCloseMatchListsValidKeys) {
   expect_single(std::string(kMinimal) + "comms:\n  bandwidth: 5\n", "comms.bandwidth", 6,
-                "unknown key 'bandwidth' (expected one of: delay_steps, loss_probability)");
+                "unknown key 'bandwidth' (expected one of: delay_steps, loss_probability, line_of_sight)");
 }
 
 TEST(ScenarioErrors, DuplicateKey) {

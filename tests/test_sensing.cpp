@@ -272,6 +272,23 @@ TEST(Medium, BroadcastReachesOnlyInRangeWithLineOfSight) {
   EXPECT_EQ(medium.delivered(), 2);
 }
 
+TEST(Medium, LineOfSightOffLetsMessagesThroughObstacles) {
+  // comms.line_of_sight: false (Method A's network): robot 3 behind the sphere hears 0.
+  MediumScene s;
+  CommsConfig config;
+  config.line_of_sight = false;
+  Medium medium(config, 5, 1);
+  std::vector<Message> outbox = {hops(7)};
+  medium.send(0, outbox, 0, s.pos, s.robots, s.world, s.grid);
+  medium.deliver(1);
+  for (int i : {1, 3, 4}) EXPECT_EQ(medium.inbox(i).size(), 1u) << i;
+  EXPECT_TRUE(medium.inbox(2).empty());  // range still applies
+  std::vector<Message> unicast = {hops(3, 3)};
+  medium.send(0, unicast, 1, s.pos, s.robots, s.world, s.grid);
+  medium.deliver(2);
+  EXPECT_EQ(medium.inbox(3).size(), 1u);
+}
+
 TEST(Medium, RangeIsTheSendersCommRange) {
   MediumScene s;
   s.robots[1].comm_range = 10.5;  // 1 reaches 2 (10 m away), 2 cannot reach 1 back
@@ -391,4 +408,43 @@ TEST(Medium, RejectsBadConfig) {
 }
 
 }  // namespace
+// ------------------------------------------------------ robots as sonar targets
+
+TEST(SonarRobots, RayEntersDisc) {
+  const Vec3 o(0, 0, 0), x(1, 0, 0);
+  EXPECT_NEAR(ray_enter_disc(o, x, Vec3(2, 0, 0), 0.5), 1.5, 1e-12);
+  EXPECT_NEAR(ray_enter_disc(o, x, Vec3(2, 0.3, 0), 0.5), 2.0 - 0.4, 1e-12);
+  EXPECT_EQ(ray_enter_disc(o, x, Vec3(2, 0.6, 0), 0.5), kInfinity);   // passes by
+  EXPECT_EQ(ray_enter_disc(o, x, Vec3(-2, 0, 0), 0.5), kInfinity);    // behind
+  EXPECT_EQ(ray_enter_disc(o, x, Vec3(0.2, 0, 0), 0.5), 0.0);         // inside
+  EXPECT_NEAR(ray_enter_disc(o, x, Vec3(2, 0, 7), 0.5), 1.5, 1e-12);  // z ignored (planar robots)
+}
+
+TEST(SonarRobots, RingSeesOtherRobotsButNotItself) {
+  // Robot 0 at the origin facing +x; robot 1 2 m ahead, robot 2 3 m to the left,
+  // robot 3 9 m away (beyond the 5 m sonar). No obstacles at all.
+  const std::vector<Vec3> pos = {Vec3(0, 0, 0), Vec3(2, 0, 0), Vec3(0, 3, 0), Vec3(9, 0, 0)};
+  const std::vector<double> radii(4, 0.165);
+  SpatialGrid grid;
+  grid.build(pos, 5.33);
+  const World empty;
+  const SonarRing ring = amigobot_sonar_ring();
+  std::vector<Vec3> out;
+  sense_sonar_ring(pos[0], 0.0, ring, empty, out);
+  EXPECT_TRUE(out.empty());  // the old overload: robots are not targets
+  sense_sonar_ring(pos[0], 0.0, ring, empty, SonarRobotTargets{&pos, &radii, &grid, 0, 0.165}, out);
+  // ±15° sonars (their cone edges at 0°) hit robot 1's near surface at 2 − 0.165 m;
+  // the +90° sonar hits robot 2 at 3 − 0.165 m; nothing else answers.
+  ASSERT_EQ(out.size(), 3u);
+  EXPECT_NEAR(out[0].norm(), 3.0 - 0.165, 1e-12);  // sonar order: 90° first
+  EXPECT_NEAR(out[0].y(), 3.0 - 0.165, 1e-12);
+  EXPECT_NEAR(out[1].x(), 2.0 - 0.165, 1e-12);
+  EXPECT_NEAR(out[2].x(), 2.0 - 0.165, 1e-12);
+  // An obstacle in front of robot 1 is nearer and wins the ray.
+  const World wall({}, {}, {Circle{Eigen::Vector2d(1.0, 0.0), 0.2}}, {});
+  sense_sonar_ring(pos[0], 0.0, ring, wall, SonarRobotTargets{&pos, &radii, &grid, 0, 0.165}, out);
+  ASSERT_EQ(out.size(), 3u);
+  EXPECT_NEAR(out[1].x(), 0.8, 1e-12);
+}
+
 }  // namespace flocksim

@@ -31,6 +31,7 @@ swarm:
     heading_deg: 0
     initial_speed: 0.02   # m/s
 sa_flocking:
+  mode: flocksim          # every measured addition on (safety layer, robot-echo filter, A_i expiry; docs/method-a.md §10)
   desired_spacing: 1.0    # d_r, m (Table 1)
   obstacle_range: 1.0     # d_s, m (Table 1)
   t0: 100                 # Table 1

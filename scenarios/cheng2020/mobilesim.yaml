@@ -4,8 +4,12 @@
 # The paper gives no obstacle coordinates: this field of squares, hexagons and
 # triangles is ours, laid across the flock's +x,+y drift (the paper's biased
 # proposal is what moves the flock) with a gap the flock must pass through.
-# Paper mechanics throughout (proposal and best: paper, eq. (17), no c-agent)
-# except obstacle_distance: surface; gains are ours (docs/method-a.md §5, §9).
+# Paper mechanics throughout (mode: paper — proposal and best: paper, eq. (17),
+# no c-agent, no safety layer, A_i never expires) except obstacle_distance:
+# surface and sonar clustering; gains are ours (docs/method-a.md §5, §9, §10).
+# The sonar sees the other robots, as MobileSim's does; the paper's controller
+# cannot tell their echoes from obstacles. Before sa_flocking.mode the sonar was
+# blind to robots: --set swarm.sonar_ring.see_robots=false gives those numbers.
 name: cheng2020-mobilesim
 description: "Cheng & Wang 2020 MobileSim run: 5 AmigoBots, SA flocking through a gap between polygons"
 controller: sa_flocking
@@ -32,6 +36,7 @@ swarm:
     heading_deg: 0
     initial_speed: 0.02   # m/s
 sa_flocking:
+  mode: paper             # the paper's mechanics; the keys below are the departures we keep
   desired_spacing: 1.0    # d_r, m (Table 1)
   obstacle_range: 1.0     # d_s, m (Table 1)
   t0: 100                 # Table 1
@@ -48,4 +53,5 @@ sa_flocking:
   rho_min: 0.25           # m: targets closer than this keep the heading (docs/method-a.md §9)
   speed_law: paper
   idle_heading: keep      # SPEC A.5
-  obstacle_distance: surface  # the one departure from the paper: d_s from the body surface (docs/method-a.md §9)
+  obstacle_distance: surface  # departure: d_s from the body surface (docs/method-a.md §9)
+  obstacle_cluster_gap: 0.3   # departure: sonar echoes within 0.3 m are one obstacle (paper mode: each echo)
