@@ -298,6 +298,47 @@ TEST(MethodAScenario, MethodBKeepsLineOfSightAndTheOldResultsStayReachable) {
   EXPECT_NEAR(r.heading_spread_deg_final, kOldMobilesimHeadingSpread, 1e-9);
 }
 
+TEST(MethodAEndToEnd, StatesCrossWallsUnlessTheScenarioAsksForLineOfSight) {
+  // Two robots with a wall between them: the network carries their states
+  // (Method A's default), unless comms.line_of_sight is set.
+  const std::string text = R"(
+controller: sa_flocking
+swarm:
+  count: 2
+  deployment:
+    positions: [[0, 0], [0, 3]]
+world:
+  obstacles:
+    - rectangle: {center: [0, 1.5], width: 4, height: 0.4}
+)";
+  for (const bool los : {false, true}) {
+    const Scenario s = load_scenario_text(text + (los ? "comms: {line_of_sight: true}\n" : ""));
+    Simulation sim(s.model, 1, draw_deployment(s, 1));
+    for (int k = 0; k < 3; ++k) sim.step();
+    EXPECT_EQ(sim.status(0)[4], los ? 0.0 : 1.0) << los;  // |A_0|
+  }
+}
+
+TEST(MethodAEndToEnd, TheSonarSeesRobotsUnlessTurnedOff) {
+  // Robot 1 straight ahead of robot 0, nothing else: its body is the only echo,
+  // so in paper mode (no filter) V_β of robot 0 is > 0 only when robots echo.
+  const std::string text = R"(
+controller: sa_flocking
+time: {max_steps: 2}
+sa_flocking: {mode: paper}
+swarm:
+  count: 2
+  deployment:
+    positions: [[0, 0], [0.8, 0]]
+)";
+  for (const bool see : {true, false}) {
+    const Scenario s = load_scenario_text(text + (see ? "" : "  sonar_ring: {see_robots: false}\n"));
+    Simulation sim(s.model, 1, draw_deployment(s, 1));
+    sim.step();
+    EXPECT_EQ(sim.status(0)[1] > 0.0, see) << see;  // V_beta
+  }
+}
+
 TEST(MethodAController, CAgentMovesAlongWaypointsAtVr) {
   SaFlockingParams p;
   p.c_agent = true;
