@@ -29,6 +29,23 @@ find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
 
+# The build's fingerprint (flocksim/build.hpp): regenerated whenever a library
+# source or header changes, so cell files of a changed flocksim are refused.
+file(GLOB_RECURSE FLOCKSIM_FINGERPRINTED CONFIGURE_DEPENDS
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/src/*.hpp ${CMAKE_CURRENT_SOURCE_DIR}/include/*.hpp)
+string(TOUPPER "${CMAKE_BUILD_TYPE}" FLOCKSIM_BUILD_TYPE_UPPER)
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/build_fingerprint.cpp
+  COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}
+    -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/build_fingerprint.cpp
+    -DVERSION=${PROJECT_VERSION}
+    "-DCOMPILER=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}"
+    "-DFLAGS=${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${FLOCKSIM_BUILD_TYPE_UPPER}}"
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/build_fingerprint.cmake
+  DEPENDS ${FLOCKSIM_FINGERPRINTED} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/build_fingerprint.cmake
+  COMMENT "flocksim build fingerprint"
+  VERBATIM)
+
 add_library(flocksim
   src/core/rng.cpp
   src/world/world.cpp
@@ -47,7 +64,9 @@ add_library(flocksim
   src/batch/batch.cpp
   src/batch/statistics.cpp
   src/batch/sweep.cpp
+  src/batch/run_codec.cpp
   src/io/output.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/generated/build_fingerprint.cpp
 )
 add_library(flocksim::flocksim ALIAS flocksim)
 target_include_directories(flocksim PUBLIC
@@ -69,12 +88,35 @@ target_compile_definitions(flocksim_cli PRIVATE FLOCKSIM_PYTHON_DIR="${CMAKE_CUR
 target_compile_options(flocksim_cli PRIVATE -Wall -Wextra -Wpedantic
   $<$<BOOL:${FLOCKSIM_WARNINGS_AS_ERRORS}>:-Werror>)
 
+# flocksim-mpi: the same CLI, whose sweep and mc run over the ranks of an MPI
+# job (docs/cluster.md). Built when an MPI library is found (Debian: libopenmpi-dev).
+if(FLOCKSIM_TOP_LEVEL)
+  find_package(MPI COMPONENTS CXX QUIET)
+  option(FLOCKSIM_BUILD_MPI "Build flocksim-mpi (needs MPI, e.g. Open MPI)" ${MPI_CXX_FOUND})
+endif()
+if(FLOCKSIM_BUILD_MPI)
+  if(NOT MPI_CXX_FOUND)
+    message(FATAL_ERROR "FLOCKSIM_BUILD_MPI is ON but no MPI was found (Debian: apt-get install libopenmpi-dev openmpi-bin)")
+  endif()
+  add_executable(flocksim_mpi apps/flocksim/main.cpp src/mpi/mpi_driver.cpp)
+  set_target_properties(flocksim_mpi PROPERTIES OUTPUT_NAME flocksim-mpi)
+  target_include_directories(flocksim_mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/mpi)
+  target_link_libraries(flocksim_mpi PRIVATE flocksim MPI::MPI_CXX CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
+    Threads::Threads)
+  target_compile_definitions(flocksim_mpi PRIVATE FLOCKSIM_MPI FLOCKSIM_PYTHON_DIR="${CMAKE_CURRENT_SOURCE_DIR}/python")
+  target_compile_options(flocksim_mpi PRIVATE -Wall -Wextra -Wpedantic
+    $<$<BOOL:${FLOCKSIM_WARNINGS_AS_ERRORS}>:-Werror>)
+endif()
+
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS flocksim flocksim_cli EXPORT flocksimTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(TARGET flocksim_mpi)
+  install(TARGETS flocksim_mpi RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
 install(DIRECTORY include/flocksim DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT flocksimTargets NAMESPACE flocksim:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flocksim)
 configure_package_config_file(cmake/flocksimConfig.cmake.in

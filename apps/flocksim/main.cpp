@@ -18,10 +18,14 @@
 #include <vector>
 
 #include "flocksim/batch.hpp"
+#include "flocksim/build.hpp"
 #include "flocksim/output.hpp"
 #include "flocksim/registry.hpp"
 #include "flocksim/scenario.hpp"
 #include "flocksim/sweep.hpp"
+#ifdef FLOCKSIM_MPI
+#include "mpi_driver.hpp"  // flocksim-mpi: sweep and mc over the ranks of an MPI job (docs/cluster.md)
+#endif
 
 extern char** environ;
 
@@ -175,7 +179,12 @@ int cmd_mc(const std::string& path, const std::vector<ScenarioOverride>& overrid
                  std::string(width - filled, ' ').c_str(), done, total);
     if (done == total) std::fprintf(stderr, "\n");
   };
-  const McSummary mc = run_batch(scenario, runs, seed, threads, progress);
+#ifdef FLOCKSIM_MPI
+  McSummary mc = mpi::run_batch(read_scenario_file(path), path, overrides, runs, seed, threads, out, progress);
+#else
+  McSummary mc = run_batch(scenario, runs, seed, threads, progress);
+#endif
+  for (const ScenarioOverride& o : overrides) mc.overrides.push_back(to_string(o));
   const std::string summary_path = (fs::path(out) / "mc_summary.json").string();
   write_file_atomic(summary_path, mc_summary_json(mc));
   std::cout << fmt::format(
@@ -251,7 +260,11 @@ int cmd_sweep(const std::string& path, const std::vector<ScenarioOverride>& over
     std::cerr << fmt::format("cell {}/{}  {}  success {:.0f}/{} ({:.0f}%){}\n", done, total, assignment, successes,
                              spec.runs, 100 * rate, loaded ? "  (read from its cell file)" : "");
   };
+#ifdef FLOCKSIM_MPI
+  const std::vector<SweepCell> cells = mpi::run_sweep(spec, options, threads);
+#else
   const std::vector<SweepCell> cells = run_sweep(spec, options);
+#endif
 
   // The table on stdout: parameter values, then the headline figures.
   std::vector<std::size_t> widths;
@@ -291,9 +304,16 @@ int cmd_list() {
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifdef FLOCKSIM_MPI
+  // Every rank starts here with the same arguments; only rank 0 reads them,
+  // the others compute what it hands out until it is done.
+  mpi::Session mpi_session(argc, argv);
+  if (mpi_session.rank() != 0) return mpi_session.serve();
+#endif
   CLI::App app{"flocksim — flocking control of robot swarms (Cheng & Wang 2020, Kim 2023)"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "flocksim 0.1.0");
+  // The build line is what sweep cell files record (docs/sweep.md#resuming).
+  app.set_version_flag("--version", fmt::format("flocksim 0.1.0\nbuild: {}", build_fingerprint()));
 
   std::string scenario_path, out_dir, plot_dir;
   std::optional<std::uint64_t> seed;
@@ -385,6 +405,10 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : kExitBadInput;
   }
 
+#ifdef FLOCKSIM_MPI
+  // Without --threads each rank takes its share of its node's cores (mpi::default_threads).
+  if (!mc->count("--threads") && !sweep->count("--threads")) threads = 0;
+#endif
   try {
     if (*run) return cmd_run(scenario_path, parse_overrides(sets), seed, out_dir, plot_after);
     if (*mc) return cmd_mc(scenario_path, parse_overrides(sets), runs, seed, threads, out_dir, plot_after);

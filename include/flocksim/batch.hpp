@@ -65,6 +65,7 @@ struct McSummary {
   std::uint64_t seed = 0;
   int runs = 0;
   int threads = 1;
+  std::vector<std::string> overrides;  ///< the `--set` overrides the batch ran with, as KEY=VALUE
   int successes = 0;
   double success_rate = 0.0;
   double success_ci95[2] = {0.0, 0.0};  ///< Wilson score interval
@@ -80,6 +81,11 @@ struct McSummary {
 /// `threads`. `progress(done, total)` is called from worker threads if set.
 McSummary run_batch(const Scenario& scenario, int runs, std::uint64_t seed, int threads,
                     const std::function<void(int, int)>& progress = {});
+/// The batch summary of `per_run` (run i seeded batch_run_seed(seed, i)): what
+/// run_batch returns, whoever computed the runs. Its figures depend only on
+/// per_run, in order, so a batch computed elsewhere (MPI ranks) gives the same numbers.
+McSummary summarise_batch(std::string scenario, std::uint64_t seed, int threads, std::vector<RunSummary> per_run,
+                          double wall_total);
 
 /// Wilson score interval for `successes` of `n` at 95 % (z = 1.96).
 std::pair<double, double> wilson_interval(int successes, int n, double z = 1.959963984540054);

@@ -29,7 +29,7 @@ SweepParam parse_sweep_param(std::string_view text);
 /// Most cells a sweep may have (the product of the value counts).
 inline constexpr std::size_t kMaxSweepCells = 100000;
 
-/// Everything a sweep's results depend on (its fingerprint), except the code.
+/// Everything a sweep's results depend on (its fingerprint adds the flocksim build).
 struct SweepSpec {
   std::string scenario_path;                ///< as given, for messages and sweep.json
   std::string scenario_text;                ///< the file's content, read once (its hash is in the fingerprint)
@@ -75,7 +75,7 @@ std::string sweep_csv(const std::vector<SweepParam>& params, const std::vector<S
 std::string sweep_json(const SweepSpec& spec, const std::string& scenario_name, const std::vector<SweepCell>& cells);
 
 /// The sweep's fingerprint as JSON text: scenario content hash, overrides, parameters,
-/// runs, seed and the statistics columns. Cell files of another fingerprint are refused.
+/// runs, seed, the statistics columns and the flocksim build (build_fingerprint()). Cell files of another fingerprint are refused.
 std::string sweep_fingerprint(const SweepSpec& spec);
 /// File name of cell `index` in DIR/cells: "<index>-<hash of its parameter assignment>.json".
 std::string sweep_cell_file_name(const SweepSpec& spec, std::size_t index);
@@ -98,6 +98,29 @@ struct SweepOptions {
   /// Files found and removed or ignored in DIR, one message each.
   std::function<void(const std::string&)> notice;
 };
+
+/// A sweep's work, as plan_sweep finds it. run_sweep is plan_sweep, a batch per
+/// pending cell with complete_sweep_cell, and finish_sweep; a distributed driver
+/// (flocksim-mpi, docs/cluster.md) reuses the first and the last two and only
+/// computes the batches elsewhere.
+struct SweepPlan {
+  std::size_t total = 0;                       ///< cells in the sweep
+  std::string scenario_name;                   ///< the base scenario's `name`, for sweep.json
+  std::vector<std::optional<SweepCell>> done;  ///< by index: the cells read from DIR/cells, then those completed
+  std::vector<std::size_t> pending;            ///< the cells to compute, ascending
+};
+
+/// Checks the spec and every cell's scenario (as run_sweep, throwing before
+/// anything is written), then reads DIR/cells: the cells of this sweep are done,
+/// those of another are refused (or removed with force).
+SweepPlan plan_sweep(const SweepSpec& spec, const SweepOptions& options);
+/// Cell `index` computed: `mc` is its batch (run i seeded batch_run_seed(spec.seed, i)).
+/// Summarises it, writes its cell file atomically and marks it done in `plan`.
+const SweepCell& complete_sweep_cell(const SweepSpec& spec, const SweepOptions& options, SweepPlan& plan,
+                                     std::size_t index, const McSummary& mc);
+/// Writes DIR/sweep.csv and DIR/sweep.json from every cell of `plan` and returns them in order;
+/// throws std::logic_error if a cell is not done (so no partial table is ever written).
+std::vector<SweepCell> finish_sweep(const SweepSpec& spec, const SweepOptions& options, const SweepPlan& plan);
 
 /// Runs a sweep into options.out_dir. Every cell's scenario is loaded first, so
 /// a bad key or value fails before anything runs (ScenarioError). Cells whose

@@ -135,12 +135,9 @@ std::uint64_t batch_run_seed(std::uint64_t seed, int index) {
 
 McSummary run_batch(const Scenario& scenario, int runs, std::uint64_t seed, int threads,
                     const std::function<void(int, int)>& progress) {
-  McSummary mc;
-  mc.scenario = scenario.model.name;
-  mc.seed = seed;
-  mc.runs = std::max(0, runs);
-  mc.threads = std::clamp(threads, 1, std::max(1, mc.runs));
-  mc.per_run.resize(mc.runs);
+  const int n = std::max(0, runs);
+  const int used_threads = std::clamp(threads, 1, std::max(1, n));
+  std::vector<RunSummary> per_run(static_cast<std::size_t>(n));
 
   const auto t0 = std::chrono::steady_clock::now();
   // Runs are claimed dynamically but each writes only its own slot and uses
@@ -149,24 +146,36 @@ McSummary run_batch(const Scenario& scenario, int runs, std::uint64_t seed, int 
   std::exception_ptr failure;
   std::mutex failure_mutex;
   auto worker = [&] {
-    for (int i = next++; i < mc.runs; i = next++) {
+    for (int i = next++; i < n; i = next++) {
       try {
-        mc.per_run[i] = run_once(scenario, batch_run_seed(seed, i));
+        per_run[i] = run_once(scenario, batch_run_seed(seed, i));
       } catch (...) {
         std::lock_guard lock(failure_mutex);
         if (!failure) failure = std::current_exception();
-        next = mc.runs;
+        next = n;
       }
       const int d = ++done;
-      if (progress) progress(d, mc.runs);
+      if (progress) progress(d, n);
     }
   };
   std::vector<std::thread> pool;
-  for (int t = 1; t < mc.threads; ++t) pool.emplace_back(worker);
+  for (int t = 1; t < used_threads; ++t) pool.emplace_back(worker);
   worker();
   for (auto& t : pool) t.join();
   if (failure) std::rethrow_exception(failure);
-  mc.wall_total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return summarise_batch(scenario.model.name, seed, used_threads, std::move(per_run), wall);
+}
+
+McSummary summarise_batch(std::string scenario, std::uint64_t seed, int threads, std::vector<RunSummary> per_run,
+                          double wall_total) {
+  McSummary mc;
+  mc.scenario = std::move(scenario);
+  mc.seed = seed;
+  mc.runs = static_cast<int>(per_run.size());
+  mc.threads = threads;
+  mc.per_run = std::move(per_run);
+  mc.wall_total = wall_total;
 
   std::vector<double> ttg, clearance;
   double wall_sum = 0.0, gathered_sum = 0.0;

@@ -17,6 +17,7 @@
 #include <set>
 #include <sstream>
 
+#include "flocksim/build.hpp"
 #include "flocksim/output.hpp"
 
 namespace flocksim {
@@ -110,8 +111,10 @@ ordered_json fingerprint_json(const SweepSpec& spec) {
   j["params"] = std::move(params);
   j["runs"] = spec.runs;
   j["seed"] = spec.seed;
-  // A flocksim that writes other columns must not resume this sweep's cells.
+  // A flocksim that writes other columns, or computes them with other code,
+  // must not resume this sweep's cells.
   j["columns"] = sweep_figure_names();
+  j["build"] = std::string(build_fingerprint());
   return j;
 }
 
@@ -333,13 +336,12 @@ std::string sweep_cell_file_text(const SweepSpec& spec, const SweepCell& cell) {
   return j.dump(2) + "\n";
 }
 
-std::vector<SweepCell> run_sweep(const SweepSpec& spec, const SweepOptions& options) {
+SweepPlan plan_sweep(const SweepSpec& spec, const SweepOptions& options) {
   check_spec(spec);
   const std::size_t total = sweep_cell_count(spec.params);
   const auto notice = [&](const std::string& message) {
     if (options.notice) options.notice(message);
   };
-
   // --- 1. every cell's scenario, before anything runs ------------------------
   // The base first, so a problem of the file itself is reported once and
   // without a cell; then each cell, each distinct problem once, with the first
@@ -371,7 +373,11 @@ std::vector<SweepCell> run_sweep(const SweepSpec& spec, const SweepOptions& opti
   const fs::path cells_dir = dir / "cells";
   fs::create_directories(cells_dir);
   const ordered_json fingerprint = fingerprint_json(spec);
-  std::vector<std::optional<SweepCell>> done(total);
+  SweepPlan plan;
+  plan.total = total;
+  plan.scenario_name = base.model.name;
+  std::vector<std::optional<SweepCell>>& done = plan.done;
+  done.resize(total);
   std::vector<fs::path> foreign;
   std::set<std::string> differences;
   std::vector<fs::path> entries;
@@ -429,27 +435,46 @@ std::vector<SweepCell> run_sweep(const SweepSpec& spec, const SweepOptions& opti
   if (!foreign.empty())
     for (const char* name : {"sweep.csv", "sweep.json"}) fs::remove(dir / name);
 
-  // --- 3. the missing cells, in order ----------------------------------------
+  for (std::size_t i = 0; i < total; ++i)
+    if (!done[i]) plan.pending.push_back(i);
+  return plan;
+}
+
+const SweepCell& complete_sweep_cell(const SweepSpec& spec, const SweepOptions& options, SweepPlan& plan,
+                                     std::size_t index, const McSummary& mc) {
+  SweepCell cell = summarise_cell(mc, index, sweep_cell_values(spec.params, index));
+  const fs::path file = fs::path(options.out_dir) / "cells" / sweep_cell_file_name(spec, index);
+  write_file_atomic(file.string(), sweep_cell_file_text(spec, cell));
+  plan.done.at(index) = std::move(cell);
+  return *plan.done[index];
+}
+
+std::vector<SweepCell> finish_sweep(const SweepSpec& spec, const SweepOptions& options, const SweepPlan& plan) {
   std::vector<SweepCell> cells;
-  cells.reserve(total);
-  for (std::size_t i = 0; i < total; ++i) {
-    const bool loaded = done[i].has_value();
+  cells.reserve(plan.total);
+  for (std::size_t i = 0; i < plan.total; ++i) {
+    if (!plan.done.at(i)) throw std::logic_error(fmt::format("finish_sweep: cell {} was not computed", i));
+    cells.push_back(*plan.done[i]);
+  }
+  const fs::path dir = options.out_dir;
+  write_file_atomic((dir / "sweep.csv").string(), sweep_csv(spec.params, cells));
+  write_file_atomic((dir / "sweep.json").string(), sweep_json(spec, plan.scenario_name, cells));
+  return cells;
+}
+
+std::vector<SweepCell> run_sweep(const SweepSpec& spec, const SweepOptions& options) {
+  SweepPlan plan = plan_sweep(spec, options);
+  // The missing cells, in order; each batch on the threads of this machine.
+  for (std::size_t i = 0; i < plan.total; ++i) {
+    const bool loaded = plan.done[i].has_value();
     if (!loaded) {
       const Scenario scenario =
           load_scenario_text(spec.scenario_text, spec.scenario_path, sweep_cell_overrides(spec, i));
-      const McSummary mc = run_batch(scenario, spec.runs, spec.seed, options.threads);
-      SweepCell cell = summarise_cell(mc, i, sweep_cell_values(spec.params, i));
-      write_file_atomic((cells_dir / sweep_cell_file_name(spec, i)).string(), sweep_cell_file_text(spec, cell));
-      done[i] = std::move(cell);
+      complete_sweep_cell(spec, options, plan, i, run_batch(scenario, spec.runs, spec.seed, options.threads));
     }
-    cells.push_back(*done[i]);
-    if (options.progress) options.progress(i + 1, total, cells.back(), loaded);
+    if (options.progress) options.progress(i + 1, plan.total, *plan.done[i], loaded);
   }
-
-  // --- 4. the tables ---------------------------------------------------------
-  write_file_atomic((dir / "sweep.csv").string(), sweep_csv(spec.params, cells));
-  write_file_atomic((dir / "sweep.json").string(), sweep_json(spec, base.model.name, cells));
-  return cells;
+  return finish_sweep(spec, options, plan);
 }
 
 }  // namespace flocksim

@@ -62,6 +62,7 @@ std::string mc_summary_json(const McSummary& s) {
   ordered_json j;
   j["scenario"] = s.scenario;
   j["seed"] = s.seed;
+  j["overrides"] = s.overrides;  // `mc --set`: the batch is repeatable from this file
   j["runs"] = s.runs;
   j["threads"] = s.threads;
   j["successes"] = s.successes;

@@ -1,0 +1,147 @@
+// Field-by-field binary form of RunSummary. Every field goes through the
+// wire: mc_summary.json's per_run lists them all, and a field left out would
+// be silently default on rank 0.
+#include "flocksim/run_codec.hpp"
+
+#include <cstdint>
+#include <cstring>
+#include <type_traits>
+
+namespace flocksim {
+
+// A new RunSummary field must be added to encode and decode below (and then
+// this size updated); tests/test_mpi.cpp checks the round trip field by field.
+#if defined(__x86_64__) && defined(__GLIBCXX__) && !defined(_GLIBCXX_DEBUG)
+static_assert(sizeof(RunSummary) == 304, "RunSummary changed: update encode_run_summary/decode_run_summary");
+#endif
+
+namespace {
+
+template <class T>
+void put(std::string& out, T v) {
+  static_assert(std::is_trivially_copyable_v<T>);
+  char bytes[sizeof(T)];
+  std::memcpy(bytes, &v, sizeof(T));
+  out.append(bytes, sizeof(T));
+}
+
+void put_string(std::string& out, const std::string& s) {
+  put<std::uint64_t>(out, s.size());
+  out += s;
+}
+
+void put_doubles(std::string& out, const std::vector<double>& v) {
+  put<std::uint64_t>(out, v.size());
+  for (double x : v) put(out, x);
+}
+
+void put_optional(std::string& out, const std::optional<double>& v) {
+  put<std::uint8_t>(out, v.has_value());
+  put(out, v.value_or(0.0));
+}
+
+struct Reader {
+  std::string_view in;
+  std::size_t& pos;
+
+  void need(std::size_t n) const {
+    if (n > in.size() || pos > in.size() - n) throw std::runtime_error("truncated run summary");
+  }
+  template <class T>
+  T get() {
+    need(sizeof(T));
+    T v;
+    std::memcpy(&v, in.data() + pos, sizeof(T));
+    pos += sizeof(T);
+    return v;
+  }
+  std::string get_string() {
+    const auto n = get<std::uint64_t>();
+    need(n);
+    std::string s(in.substr(pos, n));
+    pos += n;
+    return s;
+  }
+  std::vector<double> get_doubles() {
+    const auto n = get<std::uint64_t>();
+    // Never allocate more than the remaining bytes can hold.
+    if (n > (in.size() - pos) / sizeof(double)) throw std::runtime_error("truncated run summary");
+    std::vector<double> v(n);
+    for (double& x : v) x = get<double>();
+    return v;
+  }
+  std::optional<double> get_optional() {
+    const bool has = get<std::uint8_t>() != 0;
+    const double v = get<double>();
+    return has ? std::optional<double>(v) : std::nullopt;
+  }
+};
+
+}  // namespace
+
+void encode_run_summary(const RunSummary& r, std::string& out) {
+  put_string(out, r.scenario);
+  put(out, r.seed);
+  put<std::uint8_t>(out, r.success);
+  put_string(out, r.end_reason);
+  put(out, r.collisions);
+  put(out, r.steps);
+  put_optional(out, r.time_to_goal);
+  put(out, r.min_clearance);
+  put(out, r.mean_clearance);
+  put(out, r.min_interrobot);
+  put(out, r.gathered_fraction);
+  put(out, r.gathering_fraction);
+  put(out, r.disconnected_fraction);
+  put(out, r.messages);
+  put(out, r.robot_contacts);
+  put(out, r.disabled_robots);
+  put_optional(out, r.leader_lost_time);
+  put<std::uint8_t>(out, r.followers_connected_final);
+  put(out, r.follower_spread_final);
+  put<std::uint8_t>(out, r.has_flock_metrics);
+  put_doubles(out, r.initial_v_alpha);
+  put_doubles(out, r.final_v_alpha);
+  put(out, r.heading_spread_deg_final);
+  put(out, r.speed_spread_final);
+  put(out, r.mean_speed_final);
+  put(out, r.spacing_error_final);
+  put(out, r.polarisation_final);
+  put(out, r.wall_time);
+}
+
+RunSummary decode_run_summary(std::string_view in, std::size_t& pos) {
+  Reader rd{in, pos};
+  RunSummary r;
+  r.scenario = rd.get_string();
+  r.seed = rd.get<std::uint64_t>();
+  r.success = rd.get<std::uint8_t>() != 0;
+  r.end_reason = rd.get_string();
+  r.collisions = rd.get<int>();
+  r.steps = rd.get<int>();
+  r.time_to_goal = rd.get_optional();
+  r.min_clearance = rd.get<double>();
+  r.mean_clearance = rd.get<double>();
+  r.min_interrobot = rd.get<double>();
+  r.gathered_fraction = rd.get<double>();
+  r.gathering_fraction = rd.get<double>();
+  r.disconnected_fraction = rd.get<double>();
+  r.messages = rd.get<long long>();
+  r.robot_contacts = rd.get<int>();
+  r.disabled_robots = rd.get<int>();
+  r.leader_lost_time = rd.get_optional();
+  r.followers_connected_final = rd.get<std::uint8_t>() != 0;
+  r.follower_spread_final = rd.get<double>();
+  r.has_flock_metrics = rd.get<std::uint8_t>() != 0;
+  r.initial_v_alpha = rd.get_doubles();
+  r.final_v_alpha = rd.get_doubles();
+  r.heading_spread_deg_final = rd.get<double>();
+  r.speed_spread_final = rd.get<double>();
+  r.mean_speed_final = rd.get<double>();
+  r.spacing_error_final = rd.get<double>();
+  r.polarisation_final = rd.get<double>();
+  r.wall_time = rd.get<double>();
+  return r;
+}
+
+}  // namespace flocksim
