@@ -2,7 +2,9 @@
 # Builds flocksim and runs the whole test suite twice: a Release build with
 # warnings as errors (including the viewer's browser tests in headless
 # Chromium), then an AddressSanitizer + UBSan build of the C++ suites (set
-# FLOCKSIM_SKIP_SANITIZERS=1 to skip the second pass locally); then fuzzes the
+# FLOCKSIM_SKIP_SANITIZERS=1 to skip the second pass locally; that pass builds
+# no flocksim-mpi and skips the `mpi` label, since Open MPI, not built for the
+# sanitizers, keeps allocations LeakSanitizer reports); then fuzzes the
 # scenario loader for 60 s (FLOCKSIM_SKIP_FUZZ=1 skips it; docs/fuzzing.md).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -10,7 +12,7 @@ bash scripts/build.sh ci --test
 ctest --preset ci -j "$(nproc)"
 if [ "${FLOCKSIM_SKIP_SANITIZERS:-0}" != "1" ]; then
   bash scripts/build.sh asan --test
-  ctest --preset asan -j "$(nproc)" -LE "browser|soak"
+  ctest --preset asan -j "$(nproc)" -LE "browser|soak|mpi"
 fi
 if [ "${FLOCKSIM_SKIP_FUZZ:-0}" != "1" ]; then
   bash scripts/fuzz.sh 60

@@ -51,6 +51,23 @@ foreach(cli_suite IN ITEMS test_cli test_plot test_sweep)
   endif()
 endforeach()
 
+# flocksim-mpi under mpirun: only when it is built (MPI found). Open MPI leaks
+# by design under LeakSanitizer, so the sanitizer pass excludes the `mpi` label.
+if(TARGET flocksim_mpi)
+  add_executable(test_mpi test_mpi.cpp)
+  target_link_libraries(test_mpi PRIVATE GTest::gtest GTest::gtest_main GTest::gmock nlohmann_json::nlohmann_json)
+  target_include_directories(test_mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(test_mpi PRIVATE
+    FLOCKSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    FLOCKSIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    FLOCKSIM_CLI="$<TARGET_FILE:flocksim_cli>"
+    FLOCKSIM_MPI_CLI="$<TARGET_FILE:flocksim_mpi>"
+    FLOCKSIM_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  target_compile_options(test_mpi PRIVATE -Wall -Wextra $<$<BOOL:${FLOCKSIM_WARNINGS_AS_ERRORS}>:-Werror>)
+  add_dependencies(test_mpi flocksim_cli flocksim_mpi)
+  gtest_discover_tests(test_mpi DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS mpi)
+endif()
+
 # The figures package (python/flocksim_plot) has its own unittest suite; it runs
 # under the system Python, which has Debian's matplotlib, numpy and PyYAML.
 add_test(NAME python_plot_tests

@@ -10,12 +10,16 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
 
+#include "flocksim/build.hpp"
+#include "flocksim/output.hpp"
+#include "flocksim/run_codec.hpp"
 #include "flocksim/sweep.hpp"
 #include "test_helpers.hpp"
 
@@ -278,6 +282,99 @@ TEST(SweepFiles, FingerprintCoversEveryInputAndCellNamesAreStable) {
   EXPECT_NE(sweep_cell_file_name(base, 1).substr(5), name0.substr(5));
 }
 
+TEST(SweepFiles, FingerprintNamesTheBuild) {
+  const std::string build(build_fingerprint());
+  EXPECT_THAT(build, ::testing::MatchesRegex("flocksim [0-9.]+; sources sha256:[0-9a-f]{16}; .*"));
+  const auto j = nlohmann::json::parse(sweep_fingerprint(small_spec()));
+  EXPECT_EQ(j["build"], build);
+}
+
+// --- the pieces a distributed sweep reuses -------------------------------------
+
+TEST(SweepPieces, RunSummaryCodecKeepsEveryFieldExactly) {
+  RunSummary r;
+  r.scenario = "kim, \"quoted\"";
+  r.seed = 0xfedcba9876543210ULL;
+  r.success = true;
+  r.end_reason = "leader_lost";
+  r.collisions = 3;
+  r.steps = 1234;
+  r.time_to_goal = 0.1 + 0.2;  // not a short decimal: the bits must survive
+  r.min_clearance = 1e300;
+  r.mean_clearance = -0.0;
+  r.min_interrobot = 5e-324;
+  r.gathered_fraction = 1.0 / 3.0;
+  r.gathering_fraction = 2.0 / 3.0;
+  r.disconnected_fraction = 0.125;
+  r.messages = 1LL << 40;
+  r.robot_contacts = 7;
+  r.disabled_robots = 2;
+  r.leader_lost_time = 12.5;
+  r.followers_connected_final = false;
+  r.follower_spread_final = 9.75;
+  r.has_flock_metrics = true;
+  r.initial_v_alpha = {1.5, 2.5, 1e-9};
+  r.final_v_alpha = {0.1, 0.7};
+  r.heading_spread_deg_final = 33.3;
+  r.speed_spread_final = 0.01;
+  r.mean_speed_final = 0.4;
+  r.spacing_error_final = 0.02;
+  r.polarisation_final = 0.99;
+  r.wall_time = 0.004;
+  std::string bytes;
+  encode_run_summary(r, bytes);
+  RunSummary other;
+  other.time_to_goal.reset();
+  encode_run_summary(other, bytes);
+  std::size_t pos = 0;
+  const RunSummary back = decode_run_summary(bytes, pos);
+  const RunSummary back2 = decode_run_summary(bytes, pos);
+  EXPECT_EQ(pos, bytes.size());
+  EXPECT_EQ(run_summary_json(back), run_summary_json(r));
+  EXPECT_EQ(run_summary_json(back2), run_summary_json(other));
+  EXPECT_EQ(back.wall_time, r.wall_time);
+  EXPECT_EQ(*back.time_to_goal, *r.time_to_goal);
+  EXPECT_TRUE(std::signbit(back.mean_clearance));
+  EXPECT_FALSE(back2.time_to_goal);
+  // Truncated bytes are an error, never a made-up run.
+  for (std::size_t cut : {std::size_t{0}, std::size_t{5}, bytes.size() / 2 - 1}) {
+    std::size_t p = 0;
+    EXPECT_THROW(decode_run_summary(std::string_view(bytes).substr(0, cut), p), std::runtime_error) << cut;
+  }
+}
+
+TEST(SweepPieces, SummariseBatchOfTheRunsIsRunBatch) {
+  const Scenario s = load_scenario_text(read_file(kScenario2), kScenario2, {{"time.max_steps", "200"}});
+  McSummary mc = run_batch(s, 3, 4, 2);
+  const McSummary again = summarise_batch(s.model.name, 4, 2, mc.per_run, mc.wall_total);
+  EXPECT_EQ(mc_summary_json(again), mc_summary_json(mc));
+}
+
+TEST(SweepPieces, PlanCompleteAndFinishAreRunSweep) {
+  const fs::path dir = test_util::fresh_dir("sweep_pieces");
+  const SweepSpec spec = small_spec();
+  SweepOptions options;
+  options.out_dir = (dir / "a").string();
+  const std::vector<SweepCell> whole = run_sweep(spec, options);
+
+  // Cell 2 kept from a first sweep; the others computed out of order.
+  options.out_dir = (dir / "b").string();
+  SweepPlan plan = plan_sweep(spec, options);
+  EXPECT_EQ(plan.pending, (std::vector<std::size_t>{0, 1, 2, 3}));
+  EXPECT_EQ(plan.scenario_name, "kim2023-scenario2");
+  EXPECT_THROW(finish_sweep(spec, options, plan), std::logic_error);  // never a partial table
+  EXPECT_FALSE(fs::exists(dir / "b" / "sweep.csv"));
+  for (std::size_t i : {3, 0, 2, 1}) {
+    const Scenario s = load_scenario_text(spec.scenario_text, spec.scenario_path, sweep_cell_overrides(spec, i));
+    complete_sweep_cell(spec, options, plan, i, run_batch(s, spec.runs, spec.seed, 1));
+  }
+  finish_sweep(spec, options, plan);
+  EXPECT_EQ(without_last_column(read_file((dir / "b" / "sweep.csv").string())),
+            without_last_column(read_file((dir / "a" / "sweep.csv").string())));
+  // A second plan finds them all done.
+  EXPECT_TRUE(plan_sweep(spec, options).pending.empty());
+}
+
 // --- run_sweep: the resumable directory ----------------------------------------
 
 TEST(RunSweep, WritesEveryCellThenResumesWithoutRecomputing) {
@@ -354,6 +451,27 @@ TEST(RunSweep, RefusesTheCellsOfAnotherSweepUnlessForced) {
   EXPECT_EQ(cell_files(dir), 2u);
   ASSERT_FALSE(notices.empty());
   EXPECT_THAT(notices.front(), HasSubstr("removed 2 cell files"));
+}
+
+TEST(RunSweep, CellsOfAnotherFlocksimBuildAreRefused) {
+  const fs::path dir = test_util::fresh_dir("sweep_lib_build");
+  SweepSpec spec = small_spec();
+  spec.params = {{"swarm.process_noise_sigma", {"0.1", "0.5"}}};
+  SweepOptions options;
+  options.out_dir = dir.string();
+  run_sweep(spec, options);
+  // What an older flocksim would have left: the same sweep, another build.
+  for (const auto& e : fs::directory_iterator(dir / "cells")) {
+    auto j = nlohmann::ordered_json::parse(read_file(e.path().string()));
+    j["fingerprint"]["build"] = "flocksim 0.0.1; sources sha256:0123456789abcdef; GNU 1.0; flags: -O0";
+    std::ofstream(e.path()) << j.dump(2);
+  }
+  try {
+    run_sweep(spec, options);
+    FAIL() << "reused the cells of another build";
+  } catch (const SweepError& e) {
+    EXPECT_THAT(e.what(), HasSubstr("it differs in: build"));
+  }
 }
 
 TEST(RunSweep, InvalidCellsFailBeforeAnythingIsWritten) {
