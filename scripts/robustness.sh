@@ -3,8 +3,8 @@
 # success and time to goal against process noise, message loss, sensor noise,
 # disabled followers and a lost leader; Method A contacts and spacing error
 # against sonar noise and T_share. The sweeps start afresh, so every number
-# comes from the code as built now (a sweep's cell files know its arguments,
-# not the code); FLOCKSIM_RESUME=1 instead keeps the cells under
+# and timing comes from this run (cell files of another build are refused
+# anyway); FLOCKSIM_RESUME=1 instead keeps the cells under
 # runs/robustness/ and finishes an interrupted report.
 # Usage: bash scripts/robustness.sh [RUNS_B] [RUNS_A]   (defaults 100, 40)
 set -euo pipefail

@@ -13,6 +13,7 @@
 #include <fmt/format.h>
 #include <mpi.h>
 #include <signal.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <atomic>
@@ -44,6 +45,15 @@ enum Tag : int { kTagJob = 1, kTagStop = 2, kTagRequest = 3, kTagWork = 4 };
 int g_node_ranks = 1;  // ranks on this node (set by Session)
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+/// CPU time of this process so far, s (all its threads): unlike wall time, not
+/// inflated when other programs share the cores.
+double cpu_seconds() {
+  rusage u{};
+  ::getrusage(RUSAGE_SELF, &u);
+  const auto s = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  return s(u.ru_utime) + s(u.ru_stime);
+}
 
 // --- bytes ---------------------------------------------------------------------
 
@@ -245,6 +255,7 @@ struct Request {
   std::uint64_t begin = 0, end = 0;
   int threads = 1;
   double busy_s = 0.0;
+  double cpu_s = 0.0;
   std::int64_t chunks = 0;
   std::uint64_t runs = 0;
   std::string results;  ///< encode_run_summary of runs begin..end-1
@@ -255,6 +266,7 @@ struct Request {
     put(out, end);
     put(out, threads);
     put(out, busy_s);
+    put(out, cpu_s);
     put(out, chunks);
     put(out, runs);
     return out + results;
@@ -266,6 +278,7 @@ struct Request {
     r.end = rd.get<std::uint64_t>();
     r.threads = rd.get<int>();
     r.busy_s = rd.get<double>();
+    r.cpu_s = rd.get<double>();
     r.chunks = rd.get<std::int64_t>();
     r.runs = rd.get<std::uint64_t>();
     r.results = bytes.substr(rd.pos);
@@ -277,6 +290,7 @@ int resolve_threads(int threads) { return threads > 0 ? threads : default_thread
 
 /// Computes one job on this (non-zero) rank, chunk after chunk, until rank 0 has no more.
 void work_on(const Job& job) {
+  const double cpu0 = cpu_seconds();
   ChunkRunner runner(job, resolve_threads(job.threads));
   Request request;
   request.threads = runner.threads();
@@ -291,6 +305,7 @@ void work_on(const Job& job) {
     request.begin = begin;
     request.end = end;
     request.busy_s = runner.busy_s();
+    request.cpu_s = cpu_seconds() - cpu0;
     request.chunks = runner.chunks();
     request.runs = runner.runs();
   }
@@ -299,7 +314,8 @@ void work_on(const Job& job) {
 /// One rank's share of a job, for mpi_ranks.json and stderr.
 struct RankStats {
   int threads = 0;
-  double busy_s = 0.0;
+  double busy_s = 0.0;  ///< wall time spent computing chunks
+  double cpu_s = 0.0;   ///< CPU time of the rank during the job, up to its last chunk
   std::int64_t chunks = 0;
   std::uint64_t runs = 0;
 };
@@ -319,6 +335,7 @@ JobStats execute(const Job& job, const std::function<void(std::size_t, std::vect
   int size = 1;
   MPI_Comm_size(MPI_COMM_WORLD, &size);
   const auto t0 = Clock::now();
+  const double cpu0 = cpu_seconds();
   const std::uint64_t total = job.total();
   JobStats stats;
   stats.ranks.resize(static_cast<std::size_t>(size));
@@ -393,53 +410,55 @@ JobStats execute(const Job& job, const std::function<void(std::size_t, std::vect
     // From here a failure must not unwind past local_thread (std::terminate):
     // it aborts the job where it happens.
     try {
-    int retired = 0;
-    double sleep_s = 2e-5;
-    while (completed < total || retired < size - 1 || !local_done) {
-      bool active = false;
-      for (int flag = 1; flag;) {
-        MPI_Status status;
-        MPI_Iprobe(MPI_ANY_SOURCE, kTagRequest, MPI_COMM_WORLD, &flag, &status);
-        if (!flag) break;
-        const Request request = Request::decode(receive(status));
-        const int source = status.MPI_SOURCE;
-        if (request.end > request.begin) {
-          std::vector<RunSummary> runs;
-          std::size_t pos = 0;
-          for (std::uint64_t g = request.begin; g < request.end; ++g) runs.push_back(decode_run_summary(request.results, pos));
-          integrate(request.begin, std::move(runs));
+      int retired = 0;
+      double sleep_s = 2e-5;
+      while (completed < total || retired < size - 1 || !local_done) {
+        bool active = false;
+        for (int flag = 1; flag;) {
+          MPI_Status status;
+          MPI_Iprobe(MPI_ANY_SOURCE, kTagRequest, MPI_COMM_WORLD, &flag, &status);
+          if (!flag) break;
+          const Request request = Request::decode(receive(status));
+          const int source = status.MPI_SOURCE;
+          if (request.end > request.begin) {
+            std::vector<RunSummary> runs;
+            std::size_t pos = 0;
+            for (std::uint64_t g = request.begin; g < request.end; ++g)
+              runs.push_back(decode_run_summary(request.results, pos));
+            integrate(request.begin, std::move(runs));
+          }
+          stats.ranks[static_cast<std::size_t>(source)] = {request.threads, request.busy_s, request.cpu_s,
+                                                           request.chunks, request.runs};
+          const auto [begin, end] = take(request.threads);
+          std::string reply;
+          put(reply, begin);
+          put(reply, end);
+          send(reply, source, kTagWork);
+          if (begin >= end) ++retired;
+          active = true;
         }
-        stats.ranks[static_cast<std::size_t>(source)] = {request.threads, request.busy_s, request.chunks, request.runs};
-        const auto [begin, end] = take(request.threads);
-        std::string reply;
-        put(reply, begin);
-        put(reply, end);
-        send(reply, source, kTagWork);
-        if (begin >= end) ++retired;
-        active = true;
+        std::deque<std::pair<std::uint64_t, std::vector<RunSummary>>> mine;
+        {
+          std::lock_guard lock(mutex);
+          mine.swap(local_results);
+          if (local_failure) std::rethrow_exception(local_failure);
+        }
+        for (auto& [begin, runs] : mine) integrate(begin, std::move(runs));
+        active = active || !mine.empty();
+        if (active) {
+          sleep_s = 2e-5;
+        } else {
+          std::this_thread::sleep_for(std::chrono::duration<double>(sleep_s));
+          sleep_s = std::min(1e-3, 2 * sleep_s);
+        }
       }
-      std::deque<std::pair<std::uint64_t, std::vector<RunSummary>>> mine;
-      {
-        std::lock_guard lock(mutex);
-        mine.swap(local_results);
-        if (local_failure) std::rethrow_exception(local_failure);
-      }
-      for (auto& [begin, runs] : mine) integrate(begin, std::move(runs));
-      active = active || !mine.empty();
-      if (active) {
-        sleep_s = 2e-5;
-      } else {
-        std::this_thread::sleep_for(std::chrono::duration<double>(sleep_s));
-        sleep_s = std::min(1e-3, 2 * sleep_s);
-      }
-    }
     } catch (const std::exception& e) {
       abort_job(e.what());
     } catch (...) {
       abort_job("unknown failure");
     }
     local_thread.join();
-    stats.ranks[0] = {local.threads(), local.busy_s(), local.chunks(), local.runs()};
+    stats.ranks[0] = {local.threads(), local.busy_s(), cpu_seconds() - cpu0, local.chunks(), local.runs()};
   } catch (const std::exception& e) {
     abort_job(e.what());
   } catch (...) {
@@ -457,10 +476,16 @@ void report(const JobStats& stats, const std::string& dir) {
   nlohmann::ordered_json per_rank = nlohmann::ordered_json::array();
   for (std::size_t r = 0; r < stats.ranks.size(); ++r) {
     const RankStats& s = stats.ranks[r];
-    per_rank.push_back({{"rank", r}, {"threads", s.threads}, {"busy_s", s.busy_s}, {"chunks", s.chunks}, {"runs", s.runs}});
-    std::cerr << fmt::format("rank {}: {} thread{}, busy {:.2f} s of {:.2f} s ({:.0f}%), {} chunks, {} runs\n", r,
-                             s.threads, s.threads == 1 ? "" : "s", s.busy_s, stats.wall_s,
-                             stats.wall_s > 0 ? 100 * s.busy_s / stats.wall_s : 0.0, s.chunks, s.runs);
+    per_rank.push_back({{"rank", r},
+                        {"threads", s.threads},
+                        {"busy_s", s.busy_s},
+                        {"cpu_s", s.cpu_s},
+                        {"chunks", s.chunks},
+                        {"runs", s.runs}});
+    std::cerr << fmt::format(
+        "rank {}: {} thread{}, busy {:.2f} s of {:.2f} s ({:.0f}%), cpu {:.2f} s, {} chunks, {} runs\n", r, s.threads,
+        s.threads == 1 ? "" : "s", s.busy_s, stats.wall_s, stats.wall_s > 0 ? 100 * s.busy_s / stats.wall_s : 0.0,
+        s.cpu_s, s.chunks, s.runs);
   }
   j["per_rank"] = std::move(per_rank);
   write_file_atomic((fs::path(dir) / "mpi_ranks.json").string(), j.dump(2) + "\n");
@@ -526,16 +551,16 @@ std::vector<SweepCell> run_sweep(const SweepSpec& spec, const SweepOptions& opti
   job.seed = spec.seed;
   job.threads = threads;
   for (std::size_t index : plan.pending) job.cells.push_back(sweep_cell_overrides(spec, index));
-  const JobStats stats = execute(
-      job,
-      [&](std::size_t cell, std::vector<RunSummary>&& runs, double wall_s) {
-        const std::size_t index = plan.pending[cell];
-        std::string name = runs.front().scenario;
-        const McSummary mc = summarise_batch(std::move(name), spec.seed, resolve_threads(threads), std::move(runs), wall_s);
-        const SweepCell& c = complete_sweep_cell(spec, options, plan, index, mc);
-        if (options.progress) options.progress(++done, plan.total, c, false);
-      },
-      {});
+  const JobStats stats = execute(job,
+                                 [&](std::size_t cell, std::vector<RunSummary>&& runs, double wall_s) {
+                                   const std::size_t index = plan.pending[cell];
+                                   std::string name = runs.front().scenario;
+                                   const McSummary mc = summarise_batch(
+                                       std::move(name), spec.seed, resolve_threads(threads), std::move(runs), wall_s);
+                                   const SweepCell& c = complete_sweep_cell(spec, options, plan, index, mc);
+                                   if (options.progress) options.progress(++done, plan.total, c, false);
+                                 },
+                                 {});
   report(stats, options.out_dir);
   return finish_sweep(spec, options, plan);
 }
