@@ -341,8 +341,14 @@ JobStats execute(const Job& job, const std::function<void(std::size_t, std::vect
   stats.ranks.resize(static_cast<std::size_t>(size));
 
   try {
+    // To all ranks at once: the job of a big sweep is megabytes, which a rank
+    // takes only when it next polls.
     const std::string job_bytes = job.encode();
-    for (int w = 1; w < size; ++w) send(job_bytes, w, kTagJob);
+    std::vector<MPI_Request> sends(static_cast<std::size_t>(size - 1));
+    for (int w = 1; w < size; ++w)
+      MPI_Isend(job_bytes.data(), static_cast<int>(job_bytes.size()), MPI_BYTE, w, kTagJob, MPI_COMM_WORLD,
+                &sends[static_cast<std::size_t>(w - 1)]);
+    MPI_Waitall(size - 1, sends.data(), MPI_STATUSES_IGNORE);
 
     ChunkRunner local(job, resolve_threads(job.threads));
     std::mutex mutex;  // guards next, cell_start, the local results and failure
@@ -528,6 +534,8 @@ int Session::serve() {
     }
   } catch (const std::exception& e) {
     abort_job(e.what());
+  } catch (...) {
+    abort_job("unknown failure");
   }
 }
 
