@@ -21,7 +21,7 @@ for rep in $(seq "$reps"); do
   for k in 1 2; do
     dir="$out/k$k-$rep"
     mpirun --bind-to none --oversubscribe -n "$k" "$bin/flocksim-mpi" "${args[@]}" --out "$dir" >/dev/null 2>&1
-    cmp -s <(cut -d, -f1-22 "$out/local/sweep.csv") <(cut -d, -f1-22 "$dir/sweep.csv") ||
+    cmp -s <(sed "s/,[^,]*$//" "$out/local/sweep.csv") <(sed "s/,[^,]*$//" "$dir/sweep.csv") ||
       { echo "K=$k: sweep.csv differs from the threaded sweep" >&2; exit 1; }
     /usr/bin/python3 - "$dir/mpi_ranks.json" "$rep" "$k" <<'PY'
 import json, sys
