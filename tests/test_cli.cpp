@@ -109,6 +109,15 @@ TEST(Cli, RunWritesTrajectoryAndSummaryWithTheDocumentedFields) {
   EXPECT_NE(csv.find(",gathering,"), std::string::npos);
 }
 
+TEST(Cli, McSummaryRecordsTheSetOverrides) {
+  const auto out = flocksim::test_util::fresh_dir("cli_mc_set");
+  const auto r = run_cli("mc " + kScenario2 + " --set time.max_steps=200 --set swarm.count=6 --runs 2 --out " +
+                         out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(flocksim::test_util::read_file((out / "mc_summary.json").string()));
+  EXPECT_EQ(j["overrides"], nlohmann::json::array({"time.max_steps=200", "swarm.count=6"}));
+}
+
 TEST(Cli, McSummaryIsIndependentOfThreadsAndRunSeedsReproduce) {
   const auto out1 = flocksim::test_util::fresh_dir("cli_mc1");
   const auto out2 = flocksim::test_util::fresh_dir("cli_mc2");
