@@ -17,9 +17,9 @@ namespace flocksim {
 namespace {
 
 namespace fs = std::filesystem;
-using ::testing::HasSubstr;
 using test_util::read_file;
 using test_util::run_cli;
+using ::testing::HasSubstr;
 
 const std::string kScenario2 = test_util::source_path("scenarios/kim2023/scenario2.yaml");
 

@@ -526,7 +526,7 @@ int Session::serve() {
     while (true) {
       // Rank 0 may be busy a long while (planning a sweep, or another command):
       // wait without spinning.
-      const MPI_Status status = wait_for(0, MPI_ANY_TAG, 2e-2);
+      const MPI_Status status = wait_for(0, MPI_ANY_TAG, 5e-3);
       const std::string bytes = receive(status);
       if (status.MPI_TAG == kTagStop) return 0;
       if (status.MPI_TAG != kTagJob) throw std::runtime_error(fmt::format("unexpected message tag {}", status.MPI_TAG));
