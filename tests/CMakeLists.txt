@@ -53,7 +53,9 @@ endforeach()
 
 # flocksim-mpi under mpirun: only when it is built (MPI found). Open MPI leaks
 # by design under LeakSanitizer, so the sanitizer pass excludes the `mpi` label.
-if(TARGET flocksim_mpi)
+if(TARGET flocksim_mpi AND NOT MPIEXEC_EXECUTABLE)
+  message(WARNING "flocksim-mpi is built but no mpiexec was found (Debian: openmpi-bin): test_mpi is not registered")
+elseif(TARGET flocksim_mpi)
   add_executable(test_mpi test_mpi.cpp)
   target_link_libraries(test_mpi PRIVATE GTest::gtest GTest::gtest_main GTest::gmock nlohmann_json::nlohmann_json)
   target_include_directories(test_mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
