@@ -315,6 +315,8 @@ TEST(SweepPieces, RunSummaryCodecKeepsEveryFieldExactly) {
   r.disconnected_fraction = 0.125;
   r.messages = 1LL << 40;
   r.robot_contacts = 7;
+  r.first_robot_contact_time = 3.25;
+  r.first_collision_time = 41.0;
   r.disabled_robots = 2;
   r.leader_lost_time = 12.5;
   r.followers_connected_final = false;

@@ -12,7 +12,7 @@ namespace flocksim {
 // A new RunSummary field must be added to encode and decode below (and then
 // this size updated); tests/test_mpi.cpp checks the round trip field by field.
 #if defined(__x86_64__) && defined(__GLIBCXX__) && !defined(_GLIBCXX_DEBUG)
-static_assert(sizeof(RunSummary) == 304, "RunSummary changed: update encode_run_summary/decode_run_summary");
+static_assert(sizeof(RunSummary) == 336, "RunSummary changed: update encode_run_summary/decode_run_summary");
 #endif
 
 namespace {
@@ -95,6 +95,8 @@ void encode_run_summary(const RunSummary& r, std::string& out) {
   put(out, r.disconnected_fraction);
   put(out, r.messages);
   put(out, r.robot_contacts);
+  put_optional(out, r.first_robot_contact_time);
+  put_optional(out, r.first_collision_time);
   put(out, r.disabled_robots);
   put_optional(out, r.leader_lost_time);
   put<std::uint8_t>(out, r.followers_connected_final);
@@ -128,6 +130,8 @@ RunSummary decode_run_summary(std::string_view in, std::size_t& pos) {
   r.disconnected_fraction = rd.get<double>();
   r.messages = rd.get<long long>();
   r.robot_contacts = rd.get<int>();
+  r.first_robot_contact_time = rd.get_optional();
+  r.first_collision_time = rd.get_optional();
   r.disabled_robots = rd.get<int>();
   r.leader_lost_time = rd.get_optional();
   r.followers_connected_final = rd.get<std::uint8_t>() != 0;
