@@ -12,7 +12,7 @@ namespace flocksim {
 // A new RunSummary field must be added to encode and decode below (and then
 // this size updated); tests/test_mpi.cpp checks the round trip field by field.
 #if defined(__x86_64__) && defined(__GLIBCXX__) && !defined(_GLIBCXX_DEBUG)
-static_assert(sizeof(RunSummary) == 336, "RunSummary changed: update encode_run_summary/decode_run_summary");
+static_assert(sizeof(RunSummary) == 344, "RunSummary changed: update encode_run_summary/decode_run_summary");
 #endif
 
 namespace {
