@@ -2,6 +2,7 @@
 #pragma once
 
 #include <map>
+#include <memory>
 #include <set>
 #include <vector>
 
@@ -30,6 +31,7 @@ class LeaderGuidance {
     double safety_margin = 21.0;  ///< SM = L_R + ε, m
     double escape_radius = 10.0;  ///< η·F_R, m
     double sonar_range = 40.0;    ///< m
+    bool exit_behind_and_far = true;  ///< flocksim: also leave Circle when the obstacle is behind and beyond R_c
   };
   explicit LeaderGuidance(Params p) : p_(p) {}
 
@@ -79,6 +81,10 @@ class KimLeader final : public Controller {
   bool tree_ready_ = false;
   int epoch_ = 0;
   int gather_start_step_ = 0;
+  int tree_ready_step_ = 0;       // step at which Algorithm 2 started in this epoch
+  int tree_height_ = 0;           // height of T as convergecast when it became ready, hops
+  int best_count_ = 0;            // most descendants seen this epoch
+  int last_growth_step_ = 0;      // step at which best_count_ last grew
   struct Heard {
     int step = 0;
     TreeAnnounceMsg msg;
@@ -89,6 +95,8 @@ class KimLeader final : public Controller {
 
   /// True unless roster_timeout_steps is set and robot i has been silent that long while gathering.
   bool in_roster(int i) const;
+  /// Gathering steps after which the leader starts over (SPEC B.5 rebuild).
+  int gather_timeout() const;
 };
 
 /// A follower u_i: velocity matching (eq. 26) and Algorithms 1–2 by messages.
@@ -153,6 +161,9 @@ class KimFollower final : public Controller {
   int epoch_start_step_ = 0;   // step at which this robot joined the current epoch
   int lost_steps_ = 0;         // consecutive steps a needed tree link was not sensed
   int last_relayed_rebuild_epoch_ = -1;
+  int first_step_ = -1;        // first step this robot ran (leader silence is counted from it)
+  int height_ = 0;             // height of our subtree from the children's heartbeats, hops
+  std::shared_ptr<const std::vector<int>> beat_descendants_;  // list last sent in a heartbeat
 
   void process_inbox(const Observation& obs, Decision& out);
   void adopt_hops(int sender, int sender_hops, const Observation& obs);

@@ -1,6 +1,7 @@
 // Message payloads carried by the communication medium.
 #pragma once
 
+#include <memory>
 #include <variant>
 #include <vector>
 
@@ -33,7 +34,11 @@ struct TreeAnnounceMsg {
   int parent = -1;                   ///< parent id in the tree, -1 if none yet
   Vec3 parent_offset{0, 0, 0};       ///< sensed position of the parent relative to the sender, m
   bool parent_offset_valid = false;  ///< false if the parent is not currently sensed
-  std::vector<int> descendants;      ///< ids of all descendants (children included), ascending
+  /// Ids of all descendants (children included), ascending; null = none. Shared
+  /// and immutable, so a broadcast to k robots copies no list (the lists of a
+  /// tree add up to N·depth ids per step).
+  std::shared_ptr<const std::vector<int>> descendants;
+  int height = 0;                    ///< height of the sender's subtree (0: a leaf), hops
 };
 
 /// Leader → everyone (flooded): the tree of `epoch` is complete, start Algorithm 2.

@@ -48,3 +48,5 @@ leader_flocking:
   meeting_distance: 3.0   # Algorithm 2 "met" radius, m (S·dt)
   circling_speed: 3.0     # m/s (S_N)
   gather_end_factor: 1.0  # paper: gathering ends as soon as eq. (2) holds
+  mode: flocksim          # the rule set (docs/method-b.md "paper vs flocksim")
+  scaled_timeouts: off    # the N-scaled timeouts these results were published with; on for big swarms

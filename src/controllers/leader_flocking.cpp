@@ -33,6 +33,11 @@ Message broadcast(Payload payload) {
   return m;
 }
 
+const std::vector<int>& descendant_ids(const TreeAnnounceMsg& a) {
+  static const std::vector<int> kNone;
+  return a.descendants ? *a.descendants : kNone;
+}
+
 bool fresh(int now, int heard_step, int expiry_steps) { return now - heard_step <= expiry_steps; }
 
 LeaderGuidance::Params guidance_params(const LeaderFlockingParams& p, const RobotSpec& self, double dt) {
@@ -44,10 +49,33 @@ LeaderGuidance::Params guidance_params(const LeaderFlockingParams& p, const Robo
   g.escape_radius = p.eta * p.follower_range;    // η·F_R
   // The clear-line test can only look as far as the sonar the robot really has.
   g.sonar_range = self.sonar_range > 0.0 ? self.sonar_range : p.sonar_range;
+  g.exit_behind_and_far = p.circle_exit_behind;
   return g;
 }
 
+// Steps after which a convergecast that has stopped growing counts as stalled,
+// and a parentless robot with no tree in sight as detached (scaled_timeouts):
+// a live wave adds robots every step or two, and a heartbeat lives
+// announce_expiry_steps, so twice that plus a margin is silence, whatever N.
+int stall_steps(const LeaderFlockingParams& p) { return 2 * std::max(1, p.announce_expiry_steps) + 4; }
+
 }  // namespace
+
+// ---------------------------------------------------------------------------
+// Rule sets (docs/method-b.md §5 and the "paper vs flocksim" table).
+
+void apply_leader_flocking_mode(LeaderFlockingParams& p, LeaderFlockingMode mode) {
+  const bool on = mode == LeaderFlockingMode::Flocksim;
+  p.mode = mode;
+  p.parent_repair = on;
+  p.dead_reckoning = on;
+  p.adopt_leader = on;
+  p.command_relay = on;
+  p.circle_exit_behind = on;
+  p.rebuild_grace_steps = on ? 0 : 1;  // 0: max(1, announce_expiry_steps)
+  p.scaled_timeouts = on;
+  p.cohere_when_leader_silent = on;    // paper: stop (the plain reading of eq. 26)
+}
 
 // ---------------------------------------------------------------------------
 // Circling direction (SPEC B.6 item 2, eqs. (11)–(21)).
@@ -131,7 +159,7 @@ Vec3 LeaderGuidance::update(const Vec3& position, const Vec3& goal, const std::v
     // clear; or the obstacle is behind us and outside R_c (nothing left to circle).
     const bool facing_away = r_n.dot(position - goal) < 0.0;               // eq. (22)
     const bool closer = goal_distance < circle_start_goal_distance_;       // eq. (23)
-    const bool behind_and_far = dist >= rc && r_n.dot(d) > 0.0;
+    const bool behind_and_far = p_.exit_behind_and_far && dist >= rc && r_n.dot(d) > 0.0;
     if ((facing_away && closer) || behind_and_far || line_to_goal_clear(position, goal, echoes)) {
       mode_ = LeaderMotion::Seek;
       left_circle = true;  // no re-entry in the same step: prevents Seek/Circle chatter
@@ -183,6 +211,10 @@ void KimLeader::start_gathering(Decision& out, int step) {
   announces_.clear();
   descendants_.clear();
   gather_start_step_ = step;
+  tree_ready_step_ = step;
+  tree_height_ = 0;
+  best_count_ = 0;
+  last_growth_step_ = step;
   // Algorithm 1 line 4: the root sends hops(u_N) = 0 to its neighbours.
   out.outbox.push_back(broadcast(HopsMsg{epoch_, 0}));
 }
@@ -202,7 +234,7 @@ Decision KimLeader::decide(const Observation& obs) {
   for (const Message& m : obs.inbox) {
     note(m.sender);
     if (const auto* a = std::get_if<TreeAnnounceMsg>(&m.payload)) {
-      for (int id : a->descendants) note(id);
+      for (int id : descendant_ids(*a)) note(id);
       if (a->epoch == epoch_) announces_[m.sender] = Heard{step, *a};
     } else if (const auto* r = std::get_if<RebuildRequestMsg>(&m.payload)) {
       if (gathering_ && r->epoch == epoch_) rebuild = true;  // Algorithm 2 line 10
@@ -234,25 +266,41 @@ Decision KimLeader::decide(const Observation& obs) {
 
   Vec3 velocity = Vec3::Zero();  // the leader stops while gathering (SPEC B.3)
   const int n = robot_count_;
-  const int gather_timeout = p_.gather_timeout_steps > 0 ? p_.gather_timeout_steps : 20 * n + 60;
-  if (gathering_ && step - gather_start_step_ > gather_timeout)
+  if (gathering_ && step - gather_start_step_ > gather_timeout())
     start_gathering(out, step);  // Algorithm 2 is stuck (e.g. a lost rebuild request): rebuild T
 
   if (gathering_) {
     // Convergecast of Algorithm 1: the leader's descendants are its children
     // (fresh heartbeats naming it as parent) and everything below them.
     descendants_.clear();
+    int height = 0;
     for (const auto& [sender, heard] : announces_) {
       if (heard.msg.parent != self_.id || !fresh(step, heard.step, p_.announce_expiry_steps)) continue;
       descendants_.insert(sender);
-      for (int id : heard.msg.descendants)
+      height = std::max(height, heard.msg.height + 1);
+      for (int id : descendant_ids(heard.msg))
         if (id >= 0 && id < robot_count_ && id != self_.id) descendants_.insert(id);
     }
+    const int count = static_cast<int>(descendants_.size());
+    if (count > best_count_) {
+      best_count_ = count;
+      last_growth_step_ = step;
+    }
     const int tree_timeout = p_.tree_timeout_steps > 0 ? p_.tree_timeout_steps : 2 * n + 5;
+    // A follower the tree cannot reach (cut off by noise while everyone
+    // stands still) would otherwise hold all of Algorithm 2 until the 2N + 5
+    // timeout, long enough at large N for the stopped swarm to drift apart.
+    // Run Algorithm 2 on the tree as it is once the convergecast stops
+    // growing; the missing robots join later as leaves or head for the leader.
+    const bool stalled =
+        p_.scaled_timeouts && p_.tree_timeout_steps <= 0 && step - last_growth_step_ >= stall_steps(p_);
     int roster = 0;
     for (int i = 0; i < n; ++i) roster += i != self_.id && in_roster(i);
-    if (!tree_ready_ && (static_cast<int>(descendants_.size()) >= roster || step - gather_start_step_ >= tree_timeout))
+    if (!tree_ready_ && (count >= roster || step - gather_start_step_ >= tree_timeout || stalled)) {
       tree_ready_ = true;
+      tree_ready_step_ = step;
+    }
+    tree_height_ = std::max(tree_height_, height);
     if (tree_ready_) {
       // Repeated every step (followers relay it too) so a lost copy only delays a robot.
       out.outbox.push_back(broadcast(TreeReadyMsg{epoch_}));
@@ -272,6 +320,20 @@ Decision KimLeader::decide(const Observation& obs) {
   out.command.velocity = velocity;
   out.outbox.push_back(broadcast(LeaderCommandMsg{step, velocity, gathering_, epoch_}));
   return out;
+}
+
+int KimLeader::gather_timeout() const {
+  if (p_.gather_timeout_steps > 0) return p_.gather_timeout_steps;
+  const int n = robot_count_;
+  if (!p_.scaled_timeouts) return 20 * n + 60;
+  // Depth-scaled: the tree phase is bounded by its own timeouts (the stall
+  // rule above); Algorithm 2 then needs each level of T to travel at most one
+  // link (< F_R) in turn, deepest first, and back up: about 2·(height + 1)
+  // link traversals. Twice that, plus the tree phase, is a stuck gathering.
+  if (!tree_ready_) return std::min(20 * n + 60, 2 * n + 5 + stall_steps(p_));
+  const double hop = p_.follower_range / std::max(1e-9, self_.max_speed * dt_);
+  const int travel = static_cast<int>(std::ceil(4.0 * (tree_height_ + 2) * hop)) + stall_steps(p_);
+  return (tree_ready_step_ - gather_start_step_) + travel;
 }
 
 void KimLeader::status(std::span<double> out) const {
@@ -361,7 +423,7 @@ void KimFollower::process_inbox(const Observation& obs, Decision& out) {
       }
       // Flood the command once so robots out of the leader's direct reach get
       // it, one hop (one step) later per relay.
-      out.outbox.push_back(broadcast(*c));
+      if (p_.command_relay) out.outbox.push_back(broadcast(*c));
     } else if (const auto* h = std::get_if<HopsMsg>(&m.payload)) {
       if (h->epoch > epoch_) reset_tree(h->epoch);
       if (h->epoch == epoch_) adopt_hops(m.sender, h->hops, obs);
@@ -391,11 +453,14 @@ void KimFollower::process_inbox(const Observation& obs, Decision& out) {
 void KimFollower::update_tree_knowledge(const Observation& obs) {
   std::set<int> live;
   children_.clear();
+  height_ = 0;
   for (const auto& [sender, heard] : announces_) {
     if (heard.msg.parent != self_.id || !fresh(obs.step, heard.step, p_.announce_expiry_steps)) continue;
     children_.insert(sender);
+    height_ = std::max(height_, heard.msg.height + 1);
     live.insert(sender);
-    live.insert(heard.msg.descendants.begin(), heard.msg.descendants.end());
+    const std::vector<int>& ids = descendant_ids(heard.msg);
+    live.insert(ids.begin(), ids.end());
   }
   live.erase(self_.id);
   live.erase(leader_id_);
@@ -410,7 +475,8 @@ void KimFollower::update_tree_knowledge(const Observation& obs) {
       if (!fresh(obs.step, heard.step, p_.announce_expiry_steps)) continue;
       if (!descendants_.count(sender) && !live.count(sender)) continue;
       vouched.insert(sender);
-      vouched.insert(heard.msg.descendants.begin(), heard.msg.descendants.end());
+      const std::vector<int>& ids = descendant_ids(heard.msg);
+      vouched.insert(ids.begin(), ids.end());
     }
     for (int d : descendants_) {
       if (live.count(d) || !vouched.count(d)) continue;
@@ -484,7 +550,7 @@ Vec3 KimFollower::travel_velocity(const Observation& obs, bool& link_lost) {
       }
     }
     // The leader's position is tracked even when unseen (update_leader_estimate).
-    if (!aimed && target_ == leader_id_ && leader_estimate_valid_) {
+    if (!aimed && p_.dead_reckoning && target_ == leader_id_ && leader_estimate_valid_) {
       aim_ = leader_estimate_;
       aim_valid_ = true;
     }
@@ -498,7 +564,7 @@ Vec3 KimFollower::travel_velocity(const Observation& obs, bool& link_lost) {
     // commands; noise is unknown) — standing still would let the process noise
     // random-walk us out of everyone's range.
     link_lost = true;
-    if (!aim_valid_) return Vec3::Zero();
+    if (!aim_valid_ || !p_.dead_reckoning) return Vec3::Zero();  // paper: the robot stops
   }
   velocity = approach(aim_);
   aim_ -= dt_ * velocity;
@@ -515,7 +581,8 @@ void KimFollower::repair_parent(const Observation& obs) {
   // A parent that shows up among our own descendants means a loop formed from
   // stale hop counts: break it the same way.
   if (tree_ready_ || parent_ < 0) return;
-  if (find_neighbour(obs.neighbours, parent_) && !descendants_.count(parent_) && !parent_silent(obs)) return;
+  const bool lost = !find_neighbour(obs.neighbours, parent_) || descendants_.count(parent_) > 0;
+  if (!(p_.parent_repair && lost) && !parent_silent(obs)) return;
   const int old_hops = hops_;
   hops_ = -1;
   parent_ = -1;
@@ -531,7 +598,7 @@ Vec3 KimFollower::gathering_velocity(const Observation& obs, Decision& out) {
   repair_parent(obs);
   // A robot without a parent that senses the leader joins it directly: the
   // root's hop count is 0 by definition (eq. 4 with hops(u_N) = 0).
-  if (parent_ < 0 && find_neighbour(obs.neighbours, leader_id_)) adopt_hops(leader_id_, 0, obs);
+  if (p_.adopt_leader && parent_ < 0 && find_neighbour(obs.neighbours, leader_id_)) adopt_hops(leader_id_, 0, obs);
   update_tree_knowledge(obs);
 
   // Algorithm 1 line 9: forward a decreased hop count.
@@ -549,7 +616,12 @@ Vec3 KimFollower::gathering_velocity(const Observation& obs, Decision& out) {
     beat.parent_offset = p->relative_position;
     beat.parent_offset_valid = true;
   }
-  beat.descendants.assign(descendants_.begin(), descendants_.end());
+  // A new list only when the set changed: receivers may still hold the old one.
+  if (!beat_descendants_ || !std::equal(beat_descendants_->begin(), beat_descendants_->end(), descendants_.begin(),
+                                        descendants_.end()))
+    beat_descendants_ = std::make_shared<const std::vector<int>>(descendants_.begin(), descendants_.end());
+  beat.descendants = beat_descendants_;
+  beat.height = height_;
   if (beat.parent_offset_valid && target_ < 0) {
     // Not travelling yet (standing still): remember where the parent is, so a
     // link that breaks before we set off still leaves a place to head for.
@@ -566,7 +638,7 @@ Vec3 KimFollower::gathering_velocity(const Observation& obs, Decision& out) {
     // position.
     mode_ = FollowerMode::Building;
     lost_steps_ = 0;
-    if (leader_estimate_valid_ && detached(obs)) return approach(leader_estimate_);
+    if (p_.dead_reckoning && leader_estimate_valid_ && detached(obs)) return approach(leader_estimate_);
     return Vec3::Zero();
   }
   out.outbox.push_back(broadcast(TreeReadyMsg{epoch_}));  // keep the flood alive under loss
@@ -586,7 +658,7 @@ Vec3 KimFollower::gathering_velocity(const Observation& obs, Decision& out) {
   link_lost = link_lost || parent_silent(obs);
   // Cut off from the tree altogether (no parent, e.g. a late joiner): head for
   // the leader's estimated position rather than drift.
-  if (link_lost && leader_estimate_valid_ && detached(obs)) velocity = approach(leader_estimate_);
+  if (p_.dead_reckoning && link_lost && leader_estimate_valid_ && detached(obs)) velocity = approach(leader_estimate_);
 
   if (!link_lost) {
     lost_steps_ = 0;
@@ -595,7 +667,8 @@ Vec3 KimFollower::gathering_velocity(const Observation& obs, Decision& out) {
   // After a short grace (noise makes links near F_R flicker) ask the leader to
   // rebuild T, once per epoch.
   ++lost_steps_;
-  if (lost_steps_ >= std::max(1, p_.announce_expiry_steps) && !rebuild_requested_) {
+  const int grace = p_.rebuild_grace_steps > 0 ? p_.rebuild_grace_steps : std::max(1, p_.announce_expiry_steps);
+  if (lost_steps_ >= grace && !rebuild_requested_) {
     rebuild_requested_ = true;
     last_relayed_rebuild_epoch_ = std::max(last_relayed_rebuild_epoch_, epoch_);
     out.outbox.push_back(broadcast(RebuildRequestMsg{epoch_, self_.id}));
@@ -659,12 +732,14 @@ bool KimFollower::detached(const Observation& obs) const {
   if (parent_ >= 0) return false;
   for (const NeighbourReading& n : obs.neighbours)
     if (in_tree(n.id, obs) && !descendants_.count(n.id) && !children_.count(n.id)) return false;
-  return obs.neighbours.empty() || obs.step - epoch_start_step_ > leader_id_ + 1;
+  const int patience = p_.scaled_timeouts ? stall_steps(p_) : leader_id_ + 1;
+  return obs.neighbours.empty() || obs.step - epoch_start_step_ > patience;
 }
 
 Decision KimFollower::decide(const Observation& obs) {
   Decision out;
   current_step_ = obs.step;
+  if (first_step_ < 0) first_step_ = obs.step;
   process_inbox(obs, out);
   update_leader_estimate(obs);
   if (mode_ == FollowerMode::Flocking) {
@@ -672,9 +747,15 @@ Decision KimFollower::decide(const Observation& obs) {
     // last one through short outages, then stop rather than run away blind
     // (− 1 on the left, as in update_leader_estimate, so no timeout overflows).
     const bool recent = obs.step - last_command_step_ - 1 <= p_.command_timeout_steps;
-    out.command.velocity = recent                         ? last_leader_velocity_
-                           : p_.cohere_when_leader_silent ? cohesion_velocity(obs)
-                                                          : Vec3::Zero();
+    // A lost leader, not a short outage: silent (counted from our first step,
+    // so the start of a run is no silence) far longer than any timeout of the
+    // protocol — the leader broadcasts every step, gathering or not.
+    const long long since = p_.leader_lost_steps > 0 ? std::max(last_command_step_, first_step_) : last_command_step_;
+    const int lost_after = p_.leader_lost_steps > 0 ? p_.leader_lost_steps : p_.command_timeout_steps;
+    const bool lost = obs.step - since - 1 >= static_cast<long long>(lost_after) && !recent;
+    out.command.velocity = recent                                 ? last_leader_velocity_
+                           : (p_.cohere_when_leader_silent && lost) ? cohesion_velocity(obs)
+                                                                    : Vec3::Zero();
   } else {
     out.command.velocity = gathering_velocity(obs, out);
   }

@@ -267,7 +267,9 @@ const std::vector<std::pair<std::string, std::vector<std::string>>>& schema() {
       {"leader_flocking",
        {"follower_range", "leader_range", "eta", "epsilon", "sonar_range", "meeting_distance", "circling_speed",
         "gather_end_factor", "command_timeout_steps", "announce_expiry_steps", "tree_timeout_steps",
-        "gather_timeout_steps", "roster_timeout_steps", "parent_heartbeat", "leader_silent"}},
+        "gather_timeout_steps", "roster_timeout_steps", "parent_heartbeat", "leader_silent", "mode",
+        "leader_lost_steps", "parent_repair", "dead_reckoning", "adopt_leader", "command_relay",
+        "circle_exit_behind", "rebuild_grace_steps", "scaled_timeouts"}},
       {"faults", {"disable", "cuts", "message_loss", "message_delay_steps", "sensor_noise", "drift",
                   "leader_loss_grace"}},
       {"faults.disable[]", {"robot", "time"}},
@@ -1160,7 +1162,16 @@ void Loader::load(const YAML::Node& root) {
 
   // --- leader_flocking (read early: follower_range sets several defaults) ---
   const Section lf = open(top, "leader_flocking", keys_of("leader_flocking"));
-  const LeaderFlockingParams lf_defaults;
+  // The mode sets every rule beyond the paper at once; the single keys below
+  // default to the mode's value and override it.
+  Field<std::string> lf_mode = choice(lf, "mode", "flocksim", {"paper", "flocksim"},
+                                      " (paper: Kim's algorithm as published; flocksim: with every addition)");
+  LeaderFlockingParams lf_defaults;
+  apply_leader_flocking_mode(lf_defaults,
+                             lf_mode.value == "paper" ? LeaderFlockingMode::Paper : LeaderFlockingMode::Flocksim);
+  auto on_off = [&](std::string_view key, bool fallback) {
+    return choice(lf, key, fallback ? "on" : "off", {"off", "on"});
+  };
   Field<double> follower_range = number(lf, "follower_range", lf_defaults.follower_range);
   check(follower_range, follower_range.value > 0.0, "must be > 0");
   Field<double> leader_range = number(lf, "leader_range", lf_defaults.leader_range);
@@ -1186,7 +1197,16 @@ void Loader::load(const YAML::Node& root) {
   Field<std::string> parent_heartbeat =
       choice(lf, "parent_heartbeat", "off", {"off", "on"}, " (off: the paper, a link breaks only when not sensed)");
   Field<std::string> leader_silent =
-      choice(lf, "leader_silent", "stop", {"stop", "cohere"}, " (what followers do when the leader's commands stop)");
+      choice(lf, "leader_silent", lf_defaults.cohere_when_leader_silent ? "cohere" : "stop", {"stop", "cohere"},
+             " (what followers do when the leader's commands stop)");
+  Field<long long> leader_lost = integer(lf, "leader_lost_steps", lf_defaults.leader_lost_steps, 0);
+  Field<std::string> parent_repair = on_off("parent_repair", lf_defaults.parent_repair);
+  Field<std::string> dead_reckoning = on_off("dead_reckoning", lf_defaults.dead_reckoning);
+  Field<std::string> adopt_leader = on_off("adopt_leader", lf_defaults.adopt_leader);
+  Field<std::string> command_relay = on_off("command_relay", lf_defaults.command_relay);
+  Field<std::string> circle_exit_behind = on_off("circle_exit_behind", lf_defaults.circle_exit_behind);
+  Field<long long> rebuild_grace = integer(lf, "rebuild_grace_steps", lf_defaults.rebuild_grace_steps, 0);
+  Field<std::string> scaled_timeouts = on_off("scaled_timeouts", lf_defaults.scaled_timeouts);
 
   // --- swarm ---------------------------------------------------------------
   const Section swarm = open(top, "swarm", keys_of("swarm"));
@@ -1223,6 +1243,7 @@ void Loader::load(const YAML::Node& root) {
           fmt::format("must be <= leader_max_speed = {}", format_number(leader_max_speed.value)));
 
   LeaderFlockingParams& params = model.leader_flocking;
+  params = lf_defaults;
   params.follower_range = follower_range.value;
   params.leader_range = leader_range.value;
   params.eta = eta.value;
@@ -1238,6 +1259,14 @@ void Loader::load(const YAML::Node& root) {
   params.roster_timeout_steps = static_cast<int>(roster_timeout.value);
   params.parent_heartbeat = parent_heartbeat.value == "on";
   params.cohere_when_leader_silent = leader_silent.value == "cohere";
+  params.leader_lost_steps = static_cast<int>(leader_lost.value);
+  params.parent_repair = parent_repair.value == "on";
+  params.dead_reckoning = dead_reckoning.value == "on";
+  params.adopt_leader = adopt_leader.value == "on";
+  params.command_relay = command_relay.value == "on";
+  params.circle_exit_behind = circle_exit_behind.value == "on";
+  params.rebuild_grace_steps = static_cast<int>(rebuild_grace.value);
+  params.scaled_timeouts = scaled_timeouts.value == "on";
 
   // --- deployment ----------------------------------------------------------
   const Section deployment = open(swarm, "deployment", keys_of("swarm.deployment"));
