@@ -1,9 +1,11 @@
 // Benchmarks run exactly what users run: the shipped scenario files.
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <string>
 
 #include "flocksim/batch.hpp"
+#include "flocksim/simulation.hpp"
 #include "flocksim/sa_flocking.hpp"
 
 namespace {
@@ -42,6 +44,41 @@ void BM_KimBatch20(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_KimBatch20)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// Scenario 1's world with N robots, the deployment cube grown at constant
+// density (docs/method-b.md "Big swarms"): half width 5·((N − 1)/9)^(1/3) m.
+flocksim::Scenario kim1_with(int n) {
+  const double half_width = 5.0 * std::cbrt((n - 1) / 9.0);
+  return flocksim::load_scenario_file(
+      std::string(FLOCKSIM_SOURCE_DIR) + "/scenarios/kim2023/scenario1.yaml",
+      {flocksim::parse_override("swarm.count=" + std::to_string(n)),
+       flocksim::parse_override("swarm.deployment.follower_half_width=" + std::to_string(half_width)),
+       flocksim::parse_override("leader_flocking.scaled_timeouts=on")});
+}
+
+// Per-step cost of Method B against N: the first 150 steps of a run (the
+// first gatherings, when the swarm is densest, and some flocking), one core.
+// ms/step and robot-steps/s are in docs/performance.md; msgs/robot-step grows
+// with the neighbour count k, so cost/(N·k) is what should stay flat.
+void BM_KimStepCost(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const flocksim::Scenario s = kim1_with(n);
+  std::uint64_t seed = 1;
+  long steps = 0;
+  long long messages = 0;
+  for (auto _ : state) {
+    flocksim::Simulation sim(s.model, seed, flocksim::draw_deployment(s, seed));
+    ++seed;
+    while (!sim.finished() && sim.step_index() < 150) sim.step();
+    steps += sim.step_index();
+    messages += sim.messages_delivered();
+  }
+  state.counters["time/step"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["robot-steps/s"] = benchmark::Counter(static_cast<double>(steps) * n, benchmark::Counter::kIsRate);
+  state.counters["msgs/robot-step"] = static_cast<double>(messages) / (static_cast<double>(steps) * n);
+}
+BENCHMARK(BM_KimStepCost)->Arg(10)->Arg(30)->Arg(100)->Arg(300)->Arg(1000)->Unit(benchmark::kMillisecond)->Iterations(2);
 
 const flocksim::Scenario& cheng(const std::string& name) {
   static flocksim::Scenario mobilesim =

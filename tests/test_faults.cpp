@@ -294,6 +294,7 @@ swarm:
 mission: {goal: [300, 0, 0]}
 leader_flocking:
   leader_silent: cohere
+  leader_lost_steps: 0  # cohere right after the command timeout (the results this test pins)
 faults:
   disable: [{robot: leader, time: 20}]
   leader_loss_grace: 100

@@ -141,7 +141,7 @@ struct LeaderFlockingParams {
   int roster_timeout_steps = 0;   ///< improvement: while gathering, a follower unheard this long is left out of eq. (2)/(3); 0 = never (paper)
   bool parent_heartbeat = false;  ///< improvement: a tree parent whose heartbeat went stale counts as a broken link (a silent, disabled parent)
   bool cohere_when_leader_silent = true;  ///< a follower that lost the leader keeps its links (F_R/2 springs) instead of stopping (paper: stop)
-  int leader_lost_steps = 30;     ///< cohesion starts once the leader has been silent this long, steps; 0 = after command_timeout_steps
+  int leader_lost_steps = 10;     ///< cohesion starts once the leader has been silent this long, steps (> command_timeout_steps); 0 = right after command_timeout_steps
   // Additions beyond the paper (docs/method-b.md §5); all off in `mode: paper`.
   LeaderFlockingMode mode = LeaderFlockingMode::Flocksim;  ///< the mode the rules below were set from (reporting only)
   bool parent_repair = true;      ///< §5.2: while building, a follower whose parent is lost (or a descendant) re-applies eq. (4)

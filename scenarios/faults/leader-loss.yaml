@@ -30,6 +30,7 @@ mission:
   goal_tolerance: 3.0     # S_N·dt, m
 leader_flocking:
   leader_silent: cohere      # followers keep their links once the leader falls silent
+  leader_lost_steps: 0       # ... right after command_timeout_steps (docs/robustness.md's numbers)
   follower_range: 10      # F_R, m
   leader_range: 20        # L_R, m
   eta: 1.0                # η of eq. (2)

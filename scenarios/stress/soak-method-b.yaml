@@ -30,12 +30,14 @@ comms:
 mission:
   goal: [150, 0, 0]
 leader_flocking:
+  scaled_timeouts: off       # the N-scaled timeouts these documented results were measured with
   follower_range: 10
   leader_range: 20
   sonar_range: 40
   roster_timeout_steps: 60
   parent_heartbeat: "on"
   leader_silent: cohere
+  leader_lost_steps: 0       # cohere right after command_timeout_steps, as measured
 faults:
   disable:
     - {robot: 3, time: 500}
