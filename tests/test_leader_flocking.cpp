@@ -7,11 +7,15 @@
 #include <deque>
 #include <map>
 #include <set>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>  // Vec3::cross (core.hpp brings only Eigen/Core)
 
+#include "flocksim/batch.hpp"
 #include "flocksim/leader_flocking.hpp"
+#include "flocksim/scenario.hpp"
 #include "kim_harness.hpp"
 
 namespace flocksim {
@@ -682,6 +686,212 @@ TEST(Robustness, PaperNoiseMonteCarloInFreeSpaceReachesTheGoal) {
       // means every follower was a one-hop neighbour on the last step.
       EXPECT_FALSE(h.leader().gathering()) << "n = " << n << ", run " << run;
     }
+  }
+}
+
+}  // namespace
+}  // namespace flocksim
+
+namespace flocksim {
+namespace {
+
+// ---------------------------------------------------------------------------
+// leader_flocking.mode: paper (Kim as published) vs flocksim (every addition)
+
+LeaderFlockingParams with_mode(LeaderFlockingMode mode) {
+  LeaderFlockingParams p;
+  apply_leader_flocking_mode(p, mode);
+  return p;
+}
+
+TEST(Modes, PaperTurnsEveryAdditionOffAndFlocksimTurnsThemOn) {
+  const LeaderFlockingParams paper = with_mode(LeaderFlockingMode::Paper);
+  EXPECT_EQ(paper.mode, LeaderFlockingMode::Paper);
+  EXPECT_FALSE(paper.parent_repair);
+  EXPECT_FALSE(paper.dead_reckoning);
+  EXPECT_FALSE(paper.adopt_leader);
+  EXPECT_FALSE(paper.command_relay);
+  EXPECT_FALSE(paper.circle_exit_behind);
+  EXPECT_EQ(paper.rebuild_grace_steps, 1);
+  EXPECT_FALSE(paper.scaled_timeouts);
+  EXPECT_FALSE(paper.cohere_when_leader_silent);
+  const LeaderFlockingParams fs = with_mode(LeaderFlockingMode::Flocksim);
+  EXPECT_EQ(fs.mode, LeaderFlockingMode::Flocksim);
+  EXPECT_TRUE(fs.parent_repair && fs.dead_reckoning && fs.adopt_leader && fs.command_relay && fs.circle_exit_behind &&
+              fs.scaled_timeouts && fs.cohere_when_leader_silent);
+  EXPECT_EQ(fs.rebuild_grace_steps, 0);  // max(1, announce_expiry_steps)
+  // The struct's defaults are the flocksim mode.
+  const LeaderFlockingParams d;
+  EXPECT_EQ(d.mode, LeaderFlockingMode::Flocksim);
+  EXPECT_EQ(d.parent_repair, fs.parent_repair);
+  EXPECT_EQ(d.scaled_timeouts, fs.scaled_timeouts);
+  EXPECT_EQ(d.cohere_when_leader_silent, fs.cohere_when_leader_silent);
+}
+
+Observation follower_obs(int step, std::vector<NeighbourReading> neighbours, std::vector<Message> inbox) {
+  Observation obs;
+  obs.self = 0;
+  obs.step = step;
+  obs.time = step;
+  obs.neighbours = std::move(neighbours);
+  obs.inbox = std::move(inbox);
+  return obs;
+}
+
+Message from(int sender, Payload payload) {
+  Message m;
+  m.sender = sender;
+  m.payload = std::move(payload);
+  return m;
+}
+
+TEST(Modes, CommandRelayIsOffInPaperMode) {
+  RobotSpec spec;
+  spec.id = 0;
+  for (const auto mode : {LeaderFlockingMode::Paper, LeaderFlockingMode::Flocksim}) {
+    KimFollower f(with_mode(mode), spec, 2, 1.0);
+    const Decision d = f.decide(follower_obs(8, {}, {from(2, LeaderCommandMsg{7, Vec3(1, 0, 0), false, 0})}));
+    EXPECT_EQ(d.command.velocity, Vec3(1, 0, 0));  // eq. (26) either way
+    EXPECT_EQ(d.outbox.size(), mode == LeaderFlockingMode::Paper ? 0u : 1u);
+  }
+}
+
+TEST(Modes, AdoptingTheSensedLeaderIsOffInPaperMode) {
+  // Gathering announced, leader (id 2) sensed, but no HopsMsg: only the
+  // flocksim rule makes it the parent.
+  RobotSpec spec;
+  spec.id = 0;
+  for (const auto mode : {LeaderFlockingMode::Paper, LeaderFlockingMode::Flocksim}) {
+    KimFollower f(with_mode(mode), spec, 2, 1.0);
+    f.decide(follower_obs(1, {{2, Vec3(4, 0, 0), 4.0}}, {from(2, LeaderCommandMsg{0, Vec3::Zero(), true, 1})}));
+    EXPECT_EQ(f.parent(), mode == LeaderFlockingMode::Paper ? -1 : 2);
+  }
+}
+
+TEST(Modes, ParentRepairIsOffInPaperMode) {
+  // Parent 1 (hops 1) is lost while building; neighbour 3 at hops 0... is the
+  // leader's child candidate: flocksim re-parents to 3, paper keeps 1.
+  RobotSpec spec;
+  spec.id = 0;
+  for (const auto mode : {LeaderFlockingMode::Paper, LeaderFlockingMode::Flocksim}) {
+    KimFollower f(with_mode(mode), spec, 4, 1.0);
+    f.decide(follower_obs(1, {{1, Vec3(5, 0, 0), 5.0}, {3, Vec3(-5, 0, 0), 5.0}},
+                          {from(4, LeaderCommandMsg{0, Vec3::Zero(), true, 1}), from(1, HopsMsg{1, 1})}));
+    ASSERT_EQ(f.parent(), 1);
+    TreeAnnounceMsg beat3;
+    beat3.epoch = 1;
+    beat3.hops = 1;
+    beat3.parent = 4;
+    f.decide(follower_obs(2, {{3, Vec3(-5, 0, 0), 5.0}}, {from(3, beat3)}));
+    EXPECT_EQ(f.parent(), mode == LeaderFlockingMode::Paper ? 1 : 3);
+  }
+}
+
+TEST(Modes, DeadReckoningIsOffInPaperMode) {
+  // A follower that saw the leader, then is alone while building: flocksim
+  // heads for the leader estimate, the paper stops (Algorithm 2 line 1).
+  RobotSpec spec;
+  spec.id = 0;
+  spec.max_speed = 3.0;
+  for (const auto mode : {LeaderFlockingMode::Paper, LeaderFlockingMode::Flocksim}) {
+    LeaderFlockingParams p = with_mode(mode);
+    p.adopt_leader = false;  // keep it parentless
+    KimFollower f(p, spec, 2, 1.0);
+    f.decide(follower_obs(1, {{2, Vec3(15, 0, 0), 15.0}}, {from(2, LeaderCommandMsg{0, Vec3::Zero(), true, 1})}));
+    const Decision d = f.decide(follower_obs(2, {}, {from(2, LeaderCommandMsg{1, Vec3::Zero(), true, 1})}));
+    if (mode == LeaderFlockingMode::Paper) {
+      EXPECT_EQ(d.command.velocity, Vec3::Zero());
+    } else {
+      EXPECT_NEAR(d.command.velocity.x(), 3.0, 1e-12);
+    }
+  }
+}
+
+TEST(Modes, CircleExitWhenTheObstacleIsBehindIsOffInPaperMode) {
+  LeaderGuidance::Params gp;  // R_c = 24 m, escape radius 10 m
+  for (const bool behind_exit : {false, true}) {
+    gp.exit_behind_and_far = behind_exit;
+    LeaderGuidance g(gp);
+    const Vec3 goal(100, 0, 0);
+    // k_o: an obstacle point 20 m ahead (first drop below R_c).
+    g.update(Vec3(0, 0, 0), goal, {Vec3(20, 0, 0)});
+    ASSERT_EQ(g.mode(), LeaderMotion::Circle);
+    // Now farther from the goal than at k_o, the nearest point 25 m behind
+    // (≥ R_c) and another 30 m ahead on the line to the goal (not clear).
+    g.update(Vec3(-2, 0, 0), goal, {Vec3(-25, 0, 0), Vec3(30, 0, 0)});
+    EXPECT_EQ(g.mode(), behind_exit ? LeaderMotion::Seek : LeaderMotion::Circle);
+  }
+}
+
+TEST(Modes, RebuildGraceIsOneStepInPaperMode) {
+  // rebuild_grace_steps = 1: the request goes out at the first lost step.
+  const LeaderFlockingParams paper = with_mode(LeaderFlockingMode::Paper);
+  LeaderFlockingParams fs = with_mode(LeaderFlockingMode::Flocksim);
+  EXPECT_EQ(paper.rebuild_grace_steps, 1);
+  fs.rebuild_grace_steps = 5;  // a single key overrides the mode
+  EXPECT_EQ(fs.rebuild_grace_steps, 5);
+  EXPECT_TRUE(fs.parent_repair);
+}
+
+TEST(Modes, CohesionStartsOnlyOnceTheLeaderHasBeenSilentLong) {
+  RobotSpec spec;
+  spec.id = 0;
+  spec.max_speed = 3.0;
+  for (const auto mode : {LeaderFlockingMode::Paper, LeaderFlockingMode::Flocksim}) {
+    const LeaderFlockingParams p = with_mode(mode);  // command timeout 3, leader_lost_steps 10
+    KimFollower f(p, spec, 2, 1.0);
+    const std::vector<NeighbourReading> nb = {{1, Vec3(9, 0, 0), 9.0}};  // beyond the F_R/2 rest length
+    f.decide(follower_obs(1, nb, {from(2, LeaderCommandMsg{0, Vec3(1, 0, 0), false, 0})}));
+    for (int k = 2; k <= 11; ++k) {
+      const Vec3 v = f.decide(follower_obs(k, nb, {})).command.velocity;
+      if (k <= 4) EXPECT_EQ(v, Vec3(1, 0, 0)) << k;   // the last command, through the timeout
+      else EXPECT_EQ(v, Vec3::Zero()) << k;            // an outage: stop
+    }
+    const Vec3 v = f.decide(follower_obs(12, nb, {})).command.velocity;  // silent 11 steps: lost
+    if (mode == LeaderFlockingMode::Paper) EXPECT_EQ(v, Vec3::Zero());
+    else EXPECT_GT(v.x(), 0.0);  // toward the neighbour
+  }
+}
+
+TEST(Modes, ScaledTimeoutsStartAlgorithm2WhenTheTreeStopsGrowing) {
+  // 19 followers in a chain-free cluster by the leader, one far away that no
+  // tree can reach: with scaled timeouts Algorithm 2 starts once the
+  // convergecast stalls (2·3 + 4 = 10 steps), else after 2N + 5 = 45 steps.
+  std::vector<Vec3> pos;
+  Rng rng(3);
+  for (int i = 0; i < 18; ++i) pos.push_back(random_vec(rng, 3.0));
+  pos.push_back(Vec3(500, 0, 0));
+  pos.push_back(Vec3::Zero());  // leader
+  for (const bool scaled : {false, true}) {
+    LeaderFlockingParams p;
+    p.scaled_timeouts = scaled;
+    KimHarness h(p, pos, Vec3(200, 0, 0));
+    int ready_at = -1;
+    for (int k = 0; k < 60 && ready_at < 0; ++k) {
+      h.round();
+      if (h.leader().tree_ready()) ready_at = h.step();
+    }
+    ASSERT_GT(ready_at, 0);
+    if (scaled) EXPECT_LE(ready_at, 20);
+    else EXPECT_GE(ready_at, 40);
+  }
+}
+
+// ---------------------------------------------------------------------------
+// Big swarms: scenario 1's world at N = 30 and 100, deployment cube grown at
+// constant density (docs/method-b.md "Big swarms"); N = 300 in
+// scripts/method_b_scale.sh.
+
+TEST(BigSwarm, ScenarioOneWorldAt30And100RobotsReachesTheGoal) {
+  for (const auto& [n, runs] : {std::pair{30, 40}, std::pair{100, 20}}) {
+    const double half_width = 5.0 * std::cbrt((n - 1) / 9.0);
+    const Scenario s = load_scenario_file(std::string(FLOCKSIM_SOURCE_DIR) + "/scenarios/kim2023/scenario1.yaml",
+                                          {parse_override("swarm.count=" + std::to_string(n)),
+                                           parse_override("swarm.deployment.follower_half_width=" +
+                                                          std::to_string(half_width)),
+                                           parse_override("leader_flocking.scaled_timeouts=on")});
+    const McSummary mc = run_batch(s, runs, 2026, 2);
+    EXPECT_GE(mc.successes, static_cast<int>(std::ceil(0.95 * runs))) << "N = " << n;
   }
 }
 

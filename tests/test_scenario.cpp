@@ -461,6 +461,42 @@ TEST(ScenarioErrors, OtherRanges) {
                 "must be >= 0");
 }
 
+TEST(Scenario, LeaderFlockingModeSetsEveryRuleAndSingleKeysOverrideIt) {
+  const std::string base = "swarm:\n  count: 4\nmission: {goal: [1, 2, 3]}\n";
+  const LeaderFlockingParams fs = load_scenario_text(base).model.leader_flocking;  // default: flocksim
+  EXPECT_EQ(fs.mode, LeaderFlockingMode::Flocksim);
+  EXPECT_TRUE(fs.parent_repair && fs.dead_reckoning && fs.adopt_leader && fs.command_relay && fs.circle_exit_behind &&
+              fs.scaled_timeouts && fs.cohere_when_leader_silent);
+  EXPECT_EQ(fs.rebuild_grace_steps, 0);
+  EXPECT_EQ(fs.leader_lost_steps, 10);
+  const LeaderFlockingParams paper =
+      load_scenario_text(base + "leader_flocking: {mode: paper}\n").model.leader_flocking;
+  EXPECT_EQ(paper.mode, LeaderFlockingMode::Paper);
+  EXPECT_FALSE(paper.parent_repair || paper.dead_reckoning || paper.adopt_leader || paper.command_relay ||
+               paper.circle_exit_behind || paper.scaled_timeouts || paper.cohere_when_leader_silent);
+  EXPECT_EQ(paper.rebuild_grace_steps, 1);
+  const LeaderFlockingParams mixed =
+      load_scenario_text(base +
+                         "leader_flocking: {mode: paper, parent_repair: 'on', leader_silent: cohere, "
+                         "rebuild_grace_steps: 4, leader_lost_steps: 25}\n")
+          .model.leader_flocking;
+  EXPECT_TRUE(mixed.parent_repair);
+  EXPECT_TRUE(mixed.cohere_when_leader_silent);
+  EXPECT_EQ(mixed.rebuild_grace_steps, 4);
+  EXPECT_EQ(mixed.leader_lost_steps, 25);
+  EXPECT_FALSE(mixed.dead_reckoning);  // the rest stays as the mode set it
+  const LeaderFlockingParams off =
+      load_scenario_text(base + "leader_flocking: {scaled_timeouts: 'off', command_relay: 'off'}\n").model.leader_flocking;
+  EXPECT_FALSE(off.scaled_timeouts);
+  EXPECT_FALSE(off.command_relay);
+  EXPECT_TRUE(off.parent_repair);
+  expect_single(base + "leader_flocking: {mode: kim}\n", "leader_flocking.mode", 4, "must be one of 'paper', 'flocksim'");
+  expect_single(base + "leader_flocking: {dead_reckoning: yes}\n", "leader_flocking.dead_reckoning", 4,
+                "must be one of 'off', 'on'");
+  expect_single(base + "leader_flocking: {leader_lost_steps: -1}\n", "leader_flocking.leader_lost_steps", 4,
+                "must be >= 0");
+}
+
 TEST(ScenarioErrors, LeaderRangeMustExceedFollowerRange) {
   expect_single(std::string(kMinimal) + "leader_flocking:\n  follower_range: 10\n  leader_range: 10\n",
                 "leader_flocking.leader_range", 7, "must be > follower_range = 10 (got 10)");
