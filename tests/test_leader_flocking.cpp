@@ -769,8 +769,8 @@ TEST(Modes, AdoptingTheSensedLeaderIsOffInPaperMode) {
 }
 
 TEST(Modes, ParentRepairIsOffInPaperMode) {
-  // Parent 1 (hops 1) is lost while building; neighbour 3 at hops 0... is the
-  // leader's child candidate: flocksim re-parents to 3, paper keeps 1.
+  // Parent 1 (hops 1) is no longer sensed while building; neighbour 3, a
+  // child of the leader (hops 1), is: flocksim re-parents to 3, paper keeps 1.
   RobotSpec spec;
   spec.id = 0;
   for (const auto mode : {LeaderFlockingMode::Paper, LeaderFlockingMode::Flocksim}) {
