@@ -877,6 +877,31 @@ TEST(Modes, ScaledTimeoutsStartAlgorithm2WhenTheTreeStopsGrowing) {
   }
 }
 
+TEST(Modes, ScaledTimeoutsRestartAStuckGatheringLongBefore20NPlus60) {
+  // Follower 4 is held 500 m away (a robot that can never arrive): the
+  // leader gathers forever. The depth-scaled gathering timeout starts a new
+  // epoch within about 70 steps; the N-scaled one only after 20N + 60 = 180.
+  std::vector<Vec3> pos = {Vec3(3, 0, 0), Vec3(0, 3, 0), Vec3(-3, 0, 0), Vec3(0, -3, 0), Vec3(500, 0, 0), Vec3::Zero()};
+  for (const bool scaled : {false, true}) {
+    LeaderFlockingParams p;
+    p.scaled_timeouts = scaled;
+    KimHarness h(p, pos, Vec3(200, 0, 0));
+    h.integrate = true;
+    int second_epoch_at = -1;
+    for (int k = 0; k < 150 && second_epoch_at < 0; ++k) {
+      h.round();
+      h.positions()[4] = Vec3(500, 0, 0);
+      if (h.leader().epoch() >= 2) second_epoch_at = h.step();
+    }
+    if (scaled) {
+      ASSERT_GT(second_epoch_at, 0);
+      EXPECT_LE(second_epoch_at, 80);
+    } else {
+      EXPECT_EQ(second_epoch_at, -1);
+    }
+  }
+}
+
 // ---------------------------------------------------------------------------
 // Big swarms: scenario 1's world at N = 30 and 100, deployment cube grown at
 // constant density (docs/method-b.md "Big swarms"); N = 300 in
