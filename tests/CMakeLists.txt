@@ -9,6 +9,7 @@ set(FLOCKSIM_TEST_SUITES
   test_sensing
   test_scenario
   test_leader_flocking
+  test_method_b_family
   test_sa_flocking
   test_simulation
   test_batch

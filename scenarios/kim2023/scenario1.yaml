@@ -38,3 +38,4 @@ leader_flocking:
   meeting_distance: 3.0   # Algorithm 2 "met" radius, m (S·dt)
   circling_speed: 3.0     # m/s (S_N)
   gather_end_factor: 1.0  # paper: gathering ends as soon as eq. (2) holds
+  mode: flocksim          # every addition on (docs/method-b.md "paper vs flocksim"); mode: paper is Kim as published
