@@ -3,6 +3,8 @@
 // be silently default on rank 0.
 #include "flocksim/run_codec.hpp"
 
+#include "../io/bytes.hpp"
+
 #include <cstdint>
 #include <cstring>
 #include <type_traits>
@@ -17,18 +19,8 @@ static_assert(sizeof(RunSummary) == 344, "RunSummary changed: update encode_run_
 
 namespace {
 
-template <class T>
-void put(std::string& out, T v) {
-  static_assert(std::is_trivially_copyable_v<T>);
-  char bytes[sizeof(T)];
-  std::memcpy(bytes, &v, sizeof(T));
-  out.append(bytes, sizeof(T));
-}
-
-void put_string(std::string& out, const std::string& s) {
-  put<std::uint64_t>(out, s.size());
-  out += s;
-}
+using bytes::put;
+using bytes::put_string;
 
 void put_doubles(std::string& out, const std::vector<double>& v) {
   put<std::uint64_t>(out, v.size());
@@ -40,28 +32,7 @@ void put_optional(std::string& out, const std::optional<double>& v) {
   put(out, v.value_or(0.0));
 }
 
-struct Reader {
-  std::string_view in;
-  std::size_t& pos;
-
-  void need(std::size_t n) const {
-    if (n > in.size() || pos > in.size() - n) throw std::runtime_error("truncated run summary");
-  }
-  template <class T>
-  T get() {
-    need(sizeof(T));
-    T v;
-    std::memcpy(&v, in.data() + pos, sizeof(T));
-    pos += sizeof(T);
-    return v;
-  }
-  std::string get_string() {
-    const auto n = get<std::uint64_t>();
-    need(n);
-    std::string s(in.substr(pos, n));
-    pos += n;
-    return s;
-  }
+struct Reader : bytes::Reader {
   std::vector<double> get_doubles() {
     const auto n = get<std::uint64_t>();
     // Never allocate more than the remaining bytes can hold.
@@ -113,7 +84,7 @@ void encode_run_summary(const RunSummary& r, std::string& out) {
 }
 
 RunSummary decode_run_summary(std::string_view in, std::size_t& pos) {
-  Reader rd{in, pos};
+  Reader rd{{in, pos, "run summary"}};
   RunSummary r;
   r.scenario = rd.get_string();
   r.seed = rd.get<std::uint64_t>();
@@ -145,6 +116,7 @@ RunSummary decode_run_summary(std::string_view in, std::size_t& pos) {
   r.spacing_error_final = rd.get<double>();
   r.polarisation_final = rd.get<double>();
   r.wall_time = rd.get<double>();
+  pos = rd.pos;
   return r;
 }
 

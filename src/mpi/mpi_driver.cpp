@@ -10,6 +10,8 @@
 // rank that dies takes the job down (mpirun kills the others) before any table.
 #include "mpi_driver.hpp"
 
+#include "../io/bytes.hpp"
+
 #include <fmt/format.h>
 #include <mpi.h>
 #include <signal.h>
@@ -57,35 +59,12 @@ double cpu_seconds() {
 
 // --- bytes ---------------------------------------------------------------------
 
-template <class T>
-void put(std::string& out, T v) {
-  char bytes[sizeof(T)];
-  std::memcpy(bytes, &v, sizeof(T));
-  out.append(bytes, sizeof(T));
-}
-void put_string(std::string& out, const std::string& s) {
-  put<std::uint64_t>(out, s.size());
-  out += s;
-}
+using bytes::put;
+using bytes::put_string;
 
-struct Reader {
-  const std::string& in;
-  std::size_t pos = 0;
-  template <class T>
-  T get() {
-    if (pos + sizeof(T) > in.size()) throw std::runtime_error("flocksim-mpi: truncated message");
-    T v;
-    std::memcpy(&v, in.data() + pos, sizeof(T));
-    pos += sizeof(T);
-    return v;
-  }
-  std::string get_string() {
-    const auto n = get<std::uint64_t>();
-    if (n > in.size() - pos) throw std::runtime_error("flocksim-mpi: truncated message");
-    std::string s = in.substr(pos, n);
-    pos += n;
-    return s;
-  }
+// A message reader: a truncated message is a broken job, not bad input.
+struct Reader : bytes::Reader {
+  explicit Reader(const std::string& in) : bytes::Reader{in, 0, "flocksim-mpi message"} {}
 };
 
 // --- messages --------------------------------------------------------------------
