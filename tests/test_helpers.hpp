@@ -30,6 +30,15 @@ inline std::filesystem::path fresh_dir(const std::string& name) {
   return dir;
 }
 
+/// Number of finished sweep cells (DIR/cells/*.json) in a sweep directory.
+inline std::size_t cell_files(const std::filesystem::path& dir) {
+  std::size_t n = 0;
+  std::error_code ec;
+  for (std::filesystem::directory_iterator it(dir / "cells", ec), end; !ec && it != end; it.increment(ec))
+    if (it->path().extension() == ".json") ++n;
+  return n;
+}
+
 struct CommandResult {
   int exit_code = -1;
   std::string output;  // stdout and stderr interleaved

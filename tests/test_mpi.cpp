@@ -17,6 +17,7 @@ namespace flocksim {
 namespace {
 
 namespace fs = std::filesystem;
+using test_util::cell_files;
 using test_util::read_file;
 using test_util::run_cli;
 using ::testing::HasSubstr;
@@ -61,14 +62,6 @@ nlohmann::json without_wall_times(nlohmann::json j) {
 }
 
 nlohmann::json json_of(const fs::path& path) { return nlohmann::json::parse(read_file(path.string())); }
-
-std::size_t cell_files(const fs::path& dir) {
-  std::size_t n = 0;
-  std::error_code ec;
-  for (fs::directory_iterator it(dir / "cells", ec), end; !ec && it != end; it.increment(ec))
-    if (it->path().extension() == ".json") ++n;
-  return n;
-}
 
 // Six cells of 10 to 40 robots (costs differ severalfold), three runs each.
 std::string sweep_args(const fs::path& out, int threads) {

@@ -30,6 +30,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+using test_util::cell_files;
 using test_util::read_file;
 using test_util::run_cli;
 
@@ -53,14 +54,6 @@ std::string without_last_column(const std::string& csv) {
   std::string out;
   for (const std::string& line : lines_of(csv)) out += line.substr(0, line.rfind(',')) + "\n";
   return out;
-}
-
-std::size_t cell_files(const fs::path& dir) {
-  std::size_t n = 0;
-  std::error_code ec;
-  for (fs::directory_iterator it(dir / "cells", ec), end; !ec && it != end; it.increment(ec))
-    if (it->path().extension() == ".json") ++n;
-  return n;
 }
 
 // A small sweep of Kim's scenario 2, short enough to run many times.
