@@ -85,3 +85,9 @@ add_test(NAME browser_viewer_tests COMMAND ${FLOCKSIM_BASH} ${PROJECT_SOURCE_DIR
 set_tests_properties(browser_viewer_tests PROPERTIES
   ENVIRONMENT "FLOCKSIM_CLI=$<TARGET_FILE:flocksim_cli>"
   RUN_SERIAL TRUE TIMEOUT 900 LABELS browser)
+
+# Golden summaries: every shipped non-soak scenario, seeds 1-5, must reproduce
+# tests/data/golden/ exactly (scripts/golden_check.sh; ~3 s in Release).
+add_test(NAME test_golden
+  COMMAND ${FLOCKSIM_BASH} ${PROJECT_SOURCE_DIR}/scripts/golden_check.sh check --quick --bin $<TARGET_FILE:flocksim_cli>)
+set_tests_properties(test_golden PROPERTIES TIMEOUT 300 LABELS golden)
