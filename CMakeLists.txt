@@ -49,6 +49,10 @@ add_custom_command(
 add_library(flocksim
   src/core/rng.cpp
   src/world/world.cpp
+  src/world/shapes/sphere.cpp
+  src/world/shapes/box.cpp
+  src/world/shapes/circle.cpp
+  src/world/shapes/convex_polygon.cpp
   src/core/spatial_grid.cpp
   src/sensing/sensing.cpp
   src/sensing/medium.cpp

@@ -63,8 +63,8 @@ TEST(MethodAScenario, DefaultsAreTheAmigoBotAndTable1) {
     EXPECT_TRUE(r.use_sonar_ring);
     EXPECT_EQ(r.sonar_ring.bearings_rad.size(), 8u);
   }
-  EXPECT_EQ(m.world.circles().size(), 1u);
-  EXPECT_EQ(m.world.polygons().size(), 3u);
+  EXPECT_EQ(m.world.shapes_of<Circle>().size(), 1u);
+  EXPECT_EQ(m.world.shapes_of<ConvexPolygon>().size(), 3u);
   EXPECT_EQ(m.sa_flocking.search.t0, 100.0);
   EXPECT_EQ(m.sa_flocking.search.iterations, 20);
   EXPECT_EQ(m.sa_flocking.search.proposal, SaParams::Proposal::Symmetric);

@@ -76,10 +76,10 @@ TEST(Overrides, TopLevelKeyAndFlowSequenceValue) {
 
 TEST(Overrides, SequenceIndexSetsThatItemOnly) {
   const Scenario s = load({{"world.obstacles[1].sphere.radius", "3"}});
-  ASSERT_EQ(s.model.world.spheres().size(), 2u);
-  EXPECT_DOUBLE_EQ(s.model.world.spheres()[0].radius, 18.0);
-  EXPECT_DOUBLE_EQ(s.model.world.spheres()[1].radius, 3.0);
-  EXPECT_EQ(s.model.world.spheres()[1].center, Vec3(150, 160, 145));
+  ASSERT_EQ(s.model.world.shapes_of<Sphere>().size(), 2u);
+  EXPECT_DOUBLE_EQ(s.model.world.shapes_of<Sphere>()[0].radius, 18.0);
+  EXPECT_DOUBLE_EQ(s.model.world.shapes_of<Sphere>()[1].radius, 3.0);
+  EXPECT_EQ(s.model.world.shapes_of<Sphere>()[1].center, Vec3(150, 160, 145));
 }
 
 TEST(Overrides, MissingSectionsAndKeysAreCreated) {
@@ -209,7 +209,7 @@ TEST(EffectiveScenario, LoadsToTheOverriddenScenarioOnItsOwn) {
   EXPECT_EQ(copy.seed, direct.seed);
   ASSERT_TRUE(copy.model.mission.goal);
   EXPECT_EQ(*copy.model.mission.goal, Vec3(10, 0, 0));
-  EXPECT_DOUBLE_EQ(copy.model.world.spheres()[0].radius, 4.0);
+  EXPECT_DOUBLE_EQ(copy.model.world.shapes_of<Sphere>()[0].radius, 4.0);
   EXPECT_DOUBLE_EQ(copy.model.process_noise_sigma, direct.model.process_noise_sigma);
 }
 

@@ -218,14 +218,14 @@ leader_flocking:
   EXPECT_DOUBLE_EQ(m.dt, 0.5);
   EXPECT_EQ(m.max_steps, 777);
 
-  ASSERT_EQ(m.world.spheres().size(), 2u);
-  ASSERT_EQ(m.world.boxes().size(), 1u);
-  EXPECT_TRUE(m.world.spheres()[0].center.isApprox(Vec3(100, 100, 100)));
-  EXPECT_DOUBLE_EQ(m.world.spheres()[0].radius, 25);
-  EXPECT_TRUE(m.world.spheres()[1].center.isApprox(Vec3(-100, 0, 0)));
-  EXPECT_DOUBLE_EQ(m.world.spheres()[1].radius, 2.5);
-  EXPECT_TRUE(m.world.boxes()[0].min_corner.isApprox(Vec3(50, -10, 0)));
-  EXPECT_TRUE(m.world.boxes()[0].max_corner.isApprox(Vec3(60, 10, 5.5)));
+  ASSERT_EQ(m.world.shapes_of<Sphere>().size(), 2u);
+  ASSERT_EQ(m.world.shapes_of<Box>().size(), 1u);
+  EXPECT_TRUE(m.world.shapes_of<Sphere>()[0].center.isApprox(Vec3(100, 100, 100)));
+  EXPECT_DOUBLE_EQ(m.world.shapes_of<Sphere>()[0].radius, 25);
+  EXPECT_TRUE(m.world.shapes_of<Sphere>()[1].center.isApprox(Vec3(-100, 0, 0)));
+  EXPECT_DOUBLE_EQ(m.world.shapes_of<Sphere>()[1].radius, 2.5);
+  EXPECT_TRUE(m.world.shapes_of<Box>()[0].min_corner.isApprox(Vec3(50, -10, 0)));
+  EXPECT_TRUE(m.world.shapes_of<Box>()[0].max_corner.isApprox(Vec3(60, 10, 5.5)));
 
   ASSERT_EQ(m.robots.size(), 3u);
   EXPECT_DOUBLE_EQ(m.robots[0].max_speed, 2.5);

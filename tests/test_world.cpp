@@ -2,6 +2,9 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string>
+#include <variant>
+#include <vector>
 
 #include "flocksim/world.hpp"
 
@@ -101,6 +104,34 @@ TEST(World, ObstacleIndexSpheresThenBoxes) {
   EXPECT_EQ(b.obstacle, 1);
   EXPECT_THROW(w.closest_on(2, Vec3(0, 0, 0)), std::out_of_range);
   EXPECT_THROW(w.closest_on(-1, Vec3(0, 0, 0)), std::out_of_range);
+}
+
+// The single obstacle list keeps the caller's order (any mix of kinds), the
+// four-list constructor builds spheres, boxes, circles, polygons, and a bad
+// obstacle is named by its kind and its number among that kind.
+TEST(World, ObstacleListKeepsOrderAndNamesBadShapePerKind) {
+  const World mixed(std::vector<Obstacle>{Circle{Eigen::Vector2d(0, 0), 1.0}, Sphere{Vec3(10, 0, 0), 2.0},
+                                          Box{Vec3(20, 0, 0), Vec3(21, 1, 1)}, Sphere{Vec3(30, 0, 0), 1.0}});
+  ASSERT_EQ(mixed.obstacle_count(), 4);
+  EXPECT_TRUE(std::holds_alternative<Circle>(mixed.obstacles()[0]));
+  EXPECT_EQ(mixed.closest(Vec3(10, 0, 3)).obstacle, 1);
+  EXPECT_EQ(mixed.closest(Vec3(31.5, 0, 0)).obstacle, 3);
+  ASSERT_EQ(mixed.shapes_of<Sphere>().size(), 2u);
+  EXPECT_DOUBLE_EQ(mixed.shapes_of<Sphere>()[1].center.x(), 30.0);
+
+  const World four({Sphere{Vec3(0, 0, 0), 1.0}}, {Box{Vec3(5, 5, 5), Vec3(6, 6, 6)}},
+                   {Circle{Eigen::Vector2d(-9, 0), 1.0}});
+  EXPECT_TRUE(std::holds_alternative<Sphere>(four.obstacles()[0]));
+  EXPECT_TRUE(std::holds_alternative<Box>(four.obstacles()[1]));
+  EXPECT_TRUE(std::holds_alternative<Circle>(four.obstacles()[2]));
+
+  try {
+    const World bad(std::vector<Obstacle>{Box{}, Sphere{Vec3(0, 0, 0), 1.0}, Sphere{Vec3(0, 0, 0), -1.0}});
+    (void)bad;
+    FAIL() << "negative radius accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("sphere 1: ", 0), 0u) << e.what();
+  }
 }
 
 TEST(World, ClosestOverAllObstacles) {

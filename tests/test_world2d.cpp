@@ -281,7 +281,7 @@ TEST(World2dShapes, ClockwiseInputIsNormalised) {
 
   // The World constructor normalises too, so its queries see a proper solid.
   const World w({}, {}, {}, {ConvexPolygon{cw}});
-  EXPECT_GT(signed_area2(w.polygons()[0].vertices), 0.0);
+  EXPECT_GT(signed_area2(w.shapes_of<ConvexPolygon>()[0].vertices), 0.0);
   EXPECT_TRUE(w.inside(Vec3(1, 0.5, 0)));
   EXPECT_NEAR(w.clearance(Vec3(1, 0.5, 0)), -0.5, kTol);
   EXPECT_NEAR(w.clearance(Vec3(1, 3, 0)), 2.0, kTol);
@@ -352,8 +352,8 @@ TEST(World2d, ObstacleIndexOrderSpheresBoxesCirclesPolygons) {
   const World w({Sphere{Vec3(100, 0, 0), 1.0}}, {Box{Vec3(-50, -1, -1), Vec3(-48, 1, 1)}}, {Circle{V2(0, 20), 2.0}},
                 {rectangle(V2(0, -30), 2, 2, 0)});
   EXPECT_EQ(w.obstacle_count(), 4);
-  ASSERT_EQ(w.circles().size(), 1u);
-  ASSERT_EQ(w.polygons().size(), 1u);
+  ASSERT_EQ(w.shapes_of<Circle>().size(), 1u);
+  ASSERT_EQ(w.shapes_of<ConvexPolygon>().size(), 1u);
   EXPECT_EQ(w.closest(Vec3(97, 0, 0)).obstacle, 0);
   EXPECT_EQ(w.closest(Vec3(-45, 0, 0)).obstacle, 1);
   const BoundaryPoint c = w.closest(Vec3(0, 15, 9));
@@ -378,8 +378,8 @@ TEST(World2d, ObstacleIndexOrderSpheresBoxesCirclesPolygons) {
 
 TEST(World2d, TwoArgumentConstructorHasNo2dObstacles) {
   const World w({Sphere{Vec3(0, 0, 0), 1.0}}, {});
-  EXPECT_TRUE(w.circles().empty());
-  EXPECT_TRUE(w.polygons().empty());
+  EXPECT_TRUE(w.shapes_of<Circle>().empty());
+  EXPECT_TRUE(w.shapes_of<ConvexPolygon>().empty());
   EXPECT_EQ(w.obstacle_count(), 1);
 }
 

@@ -1,4 +1,4 @@
-// Static obstacle geometry and the geometric queries sensing and metrics need.
+// The obstacle list and the geometric queries sensing and metrics need.
 //
 // 3D obstacles (spheres, boxes) and 2D obstacles (circles, convex polygons in
 // the xy-plane) share one World: a 2D obstacle is an infinitely tall prism, so
@@ -6,84 +6,41 @@
 // method runs in the same engine by keeping its robots at z = 0.
 #pragma once
 
+#include <variant>
 #include <vector>
 
 #include "flocksim/core.hpp"
+#include "flocksim/shapes.hpp"
 
 namespace flocksim {
 
-/// Solid sphere obstacle.
-struct Sphere {
-  Vec3 center{0, 0, 0};  ///< centre, m
-  double radius = 1.0;   ///< radius, m, > 0
-};
-
-/// Solid axis-aligned box obstacle.
-struct Box {
-  Vec3 min_corner{0, 0, 0};  ///< lower corner, m
-  Vec3 max_corner{1, 1, 1};  ///< upper corner, m, > min_corner on every axis
-};
-
-/// Solid disc in the xy-plane: an infinitely tall circular cylinder in 3D.
-struct Circle {
-  Eigen::Vector2d center{0, 0};  ///< centre (x, y), m
-  double radius = 1.0;           ///< radius, m, > 0
-};
-
-/// Solid convex polygon in the xy-plane: an infinitely tall prism in 3D.
-/// Inside a World its vertices are counter-clockwise (make_convex_polygon).
-struct ConvexPolygon {
-  std::vector<Eigen::Vector2d> vertices;  ///< corners (x, y), m, in boundary order
-};
-
-/// Validated copy of `vertices` as a counter-clockwise convex polygon: a
-/// clockwise input is reversed; throws std::invalid_argument (saying why) for
-/// fewer than 3 vertices, a non-finite coordinate, a repeated consecutive vertex
-/// (also a closing copy of the first), zero area (all collinear), a reflex
-/// corner, or a boundary that winds more than once. Collinear vertices on an
-/// edge are accepted.
-ConvexPolygon make_convex_polygon(std::vector<Eigen::Vector2d> vertices);
-
-/// Regular polygon with `sides` ≥ 3 corners on the circle of `circumradius` (m,
-/// > 0) about `center` (m); vertex 0 is at angle `rotation_rad` (rad) from +x,
-/// the rest follow counter-clockwise. A square has 4 sides (axis-aligned at
-/// rotation π/4), a hexagon 6, a triangle 3. Throws std::invalid_argument on bad input.
-ConvexPolygon regular_polygon(const Eigen::Vector2d& center, double circumradius, int sides, double rotation_rad);
-
-/// Rectangle of `width` × `height` (m, > 0, along its own x and y axes) centred
-/// at `center` (m) and turned by `rotation_rad` (rad, counter-clockwise), as a
-/// counter-clockwise polygon. Throws std::invalid_argument on bad input.
-ConvexPolygon rectangle(const Eigen::Vector2d& center, double width, double height, double rotation_rad);
-
-/// Result of a closest-boundary-point query.
-struct BoundaryPoint {
-  Vec3 point{0, 0, 0};          ///< closest point on the obstacle boundary, m
-  double distance = kInfinity;  ///< signed distance query→boundary, m (< 0 inside)
-  int obstacle = -1;            ///< obstacle index (spheres, boxes, circles, polygons), -1 if none
-};
-
-/// The static environment: solid obstacles, 3D and 2D-prism. Immutable during a run.
-/// Obstacle indices run over spheres, then boxes, then circles, then polygons.
+/// The static environment: one list of solid obstacles, 3D and 2D-prism
+/// (shapes.hpp). Immutable during a run; obstacle indices are positions in obstacles().
 class World {
  public:
   World() = default;
-  /// Validates every obstacle (std::invalid_argument naming the bad one) and
-  /// stores polygons counter-clockwise (make_convex_polygon).
+  /// Validates every obstacle (std::invalid_argument naming the bad one, e.g.
+  /// "polygon 1: ...", counting per shape kind) and stores polygons
+  /// counter-clockwise (make_convex_polygon).
+  explicit World(std::vector<Obstacle> obstacles);
+  /// Convenience: the list spheres, then boxes, then circles, then polygons
+  /// (the order the scenario loader uses), validated as above.
   World(std::vector<Sphere> spheres, std::vector<Box> boxes, std::vector<Circle> circles = {},
         std::vector<ConvexPolygon> polygons = {});
 
-  /// The spheres, indices 0 .. spheres().size() − 1.
-  const std::vector<Sphere>& spheres() const { return spheres_; }
-  /// The boxes, indices following the spheres.
-  const std::vector<Box>& boxes() const { return boxes_; }
-  /// The circles (2D), indices following the boxes.
-  const std::vector<Circle>& circles() const { return circles_; }
-  /// The convex polygons (2D, counter-clockwise), indices following the circles.
-  const std::vector<ConvexPolygon>& polygons() const { return polygons_; }
-  /// Number of obstacles (spheres + boxes + circles + polygons).
-  int obstacle_count() const {
-    return static_cast<int>(spheres_.size() + boxes_.size() + circles_.size() + polygons_.size());
+  /// Every obstacle, index i = obstacles()[i].
+  const std::vector<Obstacle>& obstacles() const { return obstacles_; }
+  /// Copies of the obstacles of one kind, in index order (for inspection and tests).
+  template <class Shape>
+  std::vector<Shape> shapes_of() const {
+    std::vector<Shape> out;
+    for (const Obstacle& o : obstacles_) {
+      if (const Shape* s = std::get_if<Shape>(&o)) out.push_back(*s);
+    }
+    return out;
   }
+  /// Number of obstacles.
+  int obstacle_count() const { return static_cast<int>(obstacles_.size()); }
 
   /// Closest boundary point of obstacle `index` to p, with signed distance, m;
   /// for a circle or polygon it is measured in the xy-plane and the point has p's z.
@@ -108,13 +65,7 @@ class World {
   double ray_cast(const Vec3& origin, const Vec3& direction_unit, double max_range) const;
 
  private:
-  std::vector<Sphere> spheres_;
-  std::vector<Box> boxes_;
-  std::vector<Circle> circles_;
-  std::vector<ConvexPolygon> polygons_;
+  std::vector<Obstacle> obstacles_;
 };
-
-/// Shortest distance from point p to the closed segment a–b, m.
-double point_segment_distance(const Vec3& p, const Vec3& a, const Vec3& b);
 
 }  // namespace flocksim
