@@ -18,6 +18,10 @@ struct NeighbourReading {
   int id = -1;
   Vec3 relative_position{0, 0, 0};  ///< neighbour − self, m
   double distance = 0.0;            ///< ‖relative_position‖, m
+  /// Neighbour's velocity (world-aligned axes), m/s, as a tracking sensor reports it
+  /// (range-rate and bearing-rate): the velocity it moved with last step, process
+  /// noise excluded. The baselines need it (BASELINES.md C.1–C.4); the papers' methods ignore it.
+  Vec3 velocity{0, 0, 0};
 };
 
 /// Everything a robot's controller may know at one step: nothing else.

@@ -15,9 +15,11 @@
 namespace flocksim {
 
 /// Robots j ≠ i with ‖p_j − p_i‖ < range and a clear line of sight (SPEC B.2),
-/// as relative readings in ascending id order. `grid` must index `positions`.
+/// as relative readings in ascending id order. `grid` must index `positions`;
+/// `velocities` (m/s, same indexing), if given, fills NeighbourReading::velocity.
 void sense_neighbours(int i, double range, const std::vector<Vec3>& positions, const World& world,
-                      const SpatialGrid& grid, std::vector<int>& scratch, std::vector<NeighbourReading>& out);
+                      const SpatialGrid& grid, std::vector<int>& scratch, std::vector<NeighbourReading>& out,
+                      const std::vector<Vec3>* velocities = nullptr);
 
 /// Active sonar: the closest boundary point of every obstacle within `range`,
 /// relative to `position`, nearest first (so out[0] is C_No − u_N). This is also

@@ -9,7 +9,8 @@
 namespace flocksim {
 
 void sense_neighbours(int i, double range, const std::vector<Vec3>& positions, const World& world,
-                      const SpatialGrid& grid, std::vector<int>& scratch, std::vector<NeighbourReading>& out) {
+                      const SpatialGrid& grid, std::vector<int>& scratch, std::vector<NeighbourReading>& out,
+                      const std::vector<Vec3>* velocities) {
   out.clear();
   scratch.clear();
   const Vec3& self = positions[static_cast<std::size_t>(i)];
@@ -24,6 +25,7 @@ void sense_neighbours(int i, double range, const std::vector<Vec3>& positions, c
     r.id = j;
     r.relative_position = world.offset(self, other);
     r.distance = r.relative_position.norm();
+    if (velocities) r.velocity = (*velocities)[static_cast<std::size_t>(j)];
     out.push_back(r);
   }
 }

@@ -148,7 +148,7 @@ void Simulation::sense(int i, Observation& obs) const {
   obs.velocity = spec.kinematics == Kinematics::DoubleIntegrator || spec.kinematics == Kinematics::ConstantSpeed
                      ? std::optional<Vec3>(velocities_[i])
                      : std::nullopt;
-  sense_neighbours(i, spec.sensing_range, positions_, model_.world, grid_, scratch_, obs.neighbours);
+  sense_neighbours(i, spec.sensing_range, positions_, model_.world, grid_, scratch_, obs.neighbours, &velocities_);
   if (!active_cuts_.empty())
     std::erase_if(obs.neighbours, [&](const NeighbourReading& r) { return cut(i, r.id); });
   if (spec.use_sonar_ring && spec.sonar_ring.see_robots)
