@@ -28,6 +28,9 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
+# Threads inside one simulation (Simulation::set_threads, `run --threads`):
+# OpenMP ships with both compilers; without it a step runs on one thread.
+find_package(OpenMP COMPONENTS CXX)
 # Header-only sparse eigen-solver for λ₂ of large swarms (src/metrics/connectivity.cpp).
 find_package(Spectra REQUIRED)
 # trajectory.h5 (src/io/trajectory_hdf5.cpp), through the HDF5 C API (Debian: libhdf5-dev).
@@ -151,7 +154,11 @@ target_include_directories(flocksim PUBLIC
   $<INSTALL_INTERFACE:include/flocksim>)
 target_link_libraries(flocksim
   PUBLIC Eigen3::Eigen
-  PRIVATE yaml-cpp nlohmann_json::nlohmann_json fmt::fmt Threads::Threads Spectra::Spectra HDF5::HDF5)
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json fmt::fmt Threads::Threads Spectra::Spectra HDF5::HDF5
+          $<$<BOOL:${OpenMP_CXX_FOUND}>:OpenMP::OpenMP_CXX>)
+if(OpenMP_CXX_FOUND)
+  target_compile_definitions(flocksim PRIVATE FLOCKSIM_HAVE_OPENMP)
+endif()
 # Designated initialisers that leave defaulted members out (ParamDoc, FigureInfo)
 # are the idiom here; GCC 12's -Wextra still reports them (fixed in GCC 13). GCC
 # 12's -Wrestrict reports std::string concatenation inside libstdc++ (GCC PR 105329).

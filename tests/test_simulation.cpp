@@ -250,3 +250,55 @@ TEST(Registry, EveryControllerHasDescriptionAndStatusColumns) {
   }
   EXPECT_EQ(find_method("no_such_controller"), nullptr);
 }
+
+// Threads inside one simulation (Simulation::set_threads) must not change a
+// single bit: every robot's sensing, decision and integration depends only on
+// the step's snapshot and on its own RNG streams. Checked on every method's
+// example and on the two soaks (every fault at once) with more robots.
+void expect_thread_count_invariant(const Scenario& s, int steps) {
+  std::vector<std::vector<Vec3>> reference;
+  RunMetrics reference_metrics;
+  for (int threads : {1, 2, 3}) {
+    Simulation sim(s.model, 5);
+    sim.set_threads(threads);
+    std::vector<std::vector<Vec3>> seen;
+    for (int k = 0; k < steps && !sim.finished(); ++k) {
+      sim.step();
+      seen.push_back(sim.positions());
+    }
+    if (threads == 1) {
+      reference = seen;
+      reference_metrics = sim.metrics();
+      continue;
+    }
+    ASSERT_EQ(seen.size(), reference.size()) << threads << " threads";
+    for (std::size_t k = 0; k < seen.size(); ++k)
+      for (std::size_t i = 0; i < seen[k].size(); ++i)
+        ASSERT_EQ(seen[k][i], reference[k][i]) << threads << " threads, step " << k + 1 << ", robot " << i;
+    EXPECT_EQ(sim.metrics().robot_contacts, reference_metrics.robot_contacts);
+    EXPECT_EQ(sim.metrics().min_clearance, reference_metrics.min_clearance);
+    EXPECT_EQ(sim.metrics().min_interrobot, reference_metrics.min_interrobot);
+  }
+}
+
+TEST_P(ControllerContract, ThreadCountDoesNotChangeTheRun) {
+  const MethodInfo* info = find_method(GetParam());
+  ASSERT_NE(info, nullptr);
+  expect_thread_count_invariant(example_of(*info), 120);
+}
+
+TEST(Simulation, ThreadCountDoesNotChangeSoaksWithEveryFault) {
+  // Method A's soak lists its positions: 24 on a 6 × 4 lattice, 1 m apart, left of the obstacles.
+  std::string lattice = "swarm.deployment.positions=[";
+  for (int k = 0; k < 24; ++k) lattice += (k ? ",[" : "[") + std::to_string(k % 6 - 9) + "," + std::to_string(k / 6) + "]";
+  lattice += "]";
+  const std::vector<std::pair<const char*, std::vector<ScenarioOverride>>> soaks = {
+      {"scenarios/stress/soak-method-b.yaml", {parse_override("swarm.count=24")}},
+      {"scenarios/stress/soak-method-a.yaml", {parse_override("swarm.count=24"), parse_override(lattice)}}};
+  for (const auto& [soak, overrides] : soaks) {
+    SCOPED_TRACE(soak);
+    const Scenario s = load_scenario_file(test_util::source_path(soak), overrides);
+    ASSERT_EQ(s.model.robots.size(), 24u);
+    expect_thread_count_invariant(s, 150);
+  }
+}

@@ -249,7 +249,7 @@ int cmd_view(const std::string& dir, const std::string& out, std::optional<long 
 
 int cmd_run(const std::string& path, const std::vector<ScenarioOverride>& overrides,
             std::optional<std::uint64_t> seed_opt, std::string out, bool plot, const std::string& format_name,
-            int log_every, bool gzip) {
+            int log_every, bool gzip, int threads) {
   // CLI11 has checked both; a library caller's bad value is still refused here.
   if (log_every < 1) throw BadArgument(fmt::format("--log-every {}: must be an integer >= 1", log_every));
   TrajectoryFormat format;
@@ -271,7 +271,7 @@ int cmd_run(const std::string& path, const std::vector<ScenarioOverride>& overri
   format = resolve_trajectory_format(format, scenario.model.robots.size(), scenario.model.max_steps, log_every);
   const std::unique_ptr<TrajectoryWriter> log =
       make_trajectory_writer(format, out, log_every, scenario.model.max_steps, gzip ? 1 : 0);
-  const RunSummary s = run_once(scenario, seed, log.get());
+  const RunSummary s = run_once(scenario, seed, log.get(), {}, threads);
   log->commit();
   // A rerun into the same directory in the other format: readers prefer trajectory.h5, so a stale one must go.
   std::error_code stale;
@@ -543,6 +543,9 @@ int main(int argc, char** argv) {
   run->add_option("--log-every", log_every, "Log step 0, every K-th step and the final step")
       ->check(CLI::Range(1, 1000000000))
       ->capture_default_str();
+  run->add_option("--threads", threads,
+                  "Threads sharing each step (default: all cores; results are bit-identical for any count)")
+      ->check(CLI::Range(1, 1024));
   bool run_gzip = false;
   run->add_flag("--gzip", run_gzip, "Compress trajectory.h5 (gzip level 1: ~3x smaller, several times slower to write)");
 
@@ -650,11 +653,11 @@ int main(int argc, char** argv) {
 
 #ifdef FLOCKSIM_MPI
   // Without --threads each rank takes its share of its node's cores (mpi::default_threads).
-  if (!mc->count("--threads") && !sweep->count("--threads")) threads = 0;
+  if (!mc->count("--threads") && !sweep->count("--threads") && !run->count("--threads")) threads = 0;
 #endif
   try {
     if (*run) return cmd_run(scenario_path, parse_overrides(sets), seed, out_dir, plot_after, run_format, log_every,
-                             run_gzip);
+                             run_gzip, std::max(1, threads));
     if (*mc) return cmd_mc(scenario_path, parse_overrides(sets), runs, seed, threads, out_dir, plot_after);
     if (*sweep)
       return cmd_sweep(scenario_path, parse_overrides(sets), sweep_params, runs, seed, threads, out_dir, force);

@@ -54,8 +54,9 @@ struct RunSummary {
 
 /// Runs one simulation of `scenario` with `seed`; logs every step to `log` if
 /// given and calls `on_step` (if set) on the initial state and after every step.
+/// `threads` share each step (Simulation::set_threads); the result does not depend on it.
 RunSummary run_once(const Scenario& scenario, std::uint64_t seed, TrajectoryWriter* log = nullptr,
-                    const std::function<void(const Simulation&)>& on_step = {});
+                    const std::function<void(const Simulation&)>& on_step = {}, int threads = 1);
 
 /// Seed of run `index` of a batch seeded `seed` (what per_run reports).
 std::uint64_t batch_run_seed(std::uint64_t seed, int index);

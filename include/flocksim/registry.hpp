@@ -69,6 +69,9 @@ struct MethodInfo {
   std::vector<std::string> status_columns;  ///< per-robot log columns written by Controller::status
   /// True if a robot–robot body contact fails the run (and, with `contact: end_run`, ends it).
   bool robot_contact_fails = false;
+  /// True if the robots' controllers may decide concurrently (they share no
+  /// mutable state); false e.g. for controllers written in Python (the GIL).
+  bool concurrent_decide = true;
   std::vector<std::string> modes;  ///< values of `<name>.mode`, the default first; empty: no mode key
   /// The parameters of `mode` (an index into `modes`, 0 without modes): the defaults every key starts from.
   std::function<AnyParams(int mode)> defaults;

@@ -76,6 +76,10 @@ class Simulation {
   bool disabled(int i) const { return disabled_[static_cast<std::size_t>(i)] != 0; }
   /// Number of messages delivered so far.
   long long messages_delivered() const;
+  /// Threads that share the work of one step (sensing, deciding, integrating);
+  /// results are bit-identical for any count. Default 1 (batches run whole runs in parallel instead).
+  void set_threads(int threads) { threads_ = threads < 1 ? 1 : threads; }
+  int threads() const { return threads_; }
 
  private:
   void init(std::vector<Vec3> initial_positions);
@@ -109,6 +113,8 @@ class Simulation {
   std::vector<bool> in_contact_;
   std::vector<std::pair<int, int>> pair_contacts_;  // robot pairs in contact after the last step, sorted
   bool robot_contact_fails_ = false;  // the controller's success rule counts robot–robot contacts
+  bool concurrent_decide_ = true;     // MethodInfo::concurrent_decide
+  int threads_ = 1;
   RunMetrics metrics_;
   // Scratch buffers reused every step to keep the hot path allocation-free.
   std::vector<Observation> observations_;

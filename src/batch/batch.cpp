@@ -45,9 +45,10 @@ void fill_follower_cohesion(const Simulation& sim, RunSummary& s) {
 }  // namespace
 
 RunSummary run_once(const Scenario& scenario, std::uint64_t seed, TrajectoryWriter* log,
-                    const std::function<void(const Simulation&)>& on_step) {
+                    const std::function<void(const Simulation&)>& on_step, int threads) {
   const auto t0 = std::chrono::steady_clock::now();
   Simulation sim(scenario.model, seed, draw_deployment(scenario, seed));
+  sim.set_threads(threads);
   const MethodInfo& method = method_of(scenario.model);
   // The method's own figures and every registered metric's, measured by their
   // probes on the true state.

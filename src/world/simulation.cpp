@@ -10,6 +10,7 @@
 #include "flocksim/errors.hpp"
 #include "flocksim/sensing.hpp"
 #include "flocksim/unicycle.hpp"
+#include "world/parallel_for.hpp"
 
 namespace flocksim {
 
@@ -70,6 +71,7 @@ void Simulation::init(std::vector<Vec3> initial_positions) {
   }
   status_columns_ = info->status_columns;
   robot_contact_fails_ = info->robot_contact_fails;
+  concurrent_decide_ = info->concurrent_decide;
   status_.assign(static_cast<std::size_t>(n) * status_columns_.size(), 0.0);
   in_contact_.assign(n, false);
   pair_contacts_.clear();
@@ -148,7 +150,8 @@ void Simulation::sense(int i, Observation& obs) const {
   obs.velocity = spec.kinematics == Kinematics::DoubleIntegrator || spec.kinematics == Kinematics::ConstantSpeed
                      ? std::optional<Vec3>(velocities_[i])
                      : std::nullopt;
-  sense_neighbours(i, spec.sensing_range, positions_, model_.world, grid_, scratch_, obs.neighbours, &velocities_);
+  thread_local std::vector<int> scratch;  // sense() runs on several threads at once
+  sense_neighbours(i, spec.sensing_range, positions_, model_.world, grid_, scratch, obs.neighbours, &velocities_);
   if (!active_cuts_.empty())
     std::erase_if(obs.neighbours, [&](const NeighbourReading& r) { return cut(i, r.id); });
   if (spec.use_sonar_ring && spec.sonar_ring.see_robots)
@@ -204,16 +207,21 @@ void Simulation::step() {
   // 1. Deliver what is due now, then sense: every observation is taken from
   //    the same snapshot of positions (grid_ indexes positions_). A disabled
   //    robot senses, decides and sends nothing.
+  //    Each robot's sensing reads the snapshot and writes only its own
+  //    observation (and its own sensor RNG), so threads change nothing.
   medium_->deliver(step_);
-  for (int i = 0; i < n; ++i) {
-    if (disabled_[static_cast<std::size_t>(i)]) continue;
+  parallel_for(n, threads_, [&](int i) {
+    if (disabled_[static_cast<std::size_t>(i)]) return;
     sense(i, observations_[i]);
     add_sensor_noise(i, observations_[i]);
-  }
+  });
 
-  // 2. Decide: all controllers from the same snapshot, in id order.
-  for (int i = 0; i < n; ++i)
+  // 2. Decide: all controllers from the same snapshot. A controller holds only
+  //    its own memory, so they may run concurrently unless the method says not
+  //    (MethodInfo::concurrent_decide).
+  parallel_for(n, concurrent_decide_ ? threads_ : 1, [&](int i) {
     decisions_[i] = disabled_[static_cast<std::size_t>(i)] ? Decision{} : controllers_[i]->decide(observations_[i]);
+  });
 
   // 3. Messages enter the medium now (range and line of sight at send time)
   //    and are read at step k + 1 + delay.
@@ -222,9 +230,10 @@ void Simulation::step() {
 
   // 4. Integrate u(k+1) = u(k) + dt·s·c + n, n ~ N(0, σ²I) (eqs. 1, 25), plus
   //    dt times the drift field at u(k). A disabled robot only drifts.
+  //    Per robot (its own noise RNG), so this too may be spread over threads.
   const double sigma = model_.process_noise_sigma;
   const bool drift = model_.faults.has_drift();
-  for (int i = 0; i < n; ++i) {
+  parallel_for(n, concurrent_decide_ ? threads_ : 1, [&](int i) {
     const RobotSpec& spec = model_.robots[i];
     const Command& cmd = decisions_[i].command;
     const bool planar = spec.kinematics == Kinematics::Unicycle || spec.planar;
@@ -234,7 +243,7 @@ void Simulation::step() {
       positions_[i] += carried;
       velocities_[i] = Vec3::Zero();
       speeds_[i] = 0.0;
-      continue;
+      return;
     }
     Vec3 noise = carried;
     if (sigma > 0.0) {
@@ -291,7 +300,7 @@ void Simulation::step() {
       positions_[i] += model_.dt * v + noise;
     }
     controllers_[i]->status(std::span<double>(status_).subspan(i * status_columns_.size(), status_columns_.size()));
-  }
+  });
 
   // 5. Contacts, faults due at the new time, metrics on the new state.
   ++step_;

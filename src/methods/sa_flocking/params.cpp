@@ -36,6 +36,9 @@ void SaFlockingParams::visit(ParamVisitor& v) {
   v.number(non_negative({.key = "k_regulate", .unit = "1/s", .doc = "gain of the regulating speed law"}), k_regulate);
   v.number(non_negative({.key = "neighbour_expiry", .unit = "s", .doc = "shared states older than this leave A_i (flocksim default: 3·share_period)",
                          .note = " (0: never, the paper)"}), neighbour_expiry);
+  v.number(non_negative({.key = "neighbour_range", .unit = "m",
+                         .doc = "shared states from robots farther than this leave A_i: O(N·k) steps for big swarms",
+                         .note = " (0: unlimited, the paper)"}), neighbour_range);
   visit_on_off(v, {.key = "robot_echo_filter", .unit = "", .doc = "sonar echoes on a neighbour's shared body are that robot, not an obstacle"}, robot_echo_filter);
   v.number(non_negative({.key = "robot_echo_margin", .unit = "m", .doc = "margin beyond body_radius for the robot echo filter (covers a shared position's staleness)"}), robot_echo_margin);
   visit_on_off(v, {.key = "safety", .unit = "", .doc = "safety layer: SA targets pulled back from neighbours, forward speed capped near bodies and echoes"}, safety);

@@ -31,6 +31,9 @@ struct SaFlockingParams {
   double obstacle_cluster_gap = 0.3;  ///< sonar points closer than this are one obstacle, m, >= 0 (0: every echo is its own obstacle)
   /// Shared states older than this leave A_i, s, >= 0; 0 = never (the paper keeps the last values)
   double neighbour_expiry = 0.0;
+  /// Shared states from farther than this leave A_i, m, >= 0; 0 = unlimited (the paper's
+  /// "full information"). Finite, it bounds A_i by the local density: a step costs O(N·k).
+  double neighbour_range = 0.0;
   /// Flocksim: sonar echoes within body_radius + robot_echo_margin of a neighbour's (predicted)
   /// shared position are that robot, not an obstacle, and are dropped from O_i
   bool robot_echo_filter = false;

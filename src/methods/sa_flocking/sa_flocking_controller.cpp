@@ -102,6 +102,11 @@ Decision SaFlockingController::decide(const Observation& obs) {
   // at its last position for ever: past the expiry it leaves the neighbour set.
   if (p_.neighbour_expiry > 0.0)
     std::erase_if(heard_, [&](const auto& kv) { return obs.time - kv.second.time > p_.neighbour_expiry; });
+  // A finite range keeps A_i local, so a step costs O(k), not O(N), per robot.
+  if (p_.neighbour_range > 0.0)
+    std::erase_if(heard_, [&](const auto& kv) {
+      return (Eigen::Vector2d(kv.second.position.x(), kv.second.position.y()) - self).squaredNorm() > p_.neighbour_range * p_.neighbour_range;
+    });
   if (obs.step % share_every_steps_ == 0)
     out.outbox.push_back({-1, kBroadcast, StateShareMsg{self3, theta, obs.speed, obs.time}});
 
