@@ -945,3 +945,35 @@ TEST(ScenarioObstacles, PlaneAndCylinderErrors) {
 
 }  // namespace
 }  // namespace flocksim
+
+// swarm.deployment.initial_velocity: a per-axis box, double integrators and holonomic robots only.
+TEST(ScenarioDeployment, InitialVelocityBox) {
+  const std::string head = "controller: olfati_saber\nswarm:\n  count: 4\n  planar: true\n  deployment:\n";
+  const Scenario ok = load_scenario_text(head + "    initial_velocity: {min: [-2, -2], max: [-1, -1]}\n", "test.yaml");
+  ASSERT_TRUE(ok.model.deployment.initial_velocity.has_value());
+  EXPECT_EQ(ok.model.deployment.initial_velocity->min, Vec3(-2, -2, 0));
+  EXPECT_EQ(ok.model.deployment.initial_velocity->max, Vec3(-1, -1, 0));
+  const Scenario three = load_scenario_text(head + "    initial_velocity: {min: [0, 0, -1], max: [1, 1, 1]}\n", "test.yaml");
+  EXPECT_EQ(three.model.deployment.initial_velocity->min, Vec3(0, 0, -1));
+  EXPECT_FALSE(load_scenario_text(head, "test.yaml").model.deployment.initial_velocity.has_value());
+
+  // A bad value names file:line:col.
+  auto issues = issues_of(head + "    initial_velocity: {min: [-2, -2], max: [-3, -1]}\n");
+  ASSERT_EQ(issues.size(), 1u) << all(issues);
+  EXPECT_EQ(issues[0].key_path, "swarm.deployment.initial_velocity.max");
+  EXPECT_THAT(issues[0].str(), HasSubstr("test.yaml:6:44: "));
+  EXPECT_THAT(issues[0].message, HasSubstr("must be >= min = "));
+  issues = issues_of(head + "    initial_velocity: {min: [-2, x], max: [-1, -1]}\n");
+  ASSERT_EQ(issues.size(), 1u) << all(issues);
+  EXPECT_EQ(issues[0].key_path, "swarm.deployment.initial_velocity.min[1]");
+  EXPECT_THAT(issues[0].str(), HasSubstr("test.yaml:6:34: "));
+  expect_single(head + "    initial_velocity: {max: [1, 1]}\n", "swarm.deployment.initial_velocity.min", 6,
+                "required key missing");
+  expect_single(head + "    initial_velocity: {min: [0, 0], max: [1, 1], mid: 2}\n",
+                "swarm.deployment.initial_velocity", 6, "mid");
+  // Unicycles take an initial_speed along their heading instead.
+  issues = issues_of("swarm:\n  count: 4\n  deployment:\n    initial_velocity: {min: [0, 0, 0], max: [1, 1, 1]}\n" +
+                     std::string("mission:\n  goal: [200, 200, 200]\ncontroller: sa_flocking\n"));
+  ASSERT_FALSE(issues.empty());
+  EXPECT_THAT(all(issues), HasSubstr("only double_integrator and holonomic robots"));
+}

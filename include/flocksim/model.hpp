@@ -114,6 +114,12 @@ enum class ContactPolicy {
 };
 
 /// How initial positions are drawn (SPEC B.7).
+/// A per-axis uniform box of initial velocities (swarm.deployment.initial_velocity).
+struct VelocityBox {
+  Vec3 min{0, 0, 0};  ///< lower corner, m/s
+  Vec3 max{0, 0, 0};  ///< upper corner, m/s, >= min on every axis
+};
+
 struct Deployment {
   Vec3 leader_position{0, 0, 0};      ///< leader start, m
   double follower_half_width = 5.0;   ///< followers uniform in leader ± this cube, m, > 0
@@ -121,6 +127,9 @@ struct Deployment {
   std::vector<Vec3> positions;        ///< explicit positions for every robot (overrides drawing) if non-empty
   std::vector<double> headings;       ///< initial headings θ, rad (unicycle, constant-speed and double-integrator robots), empty = all 0
   double initial_speed = 0.0;         ///< initial forward speed of unicycle and double-integrator robots (along the heading), m/s, >= 0
+  /// If set: every double-integrator and holonomic robot starts with a velocity drawn
+  /// uniform in this box (per axis, from its own seed stream), replacing initial_speed along the heading
+  std::optional<VelocityBox> initial_velocity;
 };
 
 /// Mission given to the robot(s) that know it (the leader in Method B).

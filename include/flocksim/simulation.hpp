@@ -79,6 +79,8 @@ class Simulation {
 
  private:
   void init(std::vector<Vec3> initial_positions);
+  /// swarm.deployment.initial_velocity: double-integrator and holonomic robots' start velocities.
+  void apply_initial_velocity(const VelocityBox& box);
   void sense(int i, Observation& obs) const;
   void update_metrics();
   bool graph_connected() const;

@@ -149,12 +149,16 @@ ordered_json comms_json(const CommsConfig& c) {
 }
 
 ordered_json deployment_json(const Deployment& d) {
-  return {{"leader_position", vec(d.leader_position)},
-          {"follower_half_width", num(d.follower_half_width)},
-          {"max_redraws", d.max_redraws},
-          {"positions", vecs(d.positions)},
-          {"headings_deg", degrees(d.headings)},
-          {"initial_speed", num(d.initial_speed)}};
+  ordered_json j = {{"leader_position", vec(d.leader_position)},
+                    {"follower_half_width", num(d.follower_half_width)},
+                    {"max_redraws", d.max_redraws},
+                    {"positions", vecs(d.positions)},
+                    {"headings_deg", degrees(d.headings)},
+                    {"initial_speed", num(d.initial_speed)}};
+  // Written only when set: model.json of runs without it is unchanged.
+  if (d.initial_velocity)
+    j["initial_velocity"] = {{"min", vec(d.initial_velocity->min)}, {"max", vec(d.initial_velocity->max)}};
+  return j;
 }
 
 ordered_json mission_json(const Mission& m) {

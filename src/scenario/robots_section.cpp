@@ -1,5 +1,5 @@
 // The robots' part of `swarm:`: hardware and sensors (kinematics, wheels, sonar
-// ring, ranges), initial headings and speed, and explicit start positions.
+// ring, ranges), initial headings, speed and velocity box, and explicit start positions.
 #include <fmt/core.h>
 #include <yaml-cpp/yaml.h>
 
@@ -90,6 +90,29 @@ void Loader::load_hardware(const Section& swarm, int count, bool count_ok, const
       model.deployment.headings.clear();
       for (double h : *headings) model.deployment.headings.push_back(h * kDeg);
     }
+  }
+
+  // --- initial velocity box (BASELINES C.1: p uniform in [−2, −1]²) ---------
+  if (const Section::Entry* e = deployment.find("initial_velocity"); e && !e->value.IsNull()) {
+    const Section box = open(deployment, "initial_velocity", keys_of("swarm.deployment.initial_velocity"));
+    // A corner is [vx, vy, vz], or [vx, vy] (vz = 0) for the plane.
+    auto corner = [&](std::string_view key) {
+      const Section::Entry* c = box.find(key);
+      Field<Vec3> f = vector(box, key, Vec3::Zero(), c && c->value.IsSequence() && c->value.size() == 2);
+      require(f, box, "m/s, [vx, vy] or [vx, vy, vz]");
+      return f;
+    };
+    Field<Vec3> lo = corner("min");
+    Field<Vec3> hi = corner("max");
+    if (lo.ok)
+      check(hi, (hi.value.array() >= lo.value.array()).all(),
+            fmt::format("must be >= min = {} on every axis", lo.text));
+    if (kinematics.ok && chosen != Kinematics::DoubleIntegrator && chosen != Kinematics::Holonomic)
+      add(value_mark(*e), box.path,
+          fmt::format("only double_integrator and holonomic robots take an initial velocity (swarm.kinematics is '{}')",
+                      kinematics.value));
+    else if (lo.ok && hi.ok && box.ok)
+      model.deployment.initial_velocity = VelocityBox{lo.value, hi.value};
   }
 
   kinematics_ = chosen;

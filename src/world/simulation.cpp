@@ -37,6 +37,25 @@ Simulation::Simulation(const Model& model, std::uint64_t seed, std::vector<Vec3>
 
 Simulation::~Simulation() = default;
 
+// Its own stream, drawn for every robot by id (x, then y, then z, separate
+// statements), so that the other draws of a run do not move when it is set.
+void Simulation::apply_initial_velocity(const VelocityBox& box) {
+  Rng rng(derive_seed(seed_, kStreamInitialVelocity));
+  for (std::size_t i = 0; i < positions_.size(); ++i) {
+    const double x = rng.uniform(box.min.x(), box.max.x());
+    const double y = rng.uniform(box.min.y(), box.max.y());
+    const double z = rng.uniform(box.min.z(), box.max.z());
+    const RobotSpec& spec = model_.robots[i];
+    if (spec.kinematics != Kinematics::DoubleIntegrator && spec.kinematics != Kinematics::Holonomic) continue;
+    Vec3 v(x, y, spec.planar ? 0.0 : z);
+    // The engine saturates |p| at max_speed every step; the start obeys it too.
+    if (v.norm() > spec.max_speed) v *= spec.max_speed / v.norm();
+    velocities_[i] = v;
+    speeds_[i] = v.norm();
+    if (v.head<2>().norm() > 1e-12) headings_[i] = std::atan2(v.y(), v.x());
+  }
+}
+
 void Simulation::init(std::vector<Vec3> initial_positions) {
   const int n = static_cast<int>(model_.robots.size());
   if (n < 1) throw std::invalid_argument("Simulation: the model has no robots");
@@ -68,6 +87,7 @@ void Simulation::init(std::vector<Vec3> initial_positions) {
       velocities_[i] = speeds_[i] * Vec3(std::cos(headings_[i]), std::sin(headings_[i]), 0.0);
     }
   }
+  if (model_.deployment.initial_velocity) apply_initial_velocity(*model_.deployment.initial_velocity);
   status_columns_ = info->status_columns;
   robot_contact_fails_ = info->robot_contact_fails;
   status_.assign(static_cast<std::size_t>(n) * status_columns_.size(), 0.0);
