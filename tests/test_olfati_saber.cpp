@@ -183,7 +183,7 @@ swarm:
     follower_half_width: 4
 )";
 
-TEST(OlfatiSaberScenario, DefaultsAndGoalPrecedence) {
+TEST(OlfatiSaberScenario, DefaultsAndSensorRanges) {
   const Scenario s = load_scenario_text(kScenario, "test.yaml");
   const auto& p = s.model.params<OlfatiSaberParams>();
   EXPECT_EQ(p.algorithm, 3);

@@ -943,9 +943,6 @@ TEST(ScenarioObstacles, PlaneAndCylinderErrors) {
                 "unknown key 'wall'");
 }
 
-}  // namespace
-}  // namespace flocksim
-
 // swarm.deployment.initial_velocity: a per-axis box, double integrators and holonomic robots only.
 TEST(ScenarioDeployment, InitialVelocityBox) {
   const std::string head = "controller: olfati_saber\nswarm:\n  count: 4\n  planar: true\n  deployment:\n";
@@ -970,10 +967,13 @@ TEST(ScenarioDeployment, InitialVelocityBox) {
   expect_single(head + "    initial_velocity: {max: [1, 1]}\n", "swarm.deployment.initial_velocity.min", 6,
                 "required key missing");
   expect_single(head + "    initial_velocity: {min: [0, 0], max: [1, 1], mid: 2}\n",
-                "swarm.deployment.initial_velocity", 6, "mid");
+                "swarm.deployment.initial_velocity.mid", 6, "unknown key 'mid'");
   // Unicycles take an initial_speed along their heading instead.
   issues = issues_of("swarm:\n  count: 4\n  deployment:\n    initial_velocity: {min: [0, 0, 0], max: [1, 1, 1]}\n" +
                      std::string("mission:\n  goal: [200, 200, 200]\ncontroller: sa_flocking\n"));
   ASSERT_FALSE(issues.empty());
   EXPECT_THAT(all(issues), HasSubstr("only double_integrator and holonomic robots"));
 }
+
+}  // namespace
+}  // namespace flocksim

@@ -7,7 +7,7 @@ controller: olfati_saber
 seed: 1
 time:
   dt: 0.05                  # s (ours)
-  max_steps: 3200
+  max_steps: 4000
 world:
   contact: end_run
   obstacles:

@@ -250,7 +250,7 @@ def main():
     p("  velocities; a sensing range below r is rejected. No speed or acceleration limit (max_speed 100 m/s),")
     p("  no process noise; dt = 0.05 s (ours; explicit integration of the stiffest term c₂^β ≈ 8.9 s⁻¹).")
     p("- Algorithm 3's course (ours): a γ-agent from the origin along +x at 2 m/s, four cylinders (r 5–8 m) and")
-    p("  a wall (a 160 m long thin box) below the path; 160 s.")
+    p("  a wall (a 160 m long thin box) below the path; 200 s.")
 
 
 if __name__ == "__main__":
