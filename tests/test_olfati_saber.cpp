@@ -215,5 +215,31 @@ TEST(OlfatiSaberScenario, InitialVelocityIsDrawnInTheBoxFromItsOwnStream) {
   for (const Vec3& v : a.velocities()) EXPECT_EQ(v, Vec3::Zero());
 }
 
+// mission.goal, when given, replaces the virtual leader: a static γ-agent at the goal.
+TEST(OlfatiSaberScenario, MissionGoalTakesPrecedenceOverTheVirtualLeader) {
+  const std::string two = R"(controller: olfati_saber
+time: {dt: 0.05, max_steps: 5}
+swarm:
+  count: 2
+  planar: true
+  deployment:
+    positions: [[0, 0, 0], [0, 3, 0]]
+olfati_saber:
+  gamma_velocity: [0, -5]
+)";
+  // The pair's α forces cancel in their sum: the mean acceleration is the mean γ term.
+  auto mean_velocity = [](const std::string& text) {
+    const Scenario s = load_scenario_text(text, "test.yaml");
+    Simulation sim(s.model, 1);
+    sim.step();
+    return Vec3(0.5 * (sim.velocities()[0] + sim.velocities()[1]));
+  };
+  const Vec3 led = mean_velocity(two);
+  EXPECT_LT(led.y(), -1.0);  // −c₂^γ (p − p_r) pulls toward p_r = (0, −5)
+  const Vec3 goal = mean_velocity(two + "mission:\n  goal: [100, 0, 0]\n");
+  EXPECT_GT(goal.x(), 0.1);  // toward the goal
+  EXPECT_NEAR(goal.y(), 0.0, 0.01);  // p_r = 0
+}
+
 }  // namespace
 }  // namespace flocksim
