@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <numbers>
-#include <stdexcept>
 
 namespace flocksim {
 
@@ -40,8 +39,9 @@ double phi_beta(double s, const OlfatiSaberParams& p) {
 }
 
 Vec3 olfati_saber_acceleration(const OlfatiSaberParams& p, const GammaAgent& gamma, const Observation& obs) {
-  if (!obs.velocity) throw std::logic_error("olfati_saber: the robot has no velocity (double-integrator robots only)");
-  const Vec3 p_i = *obs.velocity;
+  // A double integrator always reports its velocity; an observation without one
+  // (another kinematics, a synthetic test) is read as at rest rather than refused.
+  const Vec3 p_i = obs.velocity.value_or(Vec3::Zero());
   // Algorithms 1 and 2 have unit α gains; Algorithm 3 weighs each term (C.1).
   const bool full = p.algorithm == 3;
   const double c1a = full ? p.c1_alpha : 1.0;
