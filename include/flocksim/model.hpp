@@ -113,7 +113,13 @@ enum class ContactPolicy {
   Resolve,  ///< the contact is counted, the robot is pushed back to the surface and the run goes on
 };
 
-/// How initial positions are drawn (SPEC B.7).
+/// Where drawn (not explicit) start positions come from (`swarm.deployment.region`).
+enum class DeploymentRegion {
+  AroundLeader,  ///< uniform in the cube leader ± follower_half_width, redrawn until connected (SPEC B.7)
+  PeriodicBox,   ///< uniform in the periodic box, the leader's coordinate on open axes, no connectivity (Vicsek 1995)
+};
+
+/// How initial positions and headings are drawn (SPEC B.7).
 struct Deployment {
   Vec3 leader_position{0, 0, 0};      ///< leader start, m
   double follower_half_width = 5.0;   ///< followers uniform in leader ± this cube, m, > 0
@@ -121,6 +127,8 @@ struct Deployment {
   std::vector<Vec3> positions;        ///< explicit positions for every robot (overrides drawing) if non-empty
   std::vector<double> headings;       ///< initial headings θ, rad (unicycle, constant-speed and double-integrator robots), empty = all 0
   double initial_speed = 0.0;         ///< initial forward speed of unicycle and double-integrator robots (along the heading), m/s, >= 0
+  DeploymentRegion region = DeploymentRegion::AroundLeader;  ///< how drawn positions are drawn
+  bool random_headings = false;       ///< headings uniform in [−π, π), drawn per run (draw_headings); overrides `headings`
 };
 
 /// Mission given to the robot(s) that know it (the leader in Method B).

@@ -154,7 +154,9 @@ ordered_json deployment_json(const Deployment& d) {
           {"max_redraws", d.max_redraws},
           {"positions", vecs(d.positions)},
           {"headings_deg", degrees(d.headings)},
-          {"initial_speed", num(d.initial_speed)}};
+          {"initial_speed", num(d.initial_speed)},
+          {"region", d.region == DeploymentRegion::PeriodicBox ? "periodic_box" : "around_leader"},
+          {"random_headings", d.random_headings}};
 }
 
 ordered_json mission_json(const Mission& m) {

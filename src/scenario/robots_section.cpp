@@ -92,6 +92,11 @@ void Loader::load_hardware(const Section& swarm, int count, bool count_ok, const
     }
   }
 
+  model.deployment.random_headings =
+      choice(deployment, "random_headings", "false", {"true", "false"},
+             " (true: every heading uniform in [-180, 180) deg, drawn per run; overrides heading_deg/headings_deg)")
+          .value == "true";
+
   kinematics_ = chosen;
   wheel_base_ = wheel_base.value;
   wheel_max_speed_ = wheel_max.value;

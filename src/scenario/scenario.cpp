@@ -153,6 +153,13 @@ void Loader::load(const YAML::Node& root) {
   Field<double> half_width = number(deployment, "follower_half_width", 0.0);
   if (half_width.given) check(half_width, half_width.value > 0.0, "must be > 0");
   Field<long long> max_redraws = integer(deployment, "max_redraws", 1000, 1);
+  Field<std::string> region = choice(deployment, "region", "around_leader", {"around_leader", "periodic_box"},
+                                     " (around_leader: the cube leader ± follower_half_width, redrawn until connected; "
+                                     "periodic_box: uniform in world.periodic, no connectivity asked)");
+  if (region.value == "periodic_box") {
+    check(region, scenario_.model.world.periodic() != nullptr, "periodic_box needs world.periodic (the box to draw in)");
+    model.deployment.region = DeploymentRegion::PeriodicBox;
+  }
   // The default start is used only by a leader-based method without explicit
   // positions (then the leader starts at the last one, checked with the others);
   // a leaderless method's world may well cover the origin.

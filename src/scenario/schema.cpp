@@ -37,7 +37,7 @@ const Schema& engine_schema() {
                  "ideal_sensor_range", "comm_range", "max_acceleration", "planar"}},
       {"swarm.sonar_ring", {"bearings_deg", "cone_deg", "rays_per_sonar", "min_range", "max_range", "see_robots"}},
       {"swarm.deployment", {"leader", "follower_half_width", "max_redraws", "positions", "heading_deg",
-                            "headings_deg", "initial_speed"}},
+                            "headings_deg", "initial_speed", "region", "random_headings"}},
       {"comms", {"delay_steps", "loss_probability", "line_of_sight"}},
       {"mission", {"goal", "goal_tolerance", "stall_timeout"}},
       {"faults", {"disable", "cuts", "message_loss", "message_delay_steps", "sensor_noise", "drift",

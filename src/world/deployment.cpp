@@ -1,9 +1,11 @@
 // Initial positions (SPEC B.7): the leader at its start, followers uniform in a
 // cube around it, redrawn until the swarm starts as one connected network that
-// touches no obstacle (the paper's initialNetworkAssumption).
+// touches no obstacle (the paper's initialNetworkAssumption); or uniform in the
+// periodic box (Vicsek 1995). And the initial headings, written or random.
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -19,7 +21,45 @@ namespace {
   throw ScenarioError({ScenarioIssue{"", 0, 0, std::move(key_path), std::move(message)}});
 }
 
+// Vicsek et al. (1995): N particles uniform in the L×L box. Connectivity is
+// not asked for (at low density the paper's swarm starts in pieces); only an
+// obstacle overlap redraws the whole swarm.
+std::vector<Vec3> draw_periodic_box(const Model& model, std::uint64_t seed) {
+  const Deployment& deployment = model.deployment;
+  const PeriodicBox* box = model.world.periodic();
+  if (!box) deployment_error("swarm.deployment.region", "periodic_box needs world.periodic (the box to draw in)");
+  if (deployment.max_redraws < 1)
+    deployment_error("swarm.deployment.max_redraws", fmt::format("must be >= 1 (got {})", deployment.max_redraws));
+  const std::size_t n = model.robots.size();
+  Rng rng(derive_seed(seed, kStreamDeployment));
+  std::vector<Vec3> positions(n, deployment.leader_position);
+  for (int attempt = 0; attempt < deployment.max_redraws; ++attempt) {
+    // By robot, then axis x, y, z (the stream order is part of reproducibility).
+    for (std::size_t i = 0; i < n; ++i)
+      for (int k = 0; k < 3; ++k)
+        if (box->periodic(k)) positions[i][k] = rng.uniform(0.0, box->size[k]);
+    bool clear = true;
+    for (std::size_t i = 0; i < n && clear; ++i)
+      clear = model.world.clearance(positions[i]) > model.robots[i].body_radius;
+    if (clear) return positions;
+  }
+  deployment_error("swarm.deployment", fmt::format("no collision-free deployment in the periodic box found in {} draws",
+                                                   deployment.max_redraws));
+}
+
 }  // namespace
+
+std::vector<double> draw_headings(const Model& model, std::uint64_t seed) {
+  const std::size_t n = model.robots.size();
+  std::vector<double> headings(n, 0.0);
+  if (model.deployment.random_headings) {
+    Rng rng(derive_seed(seed, kStreamHeadings));
+    for (double& h : headings) h = rng.uniform(-std::numbers::pi, std::numbers::pi);
+    return headings;
+  }
+  for (std::size_t i = 0; i < n && i < model.deployment.headings.size(); ++i) headings[i] = model.deployment.headings[i];
+  return headings;
+}
 
 std::vector<Vec3> draw_deployment(const Model& model, std::uint64_t seed) {
   const Deployment& deployment = model.deployment;
@@ -34,6 +74,7 @@ std::vector<Vec3> draw_deployment(const Model& model, std::uint64_t seed) {
     return deployment.positions;
   }
   if (n == 0) return {};
+  if (deployment.region == DeploymentRegion::PeriodicBox) return draw_periodic_box(model, seed);
 
   // A Model may be built in code, so the drawing parameters are checked here too.
   const double half_width = deployment.follower_half_width;

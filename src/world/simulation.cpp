@@ -56,10 +56,9 @@ void Simulation::init(std::vector<Vec3> initial_positions) {
 
   positions_ = std::move(initial_positions);
   velocities_.assign(n, Vec3::Zero());
-  headings_.assign(n, 0.0);
+  headings_ = draw_headings(model_, seed_);
   speeds_.assign(n, 0.0);
   for (int i = 0; i < n; ++i) {
-    if (i < static_cast<int>(model_.deployment.headings.size())) headings_[i] = model_.deployment.headings[i];
     const Kinematics kin = model_.robots[i].kinematics;
     if (kin == Kinematics::Unicycle || kin == Kinematics::DoubleIntegrator || kin == Kinematics::ConstantSpeed) {
       // A constant-speed particle always moves at v₀; the others start at initial_speed.
