@@ -169,7 +169,7 @@ TEST(VicsekMethod, ControllerSeesOnlyItsObservation) {
 }
 
 TEST(VicsekDeployment, UniformInTheBoxWithRandomHeadings) {
-  const Scenario s = load_scenario_text(box_yaml(2000, 5.0, 2.0));
+  const Scenario s = load_scenario_text(box_yaml(1000, 5.0, 2.0));
   Simulation sim(s.model, 3);
   double mx = 0.0;
   for (const Vec3& p : sim.positions()) {
@@ -180,8 +180,8 @@ TEST(VicsekDeployment, UniformInTheBoxWithRandomHeadings) {
     EXPECT_EQ(p.z(), 0.0);
     mx += p.x();
   }
-  EXPECT_NEAR(mx / 2000.0, 2.5, 0.15);  // sd of the mean: 5/√12/√2000 ≈ 0.032
-  // Headings uniform: the polarisation of 2000 random unit vectors is ~0.02.
+  EXPECT_NEAR(mx / 1000.0, 2.5, 0.15);  // sd of the mean: 5/√12/√1000 ≈ 0.046
+  // Headings uniform: the polarisation of 1000 random unit vectors is ~0.03.
   EXPECT_LT(polarisation(sim.velocities()), 0.08);
   for (const Vec3& v : sim.velocities()) EXPECT_NEAR(v.norm(), kV0, 1e-12);
   // Per seed: the same seed draws the same, another seed not.

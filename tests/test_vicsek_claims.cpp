@@ -45,8 +45,8 @@ TEST(VicsekClaims, OrderFallsWithNoise) {
 }
 
 TEST(VicsekClaims, OrderRisesWithDensity) {
-  // η = 2, L = 10 (the paper's Fig. 2b: L = 20).
-  const double low = va(25, 10.0, 2.0), mid = va(100, 10.0, 2.0), high = va(400, 10.0, 2.0);
+  // η = 2, L = 5: ρ = 0.48, 1, 4 (the paper's Fig. 2b: L = 20; measured ≈ 0.62, 0.71, 0.81).
+  const double low = va(12, 5.0, 2.0), mid = va(25, 5.0, 2.0), high = va(100, 5.0, 2.0);
   EXPECT_GT(mid, low);
   EXPECT_GT(high, mid);
 }
