@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """Vicsek et al. (1995) (BASELINES.md C.3): Fig. 2a (v_a vs eta at rho = 4 for
-three N) and Fig. 2b (v_a vs rho at eta = 2), through `flocksim sweep`.
+three N) and Fig. 2b (v_a vs rho at eta = 2), through `flocksim mc` (per-run v_a from mc_summary.json).
 
     /usr/bin/python3 scripts/baselines/vicsek.py --bin build/release/flocksim \
         --out docs/figures/baselines [--quick]
@@ -25,35 +25,19 @@ SCENARIO = os.path.join(ROOT, "scenarios", "baselines", "vicsek.yaml")
 
 
 def sweep(bin_path, work, name, param, values, sets, runs, seed):
-    """Runs one sweep over `param`; returns {value: [va_mean of each run]}."""
-    out = os.path.join(work, name)
-    cmd = [bin_path, "sweep", SCENARIO, "--param", f"{param}=" + ",".join(values),
-           "--runs", str(runs), "--seed", str(seed), "--out", out, "--force"]
-    for s in sets:
-        cmd += ["--set", s]
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
-    with open(os.path.join(out, "sweep.json")) as f:
-        table = json.load(f)
+    """One `flocksim mc` batch per value of `param` (the same seeds for every
+    value: paired); returns {value: [va_mean of each run]} from mc_summary.json's per_run."""
     result = {}
-    cells = table["cells"] if isinstance(table, dict) and "cells" in table else table
-    for index, cell in enumerate(cells):
-        value = values[index]
-        result[value] = per_run_values(out, index, cell)
+    for k, value in enumerate(values):
+        out = os.path.join(work, f"{name}_{k}")
+        cmd = [bin_path, "mc", SCENARIO, "--runs", str(runs), "--seed", str(seed), "--threads", "2", "--out", out,
+               "--set", f"{param}={value}"]
+        for s in sets:
+            cmd += ["--set", s]
+        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+        with open(os.path.join(out, "mc_summary.json")) as f:
+            result[value] = [r["va_mean"] for r in json.load(f)["per_run"]]
     return result
-
-
-def per_run_values(out, index, cell):
-    """The va_mean of each run of a sweep cell (its cells/<index>.json per_run list)."""
-    cell_dir = os.path.join(out, "cells")
-    for name in sorted(os.listdir(cell_dir)):
-        if not name.endswith(".json"):
-            continue
-        with open(os.path.join(cell_dir, name)) as f:
-            data = json.load(f)
-        if data.get("index", -1) == index:
-            summary = data.get("summary", data)
-            return [r["va_mean"] for r in summary["per_run"]]
-    raise RuntimeError(f"no per-run values for sweep cell {index} in {cell_dir}")
 
 
 def mean_sd(values):
@@ -76,12 +60,12 @@ def main():
         densities = [0.25, 1.0, 4.0]
         steps, runs = 400, 2
     else:
-        etas = [0.0, 0.25, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 5.5, 6.0, 2 * math.pi]
+        etas = [0.0, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 2 * math.pi]
         sizes = [(40, math.sqrt(10.0)), (100, 5.0), (400, 10.0)]
-        densities = [0.1, 0.25, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0]
-        steps, runs = 2000, 5
+        densities = [0.1, 0.25, 0.5, 1.0, 2.0, 4.0, 6.0]
+        steps, runs = 1000, 3
     length_b, eta_b, seed = 10.0, 2.0, 1
-    eta_text = [f"{e:.6g}" for e in etas]
+    eta_text = [repr(float(e)) for e in etas]
     transient = 0.5
 
     with tempfile.TemporaryDirectory() as work:
@@ -151,7 +135,7 @@ def main():
     print("| start | `swarm.deployment: {region: periodic_box, random_headings: true}` | uniform positions and headings |")
     print()
     print(f"Measured ({'quick' if args.quick else 'full'} run: {steps} steps, v_a averaged over the last "
-          f"{int((1 - transient) * 100)} %, {runs} seeds, `flocksim sweep` seed {seed}; mean ± sd over seeds):")
+          f"{int((1 - transient) * 100)} %, {runs} seeds, `flocksim mc --seed {seed}` per point; mean ± sd over seeds):")
     print()
     print("| η | " + " | ".join(f"N = {n}" for n, _ in sizes) + " |")
     print("|---" * (len(sizes) + 1) + "|")
