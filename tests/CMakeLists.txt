@@ -14,6 +14,8 @@ set(FLOCKSIM_TEST_SUITES
   test_sa_flocking
   test_olfati_saber
   test_olfati_saber_claims
+  test_vicsek
+  test_vicsek_claims
   test_simulation
   test_batch
   test_end_to_end

@@ -113,13 +113,19 @@ enum class ContactPolicy {
   Resolve,  ///< the contact is counted, the robot is pushed back to the surface and the run goes on
 };
 
-/// How initial positions are drawn (SPEC B.7).
 /// A per-axis uniform box of initial velocities (swarm.deployment.initial_velocity).
 struct VelocityBox {
   Vec3 min{0, 0, 0};  ///< lower corner, m/s
   Vec3 max{0, 0, 0};  ///< upper corner, m/s, >= min on every axis
 };
 
+/// Where drawn (not explicit) start positions come from (`swarm.deployment.region`).
+enum class DeploymentRegion {
+  AroundLeader,  ///< uniform in the cube leader ± follower_half_width, redrawn until connected (SPEC B.7)
+  PeriodicBox,   ///< uniform in the periodic box, the leader's coordinate on open axes, no connectivity (Vicsek 1995)
+};
+
+/// How initial positions and headings are drawn (SPEC B.7).
 struct Deployment {
   Vec3 leader_position{0, 0, 0};      ///< leader start, m
   double follower_half_width = 5.0;   ///< followers uniform in leader ± this cube, m, > 0
@@ -130,6 +136,8 @@ struct Deployment {
   /// If set: every double-integrator and holonomic robot starts with a velocity drawn
   /// uniform in this box (per axis, from its own seed stream), replacing initial_speed along the heading
   std::optional<VelocityBox> initial_velocity;
+  DeploymentRegion region = DeploymentRegion::AroundLeader;  ///< how drawn positions are drawn
+  bool random_headings = false;       ///< headings uniform in [−π, π), drawn per run (draw_headings); overrides `headings`
 };
 
 /// Mission given to the robot(s) that know it (the leader in Method B).

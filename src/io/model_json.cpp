@@ -154,7 +154,9 @@ ordered_json deployment_json(const Deployment& d) {
                     {"max_redraws", d.max_redraws},
                     {"positions", vecs(d.positions)},
                     {"headings_deg", degrees(d.headings)},
-                    {"initial_speed", num(d.initial_speed)}};
+                    {"initial_speed", num(d.initial_speed)},
+                    {"region", d.region == DeploymentRegion::PeriodicBox ? "periodic_box" : "around_leader"},
+                    {"random_headings", d.random_headings}};
   // Written only when set: model.json of runs without it is unchanged.
   if (d.initial_velocity)
     j["initial_velocity"] = {{"min", vec(d.initial_velocity->min)}, {"max", vec(d.initial_velocity->max)}};

@@ -114,6 +114,10 @@ void Loader::load_hardware(const Section& swarm, int count, bool count_ok, const
     else if (lo.ok && hi.ok && box.ok)
       model.deployment.initial_velocity = VelocityBox{lo.value, hi.value};
   }
+  model.deployment.random_headings =
+      choice(deployment, "random_headings", "false", {"true", "false"},
+             " (true: every heading uniform in [-180, 180) deg, drawn per run; overrides heading_deg/headings_deg)")
+          .value == "true";
 
   kinematics_ = chosen;
   wheel_base_ = wheel_base.value;
