@@ -122,3 +122,13 @@ add_test(NAME install_test
 set_tests_properties(install_test PROPERTIES TIMEOUT 600 LABELS install)
 add_test(NAME deb_test COMMAND ${FLOCKSIM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/install/deb_test.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(deb_test PROPERTIES TIMEOUT 600 LABELS "install;deb" SKIP_RETURN_CODE 77)
+# Boids (BASELINES.md C.2): the unit tests, and its paper claims as a separate
+# set of ctest entries labelled `claims` (Release-only: the ASan pass skips them).
+add_executable(test_reynolds test_reynolds.cpp)
+target_link_libraries(test_reynolds PRIVATE flocksim::flocksim GTest::gtest GTest::gtest_main)
+target_include_directories(test_reynolds PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(test_reynolds PRIVATE FLOCKSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  FLOCKSIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data" FLOCKSIM_CLI="$<TARGET_FILE:flocksim_cli>")
+target_compile_options(test_reynolds PRIVATE ${FLOCKSIM_WARNINGS} $<$<BOOL:${FLOCKSIM_WARNINGS_AS_ERRORS}>:-Werror>)
+gtest_discover_tests(test_reynolds TEST_FILTER "-ReynoldsClaims.*" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+gtest_discover_tests(test_reynolds TEST_FILTER "ReynoldsClaims.*" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS claims)
