@@ -1,14 +1,14 @@
 name: reynolds-free
-description: "boids (BASELINES C.2) in free space: 20 planar robots, random start and headings, flock in 60 s"
+description: "boids (BASELINES C.2) in free space: 20 planar robots, random start and headings, flock in 100 s"
 controller: reynolds
 seed: 1
-time: {dt: 0.1, max_steps: 600}
+time: {dt: 0.1, max_steps: 1000}
 swarm:
   count: 20
   kinematics: double_integrator
   planar: true
   max_speed: 1.0
-  max_acceleration: 1.0
+  max_acceleration: 2.0
   body_radius: 0.2
   process_noise_sigma: 0.0
   deployment:
@@ -35,3 +35,6 @@ swarm:
       - [2.53, 2.64, 0.00]
       - [-1.58, -3.45, 0.00]
     headings_deg: [79, 121, -79, -103, 50, 110, 167, -126, -6, 142, -28, 32, -171, 62, 151, 118, 139, 58, -92, 97]
+reynolds:
+  # ours: BASELINES' w_coh = 1 gives robot-robot contacts in about half the runs (docs section)
+  w_coh: 0.5

@@ -37,7 +37,7 @@ swarm:
   kinematics: double_integrator
   planar: true
   max_speed: 1.0
-  max_acceleration: 1.0
+  max_acceleration: 2.0
   body_radius: 0.2
   process_noise_sigma: 0.0
   deployment:

@@ -81,7 +81,7 @@ swarm:
   count: 20
   kinematics: double_integrator
   max_speed: 1.0
-  max_acceleration: 1.0
+  max_acceleration: 2.0
   body_radius: 0.2
   process_noise_sigma: 0.0
   deployment:

@@ -30,11 +30,13 @@ R_COH = 3.0      # m, the default cohesion radius (3 x scale 1): the link range 
 R_BODY = 0.2     # m, swarm.body_radius of the three scenarios
 MIN_SEP = 0.6    # m, smallest start distance of two robots
 
-CASES = [  # name, file, start half-width (m), start centre x (m), planar
-    ("free (2D)", "reynolds_free.yaml", 3.5, 0.0, True),
-    ("posts (2D)", "reynolds_obstacles.yaml", 3.5, -2.0, True),
-    ("spheres (3D)", "reynolds_obstacles3d.yaml", 2.5, -2.0, False),
+CASES = [  # name, file, start half-width (m), start centre x (m), planar, extra --set
+    ("free (2D), w_coh 0.5", "reynolds_free.yaml", 3.5, 0.0, True, []),
+    ("free (2D), w_coh 1", "reynolds_free.yaml", 3.5, 0.0, True, ["reynolds.w_coh=1"]),
+    ("posts (2D)", "reynolds_obstacles.yaml", 3.5, -2.0, True, []),
+    ("spheres (3D)", "reynolds_obstacles3d.yaml", 2.5, -2.0, False, []),
 ]
+FIGURE_CASES = [0, 2, 3]
 
 
 def components(P, link):
@@ -86,13 +88,15 @@ def start(n, half, centre_x, planar, seed):
     return P, rng.uniform(-180.0, 180.0, n)
 
 
-def run(binary, scenario, seed, half, centre_x, planar, out):
+def run(binary, scenario, seed, half, centre_x, planar, sets, out):
     n = 20
     P, H = start(n, half, centre_x, planar, seed)
     pos = "[" + ",".join("[%.4f,%.4f,%.4f]" % tuple(p) for p in P) + "]"
     hdg = "[" + ",".join("%.3f" % h for h in H) + "]"
     cmd = [str(binary), "run", str(scenario), "--seed", str(seed), "--out", str(out), "--format", "csv",
            "--set", "swarm.deployment.positions=" + pos, "--set", "swarm.deployment.headings_deg=" + hdg]
+    for extra in sets:
+        cmd += ["--set", extra]
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
     summary = json.loads((out / "summary.json").read_text())
     data = np.genfromtxt(out / "trajectory.csv", delimiter=",", names=True)
@@ -138,16 +142,16 @@ def main():
 
     results = {}
     with tempfile.TemporaryDirectory() as tmp:
-        for name, file, half, cx, planar in CASES:
+        for c, (name, file, half, cx, planar, sets) in enumerate(CASES):
             rows = []
             for seed in seeds:
-                d = pathlib.Path(tmp) / f"{file}-{seed}"
-                rows.append(run(args.bin, SCEN / file, seed, half, cx, planar, d))
+                d = pathlib.Path(tmp) / f"{c}-{seed}"
+                rows.append(run(args.bin, SCEN / file, seed, half, cx, planar, sets, d))
             results[name] = rows
 
     # Figure 1: trajectories through the obstacle fields (seed 1), and free space.
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.2))
-    for ax, (name, file, *_rest) in zip(axes, CASES):
+    for ax, (name, file, *_rest) in zip(axes, [CASES[k] for k in FIGURE_CASES]):
         summary, data, *_ = results[name][0]
         posts, spheres = obstacles_of(SCEN / file)
         for x, y, r in posts:
@@ -168,7 +172,7 @@ def main():
 
     # Figure 2: union and order over time, median and range over the seeds.
     fig, axes = plt.subplots(1, 3, figsize=(15, 3.6), sharey=True)
-    for ax, (name, *_rest) in zip(axes, CASES):
+    for ax, (name, *_rest) in zip(axes, [CASES[k] for k in FIGURE_CASES]):
         t = results[name][0][2]
         for k, (label, colour) in enumerate([("union", "C0"), ("order", "C1"), ("safety", "C2")]):
             series = np.array([r[3 + k][: len(t)] for r in results[name] if len(r[2]) >= len(t)])
@@ -194,7 +198,7 @@ def main():
           "docs/scenario-format.md; defaults r_sep = 1·scale, r_ali = r_coh = 3·scale (scale 1 m), fov 270°, "
           "w = 1.5, 1, 1, 2 (sep, ali, coh, obs), look_ahead 2 s, all *(ours)* per BASELINES.\n")
     print(f"Claims, {n_seeds} seeds per row (`scripts/baselines/reynolds.py --bin build/release/flocksim`; "
-          "20 robots, body radius 0.2 m, max_speed 1 m/s, max_acceleration 1 m/s², dt 0.1 s; union and order "
+          "20 robots, body radius 0.2 m, max_speed 1 m/s, max_acceleration 2 m/s², dt 0.1 s; union and order "
           "link robots closer than r_coh = 3 m; safety counts pairs closer than 2·body radius):\n")
     print("| case | duration | robot–obstacle contact-free runs | robot–robot contact-free runs (safety = 1 throughout) "
           "| final union = 1 | final union, mean | final order, mean (min) | smallest obstacle gap, min over runs |")
