@@ -116,6 +116,14 @@ def run(binary, scenario, seed, half, centre_x, planar, sets, out):
     return summary, data, np.array(t), np.array(uni), np.array(ordr), np.array(safe)
 
 
+FIELD_END_X = 36.0  # m, beyond the last post / sphere of the two obstacle fields
+
+
+def final_centroid_x(data):
+    last = data[data["step"] == data["step"].max()]
+    return float(np.mean(last["x"]))
+
+
 def obstacles_of(scenario):
     """Circles/cylinders (x, y, r) and spheres (x, y, z, r) of a scenario file, read by a tiny parser."""
     posts, spheres = [], []
@@ -201,8 +209,9 @@ def main():
           "20 robots, body radius 0.2 m, max_speed 1 m/s, max_acceleration 2 m/s², dt 0.1 s; union and order "
           "link robots closer than r_coh = 3 m; safety counts pairs closer than 2·body radius):\n")
     print("| case | duration | robot–obstacle contact-free runs | robot–robot contact-free runs (safety = 1 throughout) "
-          "| final union = 1 | final union, mean | final order, mean (min) | smallest obstacle gap, min over runs |")
-    print("|---|---|---|---|---|---|---|---|")
+          "| final union = 1 | final union, mean | final order, mean (min) | smallest obstacle gap, min over runs "
+          f"| centroid past the field (x > {FIELD_END_X:.0f} m) at the end |")
+    print("|---|---|---|---|---|---|---|---|---|")
     for name, *_rest in CASES:
         rows = results[name]
         obs_free = sum(1 for r in rows if r[0]["collisions"] == 0)
@@ -212,9 +221,10 @@ def main():
         gaps = [r[0]["min_clearance_m"] for r in rows if r[0].get("min_clearance_m") is not None]
         dur = rows[0][2][-1]
         gap = f"{min(gaps):.2f} m" if gaps else "— (no obstacles)"
+        crossed = "—" if not gaps else f"{sum(1 for r in rows if final_centroid_x(r[1]) > FIELD_END_X)}/{len(rows)}"
         print(f"| {name} | {dur:.0f} s | {obs_free}/{len(rows)} | {rr_free}/{len(rows)} | "
               f"{sum(1 for u in fu if u == 1.0)}/{len(rows)} | {np.mean(fu):.3f} | {np.mean(fo):.3f} "
-              f"({np.min(fo):.3f}) | {gap} |")
+              f"({np.min(fo):.3f}) | {gap} | {crossed} |")
     print("\n![boids trajectories](figures/baselines/reynolds_trajectories.png)\n")
     print("![boids union, order and safety over time](figures/baselines/reynolds_metrics.png)\n")
     print("Choices where BASELINES.md and the papers are silent:\n")
@@ -241,6 +251,10 @@ def main():
           f"positions ≥ {MIN_SEP} m apart (so safety starts at 1) in a square/cube, connected at r_coh, and uniform "
           "headings with the scenario's `swarm.deployment.initial_speed` (0.5 m/s free, 0.3 m/s migrating), written "
           "with --set. In 3D the initial velocities are horizontal (headings are in the x-y plane).")
+    print("* **Stalls**: a flock can stop in front of a cluster of obstacles: while avoidance is active it takes the "
+          "whole acceleration budget (w_obs·max_accel > max_accel), so migration and cohesion get nothing, and the "
+          "lateral push and the migration pull can balance (the 3D seed-1 trajectory above). The last column counts "
+          "the runs whose flock got through.")
     print("* **Figures** on every run (summary.json): order_final, union_final, polarisation_final, safety_min, "
           "union_min, measured on the true state with links closer than r_coh.")
 
