@@ -251,6 +251,10 @@ def main():
           f"positions ≥ {MIN_SEP} m apart (so safety starts at 1) in a square/cube, connected at r_coh, and uniform "
           "headings with the scenario's `swarm.deployment.initial_speed` (0.5 m/s free, 0.3 m/s migrating), written "
           "with --set. In 3D the initial velocities are horizontal (headings are in the x-y plane).")
+    print("* **Scenario values** (not method defaults): `swarm.max_acceleration` 2 m/s² (with 1 m/s² robots touched "
+          "in most runs of every case: one seed gave 4 contacts free, 36 in the posts; with 4 m/s² order dropped); "
+          "reynolds_free.yaml sets `w_coh: 0.5` because BASELINES' w_coh = 1 gives robot-robot contacts in 7 of 20 "
+          "runs (row 2 above); the method's defaults stay BASELINES'.")
     print("* **Stalls**: a flock can stop in front of a cluster of obstacles: while avoidance is active it takes the "
           "whole acceleration budget (w_obs·max_accel > max_accel), so migration and cohesion get nothing, and the "
           "lateral push and the migration pull can balance (the 3D seed-1 trajectory above). The last column counts "
