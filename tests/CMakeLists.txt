@@ -28,7 +28,11 @@ set(FLOCKSIM_TEST_SUITES
   test_model_json
   test_param_docs
   test_trajectory
+  test_vasarhelyi
 )
+# Suites whose paper-claim tests (gtest suites named *Claims) run as one ctest
+# entry <suite>_claims labelled `claims`: Release-only, test.sh's ASan pass skips it.
+set(FLOCKSIM_CLAIM_SUITES test_vasarhelyi)
 foreach(suite IN LISTS FLOCKSIM_TEST_SUITES)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}.cpp)
     add_executable(${suite} ${suite}.cpp)
@@ -43,6 +47,10 @@ foreach(suite IN LISTS FLOCKSIM_TEST_SUITES)
     # whose pass excludes the `soak` label.
     if(suite STREQUAL "test_soak")
       gtest_discover_tests(${suite} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS soak)
+    elseif(suite IN_LIST FLOCKSIM_CLAIM_SUITES)
+      gtest_discover_tests(${suite} TEST_FILTER "-*Claims.*" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+      add_test(NAME ${suite}_claims COMMAND ${suite} --gtest_filter=*Claims.*)
+      set_tests_properties(${suite}_claims PROPERTIES TIMEOUT 900 LABELS claims)
     else()
       gtest_discover_tests(${suite} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
     endif()
