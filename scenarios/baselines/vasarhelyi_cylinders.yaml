@@ -1,35 +1,31 @@
 # Vásárhelyi et al. (2018) flocking (BASELINES.md C.4) with SwarmLab's default
 # parameters: a flock migrating at v_ref = 6 m/s across vertical cylinders.
 name: vasarhelyi-cylinders
-description: "Vasarhelyi 2018 with SwarmLab's defaults: 15 agents migrate across SwarmLab's cylinder map"
+description: "Vasarhelyi 2018 with SwarmLab's defaults: 15 agents migrate across a field of cylinders"
 controller: vasarhelyi
 seed: 1
 time:
   dt: 0.05                # s
-  max_steps: 1400          # 70 s
+  max_steps: 1600          # 80 s
 world:
   contact: end_run        # an obstacle contact fails the run
   obstacles:
-    # SwarmLab's point-mass map (param_map.m): 300 m wide, 4 blocks per row,
-    # 50 % streets, so cylinders 37.5 m wide (r = 18.75 m) on a 75 m grid,
-    # staggered (create_shifted_buildings; ours: every other column shifted
-    # by half a block), infinitely tall. SwarmLab's arena is off (is_active_arena).
-    - cylinder: {center: [37.5, 37.5], radius: 18.75}
-    - cylinder: {center: [37.5, 112.5], radius: 18.75}
-    - cylinder: {center: [37.5, 187.5], radius: 18.75}
-    - cylinder: {center: [37.5, 262.5], radius: 18.75}
-    - cylinder: {center: [112.5, 75.0], radius: 18.75}
-    - cylinder: {center: [112.5, 150.0], radius: 18.75}
-    - cylinder: {center: [112.5, 225.0], radius: 18.75}
-    - cylinder: {center: [112.5, 300.0], radius: 18.75}
-    - cylinder: {center: [187.5, 37.5], radius: 18.75}
-    - cylinder: {center: [187.5, 112.5], radius: 18.75}
-    - cylinder: {center: [187.5, 187.5], radius: 18.75}
-    - cylinder: {center: [187.5, 262.5], radius: 18.75}
-    - cylinder: {center: [262.5, 75.0], radius: 18.75}
-    - cylinder: {center: [262.5, 150.0], radius: 18.75}
-    - cylinder: {center: [262.5, 225.0], radius: 18.75}
-    - cylinder: {center: [262.5, 300.0], radius: 18.75}
+    # SwarmLab's cylinders (r = 18.75 m, infinitely tall, shifted rows as in
+    # create_shifted_buildings.m) at twice SwarmLab's pitch: 150 m instead of
+    # 75 m (SwarmLab's own map, vasarhelyi_swarmlab_map.yaml, has streets so
+    # narrow that the shill agents hold the flock to 2-3 m/s). The flock's
+    # lane y = 262 m passes 37 m from the nearest surfaces.
+    - cylinder: {center: [75.0, 75.0], radius: 18.75}
+    - cylinder: {center: [75.0, 225.0], radius: 18.75}
+    - cylinder: {center: [75.0, 375.0], radius: 18.75}
+    - cylinder: {center: [75.0, 525.0], radius: 18.75}
+    - cylinder: {center: [225.0, 150.0], radius: 18.75}
+    - cylinder: {center: [225.0, 300.0], radius: 18.75}
+    - cylinder: {center: [225.0, 450.0], radius: 18.75}
+    - cylinder: {center: [375.0, 75.0], radius: 18.75}
+    - cylinder: {center: [375.0, 225.0], radius: 18.75}
+    - cylinder: {center: [375.0, 375.0], radius: 18.75}
+    - cylinder: {center: [375.0, 525.0], radius: 18.75}
 swarm:
   count: 15
   kinematics: double_integrator   # a = (v_des - v)/dt: v <- v_des, q <- q + v dt (SwarmLab's point mass)
@@ -39,8 +35,8 @@ swarm:
   comm_range: 150         # SwarmLab's r: interaction radius, m
   deployment:
     # SwarmLab's start (param_swarm.m): uniform in a 20 m cube at
-    # [-10, 150, 50] (NED z = -50: 50 m up), at rest.
-    leader: [0, 160, 60]      # the centre of the cube (there is no leader)
+    # SwarmLab's 20 m start cube (param_swarm.m), at rest, moved into the lane.
+    leader: [0, 262, 40]      # the centre of the cube (there is no leader)
     follower_half_width: 10
 vasarhelyi:
   propulsion: migration

@@ -21,22 +21,26 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 SCEN = os.path.join(ROOT, "scenarios", "baselines", "vasarhelyi_cylinders.yaml")
 COMPAT = os.path.join(ROOT, "scenarios", "baselines", "vasarhelyi_swarmlab_compat.yaml")
+CITY = os.path.join(ROOT, "scenarios", "baselines", "vasarhelyi_swarmlab_map.yaml")
 V_REF = 6.0
 RANGE, K_NEAREST = 150.0, 10
 
 # (label, scenario, --set overrides): the default, then one SwarmLab departure at a time, then all of them.
 CONFIGS = [
     ("flocksim (paper), dt 0.05 s", SCEN, []),
-    ("flocksim (paper), dt 0.01 s", SCEN, ["time.dt=0.01", "time.max_steps=7000"]),
+    ("flocksim (paper), dt 0.01 s", SCEN, ["time.dt=0.01", "time.max_steps=8000"]),
     ("friction sign v_i − v_j only, dt 0.05 s", SCEN, ["vasarhelyi.swarmlab_compat=on"]),
     ("SwarmLab attraction on, dt 0.05 s", SCEN, ["vasarhelyi.attraction=on"]),
-    ("swarmlab_compat scenario (sign, any range, dt 0.01 s)", COMPAT, []),
+    ("swarmlab_compat scenario (sign, any range, attraction, dt 0.01 s)", COMPAT, []),
+    ("SwarmLab's own city map, flocksim (paper), dt 0.05 s", CITY, []),
+    ("SwarmLab's own city map, SwarmLab's code (compat, attraction, dt 0.01 s)", CITY,
+     ["vasarhelyi.swarmlab_compat=on", "vasarhelyi.attraction=on", "time.dt=0.01", "time.max_steps=7000"]),
 ]
+COMPAT_ROW = 4
 
 
 def run(binary, scenario, seed, out, sets, log_every):
@@ -58,12 +62,17 @@ def figure(summary, name):
     raise KeyError(name)
 
 
+def read_traj(path):
+    return np.genfromtxt(path, delimiter=",", names=True)
+
+
 def order_series(traj):
     """Order (BASELINES M) per logged step on the 10-nearest-within-150-m graph, and the mean speed."""
     times, orders, speeds = [], [], []
-    for t, g in traj.groupby("time", sort=True):
-        p = g[["x", "y", "z"]].to_numpy()
-        v = g[["vx", "vy", "vz"]].to_numpy()
+    for t in np.unique(traj["time"]):
+        g = traj[traj["time"] == t]
+        p = np.stack([g["x"], g["y"], g["z"]], axis=1)
+        v = np.stack([g["vx"], g["vy"], g["vz"]], axis=1)
         n = len(p)
         d = np.linalg.norm(p[:, None, :] - p[None, :, :], axis=2)
         np.fill_diagonal(d, np.inf)
@@ -109,8 +118,8 @@ def main():
             out = os.path.join(tmp, f"c{ci}-s{seed}")
             s = run(args.bin, scen, seed, out, sets, 10 if dt01 else 2)
             res.append(s)
-            if seed == seeds[0] and ci in (0, len(CONFIGS) - 1):
-                traj[ci] = pd.read_csv(os.path.join(out, "trajectory.csv"))
+            if seed == seeds[0] and ci in (0, COMPAT_ROW, len(CONFIGS) - 2):
+                traj[ci] = read_traj(os.path.join(out, "trajectory.csv"))
         n = len(res)
         rows.append({
             "label": label,
@@ -126,29 +135,34 @@ def main():
         })
         print(f"[vasarhelyi] {label}: done ({n} seeds)", file=sys.stderr)
 
-    # Figure 1: trajectories through the cylinders (seed 1), flocksim vs swarmlab_compat.
-    cyl = cylinders(SCEN)
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.6), sharey=True)
-    for ax, ci, title in ((axes[0], 0, "flocksim (paper sign), dt 0.05 s"),
-                          (axes[1], len(CONFIGS) - 1, "swarmlab_compat, dt 0.01 s")):
-        for c in cyl:
+    # Figure 1: trajectories through the cylinders (seed 1).
+    fig, axes = plt.subplots(1, 3, figsize=(15, 4.8))
+    for ax, ci, scen, title, xl, yl in (
+            (axes[0], 0, SCEN, "flocksim (paper), dt 0.05 s", (-20, 480), (120, 420)),
+            (axes[1], COMPAT_ROW, COMPAT, "swarmlab_compat, dt 0.01 s", (-20, 480), (120, 420)),
+            (axes[2], len(CONFIGS) - 2, CITY, "SwarmLab's own city map, flocksim (paper)", (-20, 300), (0, 300))):
+        for c in cylinders(scen):
             ax.add_patch(plt.Circle(c["center"], c["radius"], color="0.7"))
-        for _, g in traj[ci].groupby("robot"):
+        tr = traj[ci]
+        for r in np.unique(tr["robot"]):
+            g = tr[tr["robot"] == r]
             ax.plot(g["x"], g["y"], lw=0.7)
         ax.set_aspect("equal")
-        ax.set_xlim(-30, 400)
-        ax.set_ylim(0, 300)
+        ax.set_xlim(*xl)
+        ax.set_ylim(*yl)
         ax.set_title(title, fontsize=10)
         ax.set_xlabel("x (m)")
-    axes[0].set_ylabel("y (m)")
-    fig.suptitle("Vásárhelyi flocking, SwarmLab defaults: 15 agents migrating along +x at 6 m/s (seed 1)", fontsize=10)
+        ax.set_ylabel("y (m)")
+    fig.suptitle("Vásárhelyi flocking, SwarmLab defaults: 15 agents migrating along +x at v_ref = 6 m/s (seed 1)",
+                 fontsize=10)
     fig.tight_layout()
     fig.savefig(os.path.join(args.out, "vasarhelyi_trajectories.png"), dpi=100)
     plt.close(fig)
 
     # Figure 2: order and mean speed over time.
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 5), sharex=True)
-    for ci, lab in ((0, "flocksim (paper sign), dt 0.05 s"), (len(CONFIGS) - 1, "swarmlab_compat, dt 0.01 s")):
+    for ci, lab in ((0, "flocksim (paper), dt 0.05 s"), (COMPAT_ROW, "swarmlab_compat, dt 0.01 s"),
+                    (len(CONFIGS) - 2, "SwarmLab's city map, flocksim (paper)")):
         t, o, s = order_series(traj[ci])
         a1.plot(t, o, label=lab)
         a2.plot(t, s, label=lab)
@@ -197,14 +211,27 @@ nothing here). SwarmLab's update rule with dt = 0.01 s is selected by the scenar
 `swarmlab_compat: on`). The no-max_v/max_a bug BASELINES lists belongs to SwarmLab's
 Olfati-Saber variant, not to this method, and is not reproduced.
 """)
-    print("World (`scenarios/baselines/vasarhelyi_cylinders.yaml`): SwarmLab's point-mass map "
-          "(300 m, 4 blocks per row, 50 % streets: 16 infinitely tall cylinders of radius 18.75 m on a 75 m "
-          "grid, every other column shifted by half a block — our reading of `create_shifted_buildings`), "
-          "15 agents drawn uniformly in SwarmLab's 20 m start cube centred at (0, 160, 60) m, at rest, "
-          "migrating along u_ref = +x at v_ref = 6 m/s for 70 s; body radius 0.5 m (SwarmLab's r_coll), "
-          "no process noise, an obstacle contact ends the run.\n")
-    print(f"Measured over {len(seeds)} seeds (`flocksim run … --seed 1..{seeds[-1]}`; order and speed averaged "
-          "over the second half of the run; order on the 10-nearest-within-150-m graph, BASELINES M):\n")
+    print("""Worlds. `scenarios/baselines/vasarhelyi_cylinders.yaml` (the claims, and
+`vasarhelyi_swarmlab_compat.yaml` on the same world): SwarmLab's cylinders (radius 18.75 m,
+infinitely tall, rows shifted as in its `create_shifted_buildings.m`) at twice SwarmLab's pitch
+(150 m instead of 75 m), 11 of them over x = 75 … 375 m; 15 agents drawn uniformly in SwarmLab's
+20 m start cube (`param_swarm.m`; moved to the lane y = 262 m, which passes 37 m from the nearest
+surfaces), at rest, migrating along u_ref = +x at v_ref = 6 m/s for 80 s; body radius 0.5 m
+(SwarmLab's r_coll), no process noise, an obstacle contact ends the run.
+`vasarhelyi_swarmlab_map.yaml` is SwarmLab's own point-mass map and start exactly (300 m, 4 blocks
+per row, 50 % streets: 14 cylinders on a 75 m grid, start cube at x ∈ [−10, 10], y ∈ [150, 170]).
+Why two worlds: with SwarmLab's shill parameters (v_shill = 13.6 m/s, a_shill = 3.02 m/s²) an
+agent flying at 6 m/s past a surface closer than ≈ 37 m is braked (the shill term damps the
+velocity relative to the shill agent, tangential part included — SwarmLab's code does the same),
+and an agent facing a cylinder head-on stops ≈ 10 m in front of it (migration 6 m/s against the
+shill term 13.6 − D(r − 0.3) = 6). SwarmLab's 37.5 m streets therefore hold the flock far below
+v_ref and split it around the cylinder on its axis (rows below); the claims are measured on the
+sparser field.
+""")
+    print(f"Measured over {len(seeds)} seeds (`flocksim run SCENARIO --seed 1..{seeds[-1]} [--set …]`, "
+          "`scripts/baselines/vasarhelyi.py`; order and speed averaged over the second half of the run; order on "
+          "the 10-nearest-within-150-m graph, BASELINES M; safety from t = 1 s on, as the random start may "
+          "overlap two bodies — the agent–agent contact column counts those too):\n")
     print("| configuration | runs | no obstacle contact | no agent–agent contact | min safety | order (mean, min) "
           "| runs with order ≥ 0.9 | mean speed (m/s) | min clearance (m) |")
     print("|---|---|---|---|---|---|---|---|---|")
@@ -221,7 +248,9 @@ Choices where BASELINES and the paper are silent: obstacles are sensed as exact 
 = 150 m (ours: the interaction radius); `propulsion: heading` falls back to u_ref while the
 robot is at rest; a neighbour's velocity is the one it moved with last step (the engine's
 tracking reading); in planar runs the command's z is dropped; nearest-neighbour ties go to the
-lower id. The run figures `order_second_half`, `speed_ratio_second_half` (φ_vel) and
+lower id. One departure from SwarmLab that `swarmlab_compat` cannot remove: flocksim's neighbour
+sensing needs line of sight (a cylinder between two agents hides them from each other), SwarmLab's
+does not. The run figures `order_second_half`, `speed_ratio_second_half` (φ_vel) and
 `safety_min` are written to summary.json by the method's probe.
 """)
 

@@ -1,7 +1,5 @@
 // Vásárhelyi flocking's registration (BASELINES.md C.4): engine needs, the
 // robots' sensing set from its parameters, its controller and its figures.
-#include <fmt/format.h>
-
 #include <algorithm>
 #include <stdexcept>
 
@@ -58,7 +56,7 @@ void check(const Model& model, const IssueSink& issue) {
 // graph (comm_range, max_neighbours nearest), speed / v_flock (φ_vel), and safety.
 class FlockProbe final : public RunProbe {
  public:
-  explicit FlockProbe(const Model& model) : model_(model) {
+  explicit FlockProbe(const Model& model) {
     const auto& p = model.params<VasarhelyiParams>();
     links_.range = model.robots.empty() ? 0.0 : std::min(model.robots.front().comm_range, 1e12);
     links_.k_nearest = p.max_neighbours;
@@ -71,7 +69,9 @@ class FlockProbe final : public RunProbe {
     double speed = 0.0;
     for (const Vec3& v : sim.velocities()) speed += v.norm();
     speed_.push_back(sim.velocities().empty() ? 0.0 : speed / static_cast<double>(sim.velocities().size()));
-    safety_min_ = std::min(safety_min_, safety(sim.positions(), body_));
+    // The random start may already overlap two bodies (SwarmLab's draw can too):
+    // safety counts from the first second on.
+    if (sim.time() >= 1.0) safety_min_ = std::min(safety_min_, safety(sim.positions(), body_));
   }
   void finish(const Simulation& /*sim*/, RunSummary& s) override {
     s.add_figure("order_second_half", FigureValue::number(second_half(order_)));
@@ -88,7 +88,6 @@ class FlockProbe final : public RunProbe {
     for (std::size_t i = from; i < x.size(); ++i) sum += x[i];
     return sum / static_cast<double>(x.size() - from);
   }
-  const Model& model_;
   LinkOptions links_;
   double v_flock_ = 0.0;
   double body_ = 0.0;
@@ -135,7 +134,7 @@ MethodInfo vasarhelyi_method() {
        .doc = "mean speed over the second half of the steps / v_flock (Vásárhelyi's φ_vel)",
        .after = "order_second_half", .batch = "speed_ratio_second_half_mean", .label = "speed/v_flock"},
       {.name = "safety_min", .unit = "",
-       .doc = "smallest over steps of the agent-agent safety (BASELINES M) with swarm.body_radius",
+       .doc = "smallest over the steps after the first second of the agent-agent safety (BASELINES M) with swarm.body_radius",
        .after = "speed_ratio_second_half", .batch = "safety_min_mean", .label = "safety"},
   };
   return m;
