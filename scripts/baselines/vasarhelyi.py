@@ -131,7 +131,7 @@ def main():
             "order_min": min(figure(r, "order_second_half") for r in res),
             "order_ok": sum(figure(r, "order_second_half") >= 0.9 for r in res) / n,
             "speed": np.mean([figure(r, "speed_ratio_second_half") for r in res]) * V_REF,
-            "clearance": min(figure(r, "min_clearance_m")["min"] for r in res),
+            "clearance": min(figure(r, "min_clearance_m") for r in res),
         })
         print(f"[vasarhelyi] {label}: done ({n} seeds)", file=sys.stderr)
 
@@ -232,7 +232,7 @@ sparser field.
           "`scripts/baselines/vasarhelyi.py`; order and speed averaged over the second half of the run; order on "
           "the 10-nearest-within-150-m graph, BASELINES M; safety from t = 1 s on, as the random start may "
           "overlap two bodies — the agent–agent contact column counts those too):\n")
-    print("| configuration | runs | no obstacle contact | no agent–agent contact | min safety | order (mean, min) "
+    print("| configuration | runs | no obstacle contact | no agent–agent contact (incl. the start) | min safety (t ≥ 1 s) | order (mean, min) "
           "| runs with order ≥ 0.9 | mean speed (m/s) | min clearance (m) |")
     print("|---|---|---|---|---|---|---|---|---|")
     for r in rows:
