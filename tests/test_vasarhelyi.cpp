@@ -246,3 +246,24 @@ TEST(VasarhelyiClaims, SwarmlabDefaultsCrossTheCylindersSafelyAndOrdered) {
 
 }  // namespace
 }  // namespace flocksim
+
+namespace flocksim {
+namespace {
+
+// SwarmLab's update v ← v_cmd, q ← q + v·dt: the double integrator commanded
+// a = (v_cmd − v)/dt and the holonomic robot commanded v_cmd move identically.
+TEST(VasarhelyiClaims, HolonomicAndDoubleIntegratorRunsAreIdentical) {
+  const std::vector<ScenarioOverride> shorter{parse_override("time.max_steps=1500")};
+  auto holonomic = shorter;
+  holonomic.push_back(parse_override("swarm.kinematics=holonomic"));
+  const Scenario di = load_scenario_file(kCompat, shorter);
+  const Scenario ho = load_scenario_file(kCompat, holonomic);
+  Simulation a(di.model, 2), b(ho.model, 2);
+  a.run();
+  b.run();
+  ASSERT_EQ(a.positions().size(), b.positions().size());
+  for (std::size_t i = 0; i < a.positions().size(); ++i) EXPECT_EQ(a.positions()[i], b.positions()[i]) << i;
+}
+
+}  // namespace
+}  // namespace flocksim

@@ -199,7 +199,7 @@ docs/scenario-format.md; the defaults are SwarmLab's (`param_vasarhelyi.m`, `par
 Kinematics: `double_integrator` (default), commanded `a = (v_des − v)/dt` with ‖a‖ ≤ max_a,
 which makes `v ← v_des, q ← q + v·dt`: exactly SwarmLab's point mass. `swarm.kinematics:
 holonomic` is accepted too (the controller then remembers its last command as its velocity and
-applies the same caps), giving the same trajectories.
+applies the same caps): the trajectories are bit-identical (test VasarhelyiClaims.HolonomicAndDoubleIntegratorRunsAreIdentical).
 
 `swarmlab_compat: on` reproduces SwarmLab's code where BASELINES C.4 lists its departures:
 the friction term along `v_i − v_j` (the opposite of the paper's alignment), and every agent
