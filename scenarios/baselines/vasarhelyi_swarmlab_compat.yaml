@@ -1,11 +1,12 @@
 # The same world as vasarhelyi_cylinders.yaml run as SwarmLab's code does
 # (BASELINES.md C.4): swarmlab_compat on (friction along v_i - v_j, every
-# obstacle at any distance) and SwarmLab's dt = 0.01 s. SwarmLab's point mass
+# obstacle at any distance), SwarmLab's attraction term (its code always adds
+# it) and SwarmLab's dt = 0.01 s. SwarmLab's point mass
 # (v <- v_cmd, q <- q + v dt) is the double integrator commanded
 # a = (v_cmd - v)/dt, which this controller does; kinematics: holonomic
 # gives the same trajectories.
 name: vasarhelyi-swarmlab-compat
-description: "Vasarhelyi 2018 as SwarmLab codes it: friction sign v_i - v_j, every obstacle at any range, dt = 0.01 s"
+description: "Vasarhelyi 2018 as SwarmLab codes it: friction sign v_i - v_j, attraction, every obstacle at any range, dt = 0.01 s"
 controller: vasarhelyi
 seed: 1
 time:

@@ -208,7 +208,8 @@ instead of `obstacle_range` = 150 m; as the shill term vanishes beyond ≈ 72 m 
 parameters — D(r − 0.3, 3.02, 3.55) exceeds v_shill + max_v = 20.6 m/s — this part changes
 nothing here). SwarmLab's update rule with dt = 0.01 s is selected by the scenario:
 `scenarios/baselines/vasarhelyi_swarmlab_compat.yaml` (same world, `time.dt: 0.01`,
-`swarmlab_compat: on`). The no-max_v/max_a bug BASELINES lists belongs to SwarmLab's
+`swarmlab_compat: on`, and `attraction: on`: SwarmLab's `compute_vel_vasarhelyi.m` always adds the
+attraction term; BASELINES makes it an option, so `swarmlab_compat` itself does not switch it). The no-max_v/max_a bug BASELINES lists belongs to SwarmLab's
 Olfati-Saber variant, not to this method, and is not reproduced.
 """)
     print("""Worlds. `scenarios/baselines/vasarhelyi_cylinders.yaml` (the claims, and
