@@ -103,12 +103,15 @@ add_library(flocksim
   src/scenario/faults_section.cpp
   src/scenario/robots_section.cpp
   src/scenario/method_section.cpp
+  src/scenario/compare_section.cpp
+  src/scenario/compare_world.cpp
   src/world/deployment.cpp
   src/core/errors.cpp
   src/scenario/overrides.cpp
   src/batch/batch.cpp
   src/batch/statistics.cpp
   src/batch/sweep.cpp
+  src/batch/compare.cpp
   src/batch/run_codec.cpp
   src/io/output.cpp
   src/io/trajectory_hdf5.cpp

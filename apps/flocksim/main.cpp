@@ -21,6 +21,7 @@
 
 #include "flocksim/batch.hpp"
 #include "flocksim/build.hpp"
+#include "flocksim/compare.hpp"
 #include "flocksim/data_paths.hpp"
 #include "flocksim/model_json.hpp"
 #include "flocksim/output.hpp"
@@ -350,6 +351,81 @@ int cmd_mc(const std::string& path, const std::vector<ScenarioOverride>& overrid
   return plot ? cmd_plot(out) : 0;
 }
 
+// `compare`: every listed method on the scenario's world, the same seeds; a
+// bad scenario or override is refused before anything is written.
+int cmd_compare(const std::string& path, const std::vector<ScenarioOverride>& overrides, const std::string& methods_text,
+                int runs, std::optional<std::uint64_t> seed_opt, int threads, std::string out, bool plot) {
+  std::vector<std::string> methods;
+  if (methods_text.empty()) {
+    for (const MethodInfo& m : method_registry()) methods.push_back(m.name);
+  } else {
+    std::size_t start = 0;
+    while (start <= methods_text.size()) {
+      const std::size_t comma = std::min(methods_text.find(',', start), methods_text.size());
+      std::string name = methods_text.substr(start, comma - start);
+      name.erase(0, name.find_first_not_of(' '));
+      name.erase(name.find_last_not_of(' ') + 1);
+      if (name.empty()) throw BadArgument(fmt::format("--methods '{}': an empty method name", methods_text));
+      if (std::find(methods.begin(), methods.end(), name) != methods.end())
+        throw BadArgument(fmt::format("--methods '{}': '{}' is listed twice", methods_text, name));
+      methods.push_back(name);
+      start = comma + 1;
+    }
+  }
+  const std::string text = read_scenario_file(path);
+  std::vector<MethodOnWorld> entries;
+  try {
+    entries = put_methods_on_world(text, path, overrides, methods);
+  } catch (const std::invalid_argument& e) {
+    throw BadArgument(fmt::format("--methods: {}", e.what()));
+  }
+  const Scenario world = load_scenario_text(text, path, overrides);
+  const std::uint64_t seed = seed_opt.value_or(world.seed);
+  if (out.empty()) out = default_out(world, "-compare");
+  create_out_dir(out, "--out");
+  const bool tty = isatty(STDERR_FILENO) != 0;
+  std::mutex print_mutex;
+  auto progress = [&](const std::string& method, int done, int total) {
+    if (!tty) return;
+    std::lock_guard lock(print_mutex);
+    std::fprintf(stderr, "\r%-20s %d/%d runs", method.c_str(), done, total);
+    if (done == total) std::fprintf(stderr, "\n");
+  };
+  // flocksim-mpi leaves --threads 0 for its ranks; compare runs on this machine.
+  if (threads < 1) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  Comparison c = run_comparison(entries, runs, seed, threads, progress);
+  c.scenario = world.model.name;
+  c.path = path;
+  for (const ScenarioOverride& o : overrides) c.overrides.push_back(to_string(o));
+  // Each method's batch and model as `flocksim mc` and `run` would write them.
+  for (std::size_t i = 0; i < c.rows.size(); ++i) {
+    if (!c.rows[i].batch) continue;
+    const fs::path dir = fs::path(out) / c.rows[i].method;
+    create_out_dir(dir, "--out");
+    McSummary mc = *c.rows[i].batch;
+    mc.overrides = c.overrides;
+    write_file_atomic((dir / "mc_summary.json").string(), mc_summary_json(mc));
+    write_file_atomic((dir / "model.json").string(), model_json(entries[i].scenario->model));
+  }
+  write_file_atomic((fs::path(out) / "comparison.csv").string(), comparison_csv(c));
+  write_file_atomic((fs::path(out) / "comparison.json").string(), comparison_json(c));
+  std::cout << fmt::format("{:<20} {:>9} {:>10} {:>10} {:>12} {:>10} {:>10}\n", "method", "success", "ttg mean",
+                           "min c-c", "contacts/run", "min clr", "wall/run");
+  for (const ComparisonRow& row : c.rows) {
+    if (!row.batch) {
+      std::cout << fmt::format("{:<20} did not run: {}\n", row.method, row.reason);
+      continue;
+    }
+    const McSummary& mc = *row.batch;
+    std::cout << fmt::format("{:<20} {:>9} {:>10} {:>10} {:>12} {:>10} {:>10}\n", row.method,
+                             fmt::format("{}/{}", mc.successes, mc.runs), fmt_opt(mc.ttg_mean, "s"),
+                             fmt_distance(mc.interrobot_min, 3), fmt::format("{:.2f}", mc.robot_contacts_mean),
+                             fmt_distance(mc.clearance_min), fmt::format("{:.2f} ms", 1e3 * mc.wall_per_run_mean));
+  }
+  std::cout << "wrote " << out << "/comparison.csv and " << out << "/comparison.json\n";
+  return plot ? cmd_plot(out) : 0;
+}
+
 int cmd_validate(const std::string& path, const std::vector<ScenarioOverride>& overrides) {
   const Scenario scenario = load_scenario_file(path, overrides);
   draw_deployment(scenario, scenario.seed);
@@ -562,6 +638,26 @@ int main(int argc, char** argv) {
   run->add_option("--set", sets, set_help)->allow_extra_args(false)->take_all();
   mc->add_option("--set", sets, set_help)->allow_extra_args(false)->take_all();
 
+  std::string compare_methods;
+  bool compare_no_plot = false;
+  auto* compare = app.add_subcommand(
+      "compare", "Every listed method on the scenario's world with the same deployment and seeds; writes "
+                 "DIR/comparison.csv, DIR/comparison.json and DIR/comparison.png");
+  compare->add_option("scenario", scenario_path, "Scenario YAML file: the world")->required();
+  compare->add_option("--methods", compare_methods, "Comma-separated methods (default: every registered one)");
+  compare->add_option("--runs", runs, "Runs per method")->required()->check(CLI::Range(1, 10000000));
+  compare->add_option("--seed", seed, "Batch seed of every method (default: the scenario's `seed:`)");
+  compare->add_option("--threads", threads, "Worker threads (results do not depend on it)")->check(CLI::Range(1, 1024));
+  compare->add_option("--out", out_dir, "Output directory (default: runs/<name>-compare)");
+  compare->add_flag("--no-plot", compare_no_plot, "Do not draw DIR/comparison.png");
+  compare->add_option("--set", sets, set_help)->allow_extra_args(false)->take_all();
+  compare->footer(
+      "How a method is put on the world (what the world keeps, what the method brings, the scenario's\n"
+      "`compare: {<method>: {<key.path>: value}}` overrides): docs/comparison.md. --set applies to every\n"
+      "method after that (a key under a method's section only to that method).\n"
+      "Exit codes: 0 done (a method that cannot run on the world is a row with its reason), 1 an internal\n"
+      "or I/O error, 2 bad input.");
+
   auto* sweep = app.add_subcommand(
       "sweep", "Monte-Carlo batch for every combination of parameter values; writes DIR/sweep.csv and DIR/sweep.json");
   sweep->add_option("scenario", scenario_path, "Scenario YAML file")->required();
@@ -595,6 +691,7 @@ int main(int argc, char** argv) {
       "Figures:\n"
       "{}"
       "  Monte-Carlo dir (mc_summary.json): mc_time_to_goal, mc_success, mc_clearance\n"
+      "  comparison dir (comparison.json): comparison, as RUN_DIR/comparison.png and .svg\n"
       "Obstacles and the goal come from RUN_DIR/model.json (written by `run`).\n"
       "Runs {} -m flocksim_plot RUN_DIR (env FLOCKSIM_PYTHON overrides the interpreter); needs\n"
       "matplotlib, numpy and PyYAML: apt-get install {}\n"
@@ -656,6 +753,9 @@ int main(int argc, char** argv) {
     if (*run) return cmd_run(scenario_path, parse_overrides(sets), seed, out_dir, plot_after, run_format, log_every,
                              run_gzip);
     if (*mc) return cmd_mc(scenario_path, parse_overrides(sets), runs, seed, threads, out_dir, plot_after);
+    if (*compare)
+      return cmd_compare(scenario_path, parse_overrides(sets), compare_methods, runs, seed, threads, out_dir,
+                         !compare_no_plot);
     if (*sweep)
       return cmd_sweep(scenario_path, parse_overrides(sets), sweep_params, runs, seed, threads, out_dir, force);
     if (*plot) return cmd_plot(plot_dir);

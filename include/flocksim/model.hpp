@@ -126,7 +126,7 @@ struct Deployment {
 /// Mission given to the robot(s) that know it (the leader in Method B).
 struct Mission {
   std::optional<Vec3> goal;      ///< goal D, m
-  double goal_tolerance = 3.0;   ///< run succeeds when the leader is within this of D, m, > 0
+  double goal_tolerance = 3.0;   ///< run succeeds when the leader (leaderless: the enabled robots' centroid) is within this of D, m, > 0
   double stall_timeout = 600.0;  ///< run ends "stalled" when the leader's best distance to D has not shrunk by goal_tolerance for this long, s, >= 0 (0 = off)
 };
 

@@ -35,7 +35,7 @@ struct RunMetrics {
   int disconnected_steps = 0;          ///< steps where the neighbour graph G was disconnected (active robots)
   double leader_lost_time = -1.0;      ///< s at which the leader was disabled, -1 if never
   int disabled_robots = 0;             ///< robots disabled by faults so far
-  double best_goal_distance = kInfinity;  ///< smallest leader–goal distance that counted as progress, m
+  double best_goal_distance = kInfinity;  ///< smallest leader–goal (leaderless: centroid–goal) distance that counted as progress, m
   double last_progress_time = 0.0;     ///< s at which best_goal_distance was last lowered (Mission::stall_timeout)
 };
 

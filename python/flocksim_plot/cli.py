@@ -18,6 +18,7 @@ INSTALL_HINT = "apt-get install python3-matplotlib python3-numpy python3-yaml py
 TRAJECTORY, SUMMARY, MC_SUMMARY, SCENARIO = "trajectory.csv", "summary.json", "mc_summary.json", "scenario.yaml"
 TRAJECTORY_H5 = "trajectory.h5"  # `flocksim run --format hdf5`; read in place of the CSV
 MODEL = "model.json"
+COMPARISON = "comparison.json"  # `flocksim compare`: DIR/comparison.png beside it
 FIGURE_DIR = "figures"
 
 DESCRIPTION = """\
@@ -29,6 +30,8 @@ into RUN_DIR/figures/.
            paths3d, views, gathering, clearance, trajectories, graph_snapshots,
            v_alpha, v_beta, headings, speeds
   Monte-Carlo dir (mc_summary.json): mc_time_to_goal, mc_success, mc_clearance
+  comparison dir (comparison.json of `flocksim compare`): comparison, written
+           as RUN_DIR/comparison.png and .svg (beside the table it draws)
 
 Obstacles, the goal and d_r are read from RUN_DIR/model.json (written by
 `flocksim run`; an older run directory without it falls back to its
@@ -37,11 +40,13 @@ error, 2 a missing or malformed RUN_DIR."""
 
 
 def detect(run_dir: str) -> list[str]:
-    """What ``run_dir`` holds: ["run"], ["mc"] or both; raises RunDirError otherwise."""
+    """What ``run_dir`` holds: ["run"], ["mc"] or both, or ["comparison"]; raises RunDirError otherwise."""
     if not os.path.exists(run_dir):
         raise RunDirError(f"{run_dir}: no such directory")
     if not os.path.isdir(run_dir):
         raise RunDirError(f"{run_dir}: not a directory")
+    if os.path.isfile(os.path.join(run_dir, COMPARISON)):
+        return ["comparison"]
     has = {name: os.path.isfile(os.path.join(run_dir, name)) for name in (TRAJECTORY, SUMMARY, MC_SUMMARY)}
     h5 = os.path.isfile(os.path.join(run_dir, TRAJECTORY_H5))
     has[TRAJECTORY] = has[TRAJECTORY] or h5
@@ -55,7 +60,8 @@ def detect(run_dir: str) -> list[str]:
         kinds.append("mc")
     if not kinds:
         raise RunDirError(f"{run_dir}: not a flocksim run directory: it has neither {TRAJECTORY} and {SUMMARY} "
-                          f"(from `flocksim run`) nor {MC_SUMMARY} (from `flocksim mc`)")
+                          f"(from `flocksim run`) nor {MC_SUMMARY} (from `flocksim mc`) nor {COMPARISON} "
+                          "(from `flocksim compare`)")
     return kinds
 
 
@@ -134,6 +140,10 @@ def main(argv: list[str] | None = None) -> int:
             written += plot_run(run_dir, out_dir)
         if "mc" in kinds:
             written += plot_mc(run_dir, out_dir)
+        if "comparison" in kinds:
+            from flocksim_plot import comparison
+
+            written += comparison.plot(run_dir)
     except RunDirError as e:
         _error(str(e))
         return EXIT_BAD_INPUT

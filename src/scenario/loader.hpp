@@ -20,6 +20,10 @@ YAML::Node parse_scenario_yaml(std::string_view text, const std::string& file);
 /// position in the file). Throws ScenarioError listing every problem.
 Scenario load_scenario_node(const YAML::Node& root, const std::string& file, std::vector<std::string> overridden);
 
+/// Writes the override `o` into `root` (as `--set` does); appends to `overridden` the
+/// key path set and every map it had to create. Throws ScenarioError at "--set KEY".
+void apply_override(YAML::Node& root, const ScenarioOverride& o, std::vector<std::string>& overridden);
+
 /// True when `key_path` is one of `overridden` or lies below one: "a.b" covers
 /// "a.b", "a.b.c" and "a.b[0]" but not "a.bc".
 inline bool under_override(const std::vector<std::string>& overridden, std::string_view key_path) {

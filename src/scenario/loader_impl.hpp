@@ -117,6 +117,13 @@ const std::vector<std::string>& keys_of(std::string_view section);
 /// Where a key of this name is valid ("leader_flocking.follower_range"), or "".
 std::string home_of(std::string_view key);
 
+/// Why `key_path` (dotted, with [i] indexes) cannot be a `compare.<method>` override
+/// of `method`, or "" when it names a scenario key (compare_section.cpp).
+std::string compare_key_problem(const std::string& key_path, const std::string& method);
+
+/// The steps of a dotted key path: map keys, and "[]" for a list index; nullopt if malformed.
+std::optional<std::vector<std::string>> key_path_steps(const std::string& key_path);
+
 // ---------------------------------------------------------------------------
 // The loader: reporting and readers here and in yaml_fields.cpp, one section per file
 
@@ -393,6 +400,8 @@ class Loader {
   std::optional<std::vector<double>> numbers(const Section& s, std::string_view key);
   /// The method's `<name>:` section through its parameters' visit(); returns the keys written.
   std::vector<std::string> load_method_params(const Section& top, const MethodInfo& method);
+  /// The `compare:` section (per-method overrides for `flocksim compare`): checked, not used by a run.
+  void load_compare(const Section& top);
   /// Robot hardware and sensors (swarm.kinematics, sonar_ring, ...) and initial headings, for every method.
   void load_hardware(const Section& swarm, int count, bool count_ok, const MethodNeeds& needs);
   class ParamReader;

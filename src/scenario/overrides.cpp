@@ -187,6 +187,14 @@ void emit(YAML::Emitter& out, const YAML::Node& node) {
 
 }  // namespace
 
+namespace detail {
+
+void apply_override(YAML::Node& root, const ScenarioOverride& o, std::vector<std::string>& overridden) {
+  apply(root, o, overridden);
+}
+
+}  // namespace detail
+
 ScenarioOverride parse_override(std::string_view text) {
   const std::size_t eq = text.find('=');
   if (eq == std::string_view::npos)

@@ -205,6 +205,8 @@ void Loader::load(const YAML::Node& root) {
   check(stall_timeout, stall_timeout.value >= 0.0, "must be >= 0 (s; 0 = off)");
   model.mission.stall_timeout = stall_timeout.value;
 
+  load_compare(top);
+
   if (method && needs.positions_required && count.ok && model.deployment.positions.empty() && swarm.ok)
     add_at("swarm.deployment.positions", fmt::format("required for {} (the start {} of every robot)", method->name,
                                                      planar_ ? "[x, y]" : "[x, y, z]"));

@@ -20,7 +20,8 @@ namespace {
 /// The engine's own sections; every method adds its `<name>:` section (method_sections()).
 const Schema& engine_schema() {
   static const Schema sections = {
-      {"", {"name", "description", "controller", "seed", "time", "world", "swarm", "comms", "mission", "faults"}},
+      {"", {"name", "description", "controller", "seed", "time", "world", "swarm", "comms", "mission", "faults",
+           "compare"}},
       {"time", {"dt", "max_steps"}},
       {"world", {"obstacles", "contact", "periodic"}},
       {"world.obstacles[]", {"sphere", "box", "circle", "polygon", "regular_polygon", "rectangle", "plane", "cylinder"}},

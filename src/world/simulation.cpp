@@ -1,6 +1,7 @@
 #include "flocksim/simulation.hpp"
 
 #include <algorithm>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -480,15 +481,31 @@ void Simulation::update_metrics() {
       m.end = EndReason::LeaderLost;
     return;
   }
+  // With a leader the goal is the leader's; without one it is the swarm's, and
+  // the enabled robots' centroid is what reaches it (docs/scenario-format.md
+  // "mission"). Disabled robots are debris, as in the clearance above.
+  std::optional<Vec3> goal_point;
   if (model_.mission.goal && leader >= 0) {
-    const double goal_distance = (positions_[leader] - *model_.mission.goal).norm();
+    goal_point = positions_[leader];
+  } else if (model_.mission.goal) {
+    Vec3 sum = Vec3::Zero();
+    int enabled = 0;
+    for (int i = 0; i < n; ++i)
+      if (!disabled_[static_cast<std::size_t>(i)]) {
+        sum += positions_[i];
+        ++enabled;
+      }
+    if (enabled > 0) goal_point = sum / static_cast<double>(enabled);
+  }
+  if (goal_point) {
+    const double goal_distance = (*goal_point - *model_.mission.goal).norm();
     if (goal_distance <= model_.mission.goal_tolerance) {
       m.end = EndReason::Goal;
       m.time_to_goal = time();
       return;
     }
     // Progress = the best distance so far shrinks by a goal tolerance; a
-    // livelocked or trapped leader then ends the run long before max_steps.
+    // livelocked or trapped leader (or swarm) then ends the run long before max_steps.
     if (goal_distance <= m.best_goal_distance - model_.mission.goal_tolerance) {
       m.best_goal_distance = goal_distance;
       m.last_progress_time = time();

@@ -1,0 +1,51 @@
+# Shared world (b) of `flocksim compare` (docs/comparison.md): Cheng & Wang's
+# 2D obstacle field with a goal, from scenarios/cheng2020/migration.yaml (five
+# AmigoBots, the denser field of squares, hexagons, triangles and circles).
+# The goal sits beyond the field on the c-agent's line; a leaderless method
+# reaches it when its centroid is within goal_tolerance. 2D: every method
+# moves in the plane (compare writes swarm.planar for 3D methods).
+name: compare-cheng2d
+description: "compare world (b): Cheng & Wang's 2D obstacle field, N=5, goal (14, 0), 600 s"
+controller: sa_flocking
+seed: 1
+time:
+  dt: 0.5                 # s (sa_flocking's control period; each method brings its own dt)
+  max_steps: 1200         # the world's horizon: 600 s
+world:
+  obstacles:
+    - regular_polygon: {center: [3.0, 2.4], circumradius: 0.5, sides: 4, rotation_deg: 45}
+    - regular_polygon: {center: [3.4, -2.4], circumradius: 0.5, sides: 6, rotation_deg: 0}
+    - circle: {center: [6.0, 2.6], radius: 0.4}
+    - regular_polygon: {center: [6.5, -2.6], circumradius: 0.5, sides: 3, rotation_deg: 90}
+    - regular_polygon: {center: [9.0, 2.3], circumradius: 0.5, sides: 3, rotation_deg: -90}
+    - regular_polygon: {center: [9.5, -2.2], circumradius: 0.45, sides: 6, rotation_deg: 30}
+    - regular_polygon: {center: [12.0, 2.4], circumradius: 0.45, sides: 4, rotation_deg: 0}
+swarm:
+  count: 5
+  kinematics: unicycle    # kept for methods that can drive it, else the method's own
+  body_radius: 0.165      # AmigoBot, m, fixed by the world
+  deployment:
+    positions: [[0, 2], [0, 1], [0, 0], [0, -1], [0, -2]]
+    heading_deg: 0
+mission:
+  goal: [14, 0]
+  goal_tolerance: 0.5     # m
+  stall_timeout: 300      # s
+sa_flocking:
+  desired_spacing: 1.0
+  proposal: symmetric
+  c_agent: {speed: 0.03, heading_deg: 0, start: [0, 0], gain: 1.0}
+compare:
+  # Cheng & Wang's flock has no goal of its own: the c-agent (SPEC A.5) leads
+  # it along +x to the goal, as in migration.yaml.
+  sa_flocking: {sa_flocking.desired_spacing: 1.0, sa_flocking.proposal: symmetric,
+                sa_flocking.c_agent: {speed: 0.03, heading_deg: 0, start: [0, 0], gain: 1.0}}
+  # Kim's leader senses 40 m of sonar in a 3D sea; here the leader is the last
+  # robot and its ranges are cut to the field's scale.
+  leader_flocking: {leader_flocking.follower_range: 3, leader_flocking.leader_range: 4,
+                    leader_flocking.sonar_range: 10}
+# --- baselines (issue 11): uncomment after merging their branches ----------
+#  olfati_saber: {}
+#  reynolds: {}
+#  vicsek: {}
+#  vasarhelyi: {}

@@ -1,0 +1,34 @@
+# Shared world (c) of `flocksim compare` (docs/comparison.md): open-space
+# migration to a far goal. 3D, no obstacles: twelve robots (the start drawn
+# once as in Kim's scenarios and written out) travel 300 m to the goal. What
+# is measured is how the flock travels: success (the leader, or a leaderless
+# swarm's centroid, at the goal), time, and how close robots come to each
+# other on the way. Planar methods do not run here; cheng2d.yaml is the 2D world.
+name: compare-open-migration
+description: "compare world (c): open 3D migration, N=12, goal 300 m away, 600 s"
+controller: leader_flocking
+seed: 1
+time:
+  dt: 1.0
+  max_steps: 600          # the world's horizon: 600 s
+swarm:
+  count: 12
+  body_radius: 0.5        # m, fixed by the world
+  deployment:
+    positions: [[-3.54, -2.27, 2.79], [-4.29, 1.30, -3.79], [-4.32, 4.13, -2.47], [-1.88, 1.90, -4.31],
+                [2.63, -0.58, 4.18], [1.78, -2.86, -3.51], [0.81, -2.59, 1.16], [-2.78, 2.56, -1.79],
+                [0.96, -4.98, -1.19], [1.68, 0.22, 2.13], [3.13, -3.89, -1.94], [0, 0, 0]]
+mission:
+  goal: [300, 0, 0]
+  goal_tolerance: 3.0     # m
+  stall_timeout: 300      # s
+leader_flocking:
+  follower_range: 10
+  leader_range: 20
+compare:
+  leader_flocking: {leader_flocking.follower_range: 10, leader_flocking.leader_range: 20}
+# --- baselines (issue 11): uncomment after merging their branches ----------
+#  olfati_saber: {}
+#  reynolds: {}
+#  vicsek: {}
+#  vasarhelyi: {}
