@@ -28,6 +28,7 @@ set(FLOCKSIM_TEST_SUITES
   test_model_json
   test_param_docs
   test_trajectory
+  test_compare
 )
 foreach(suite IN LISTS FLOCKSIM_TEST_SUITES)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}.cpp)
@@ -62,6 +63,13 @@ if(TARGET test_extra_method)
   target_compile_definitions(test_extra_method PRIVATE FLOCKSIM_EXTRA_CLI="$<TARGET_FILE:flocksim_extra>")
   target_link_libraries(test_extra_method PRIVATE nlohmann_json::nlohmann_json)
   add_dependencies(test_extra_method flocksim_extra)
+endif()
+# compare on the test method: the library with straight_line, and flocksim-extra.
+if(TARGET test_compare AND TARGET flocksim_extra)
+  target_sources(test_compare PRIVATE extra_method/straight_line.cpp)
+  target_compile_definitions(test_compare PRIVATE FLOCKSIM_EXTRA_CLI="$<TARGET_FILE:flocksim_extra>")
+  target_link_libraries(test_compare PRIVATE nlohmann_json::nlohmann_json)
+  add_dependencies(test_compare flocksim_extra)
 endif()
 # The fuzzer's body (fuzz/exercise_scenario.hpp) replays the saved fuzz inputs.
 if(TARGET test_fuzz_regressions)

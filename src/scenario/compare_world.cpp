@@ -234,7 +234,7 @@ MethodOnWorld put_on_world(std::string_view yaml, const std::string& file, const
   for (const ScenarioOverride& o : overrides_for(overrides, m.name)) detail::apply_override(root, o, overridden);
 
   // A kinematics the method's controller cannot drive, asked for by an override.
-  if (const YAML::Node k = root["swarm"]["kinematics"]; k && k.IsScalar() && !keep_kinematics) {
+  if (const YAML::Node k = root["swarm"]["kinematics"]; k && k.IsScalar()) {
     const auto it = std::find(std::begin(kKinematicsNames), std::end(kKinematicsNames), k.Scalar());
     if (it != std::end(kKinematicsNames)) {
       const auto chosen = static_cast<Kinematics>(it - std::begin(kKinematicsNames));
