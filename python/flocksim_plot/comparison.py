@@ -63,11 +63,12 @@ def figure(data: dict):
             values.append(v)
             if len(err) == 2:
                 lo, hi = _number(r, err[0]), _number(r, err[1])
-                lows.append(v - lo if lo is not None else 0.0)
-                highs.append(hi - v if hi is not None else 0.0)
+                lows.append(max(0.0, v - lo) if lo is not None else 0.0)
+                highs.append(max(0.0, hi - v) if hi is not None else 0.0)
             elif len(err) == 1:
-                sd = _number(r, err[0]) or 0.0
-                lows.append(min(sd, v) if key != "time_to_goal_mean_s" else sd)
+                sd = max(0.0, _number(r, err[0]) or 0.0)
+                # A count cannot go below zero; a clearance can (a robot inside an obstacle).
+                lows.append(min(sd, v) if key.endswith("_mean") and v >= 0.0 else sd)
                 highs.append(sd)
             else:
                 lows.append(0.0)

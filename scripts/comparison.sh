@@ -1,0 +1,105 @@
+#!/usr/bin/env bash
+# Regenerates the generated part of docs/comparison.md (between its
+# "<!-- BEGIN generated -->" and "<!-- END generated -->" markers) and
+# docs/figures/comparison/<world>.png: `flocksim compare` of every registered
+# method (from `flocksim list`) on the three shared worlds of
+# scenarios/baselines/compare/. Builds nothing.
+#
+#   scripts/comparison.sh [--runs N] [--quick]
+#
+# --runs N: runs per method and world (default 20); --quick: 3 runs, for a
+# check that the machinery works (the numbers then mean little).
+# The binary: $FLOCKSIM_BIN, else build/release/flocksim.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+bin=${FLOCKSIM_BIN:-$root/build/release/flocksim}
+runs=""
+quick=0
+while [[ $# -gt 0 ]]; do
+  case $1 in
+    --runs) runs=${2:?--runs needs a number}; shift 2 ;;
+    --quick) quick=1; shift ;;
+    *) echo "usage: $0 [--runs N] [--quick]" >&2; exit 2 ;;
+  esac
+done
+[[ -n $runs ]] || { [[ $quick == 1 ]] && runs=3 || runs=20; }
+[[ -x $bin ]] || { echo "$0: no flocksim binary at $bin (build it, or set FLOCKSIM_BIN)" >&2; exit 2; }
+
+# The registered methods: the names under "controllers:" in `flocksim list`.
+methods=$("$bin" list | awk '/^controllers:/ {f = 1; next} /^[^ ]/ {f = 0} f && $1 != "success:" {print $1}' | paste -sd, -)
+[[ -n $methods ]] || { echo "$0: $bin list names no method" >&2; exit 1; }
+
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+worlds="kim3d cheng2d open_migration"
+mkdir -p "$root/docs/figures/comparison"
+for w in $worlds; do
+  echo "== $w: $methods, $runs runs" >&2
+  "$bin" compare "$root/scenarios/baselines/compare/$w.yaml" --methods "$methods" --runs "$runs" --out "$work/$w" >&2
+  cp "$work/$w/comparison.png" "$root/docs/figures/comparison/$w.png"
+done
+
+/usr/bin/python3 - "$work" "$root/docs/comparison.md" "$runs" $worlds <<'PY'
+import json, math, sys
+
+work, doc, runs, worlds = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4:]
+BEGIN, END = "<!-- BEGIN generated -->", "<!-- END generated -->"
+FIXED = {"method", "reason", "runs", "successes", "success_rate", "success_ci95_low", "success_ci95_high",
+         "time_to_goal_mean_s", "time_to_goal_sd_s", "time_to_goal_runs", "min_interrobot_min_m",
+         "min_interrobot_mean_m", "min_interrobot_sd_m", "robot_contacts_mean", "robot_contacts_sd",
+         "runs_with_robot_contact", "obstacle_contacts_mean", "obstacle_contacts_sd", "runs_with_collision",
+         "min_clearance_min_m", "min_clearance_mean_m", "min_clearance_sd_m", "wall_per_run_s", "information"}
+
+
+def num(v):
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+
+
+def f(v, digits=2, unit=""):
+    return f"{v:.{digits}f}{unit}" if num(v) else "—"
+
+
+def pm(row, mean, sd, digits=2, unit=""):
+    m, s = row.get(mean), row.get(sd)
+    return f"{m:.{digits}f} ± {s:.{digits}f}{unit}" if num(m) and num(s) else f(m, digits, unit)
+
+
+parts = []
+for w in worlds:
+    data = json.load(open(f"{work}/{w}/comparison.json"))
+    rows = data["rows"]
+    # The registered figures' columns that some method filled (docs/comparison.md "Columns").
+    extra = [c for c in data["columns"] if c["name"] not in FIXED and any(num(r.get(c["name"])) for r in rows)]
+    head = ["method", "success", "time to goal", "closest c-c (min; mean ± sd)", "robot contacts/run",
+            "obstacle contacts/run", "min clearance (min; mean ± sd)"] + [c["name"] for c in extra] + ["wall/run", "information"]
+    lines = [f"### {data['scenario']} (`scenarios/baselines/compare/{w}.yaml`)", "",
+             f"{data['runs']} runs per method, seed {data['seed']}.", "",
+             "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for r in rows:
+        if r.get("reason"):
+            cells = [f"`{r['method']}`", f"did not run: {r['reason']}"] + [""] * (len(head) - 3) + [r.get("information") or ""]
+        else:
+            cells = [f"`{r['method']}`",
+                     f"{int(r['successes'])}/{int(r['runs'])} [{f(r['success_ci95_low'])}, {f(r['success_ci95_high'])}]",
+                     pm(r, "time_to_goal_mean_s", "time_to_goal_sd_s", 1, " s"),
+                     f"{f(r['min_interrobot_min_m'], 3)}; {pm(r, 'min_interrobot_mean_m', 'min_interrobot_sd_m', 3)} m",
+                     pm(r, "robot_contacts_mean", "robot_contacts_sd", 1),
+                     pm(r, "obstacle_contacts_mean", "obstacle_contacts_sd", 2),
+                     f"{f(r['min_clearance_min_m'])}; {pm(r, 'min_clearance_mean_m', 'min_clearance_sd_m')} m"
+                     if num(r.get("min_clearance_min_m")) else "— (no obstacle in range)"]
+            cells += [f(r.get(c["name"]), 3) for c in extra]
+            cells += [f(1e3 * r["wall_per_run_s"], 1, " ms") if num(r.get("wall_per_run_s")) else "—", r.get("information") or ""]
+        lines.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
+    lines += ["", f"![{w}](figures/comparison/{w}.png)", ""]
+    parts.append("\n".join(lines))
+
+text = open(doc).read()
+if BEGIN not in text or END not in text:
+    sys.exit(f"{doc}: the markers {BEGIN} and {END} are missing")
+head, rest = text.split(BEGIN, 1)
+_, tail = rest.split(END, 1)
+generated = (f"\n<!-- written by scripts/comparison.sh --runs {runs}; do not edit by hand -->\n\n"
+             + "\n".join(parts))
+open(doc, "w").write(head + BEGIN + generated + END + tail)
+print(f"updated {doc}", file=sys.stderr)
+PY
