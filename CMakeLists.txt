@@ -101,6 +101,7 @@ add_library(flocksim
   src/scenario/schema.cpp
   src/scenario/world_section.cpp
   src/scenario/faults_section.cpp
+  src/scenario/metrics_section.cpp
   src/scenario/robots_section.cpp
   src/scenario/method_section.cpp
   src/world/deployment.cpp
@@ -117,6 +118,7 @@ add_library(flocksim
   src/metrics/link_graph.cpp
   src/metrics/connectivity.cpp
   src/metrics/swarm_metrics.cpp
+  src/metrics/run_metrics.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/generated/build_fingerprint.cpp
 )
 add_library(flocksim::flocksim ALIAS flocksim)

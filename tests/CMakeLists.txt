@@ -28,6 +28,7 @@ set(FLOCKSIM_TEST_SUITES
   test_model_json
   test_param_docs
   test_trajectory
+  test_run_metrics
 )
 foreach(suite IN LISTS FLOCKSIM_TEST_SUITES)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}.cpp)
@@ -50,6 +51,7 @@ foreach(suite IN LISTS FLOCKSIM_TEST_SUITES)
 endforeach()
 # Reads trajectory.h5 back through the HDF5 C API.
 target_link_libraries(test_trajectory PRIVATE HDF5::HDF5)
+target_link_libraries(test_run_metrics PRIVATE HDF5::HDF5 nlohmann_json::nlohmann_json)
 # A method defined in the test sources (tests/extra_method/), linked into its
 # suite and into flocksim-extra, the CLI with that method registered.
 if(TARGET test_extra_method)

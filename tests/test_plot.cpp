@@ -194,12 +194,32 @@ TEST(Plot, MethodBRunGetsEveryFigure) {
     EXPECT_NE(r.output.find((out / "figures" / (name + ".png")).string()), std::string::npos) << r.output;
 }
 
+// The swarm metrics' time series is drawn for every method, from metrics.csv or
+// from trajectory.h5's metrics/ (docs/metrics.md#in-runs).
+TEST(Plot, SwarmMetricsAreDrawnFromCsvAndHdf5) {
+  for (const std::string format : {"csv", "hdf5"}) {
+    const auto out = fresh_dir("plot_swarm_" + format);
+    const auto run = run_cli("run " + kScenario4 + " --format " + format + " --log-every 3 --out " + quoted(out));
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    EXPECT_EQ(fs::exists(out / "metrics.csv"), format == "csv");
+    const auto r = run_cli("plot " + quoted(out));
+    ASSERT_EQ(r.exit_code, 0) << r.output;
+    expect_figures(out, {"swarm_metrics"});
+  }
+  const auto off = fresh_dir("plot_swarm_off");
+  const auto run = run_cli("run " + kScenario4 + " --set metrics.enabled=false --out " + quoted(off));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const auto r = run_cli("plot " + quoted(off));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_FALSE(fs::exists(off / "figures" / "swarm_metrics.png"));
+}
+
 TEST(Plot, MethodARunGetsEveryFigure) {
   const auto out = fresh_dir("plot_method_a");
   const std::string scenario = flocksim::test_util::source_path("scenarios/cheng2020/migration.yaml");
   const auto run = run_cli("run " + quoted(fs::path(scenario)) + " --plot --out " + quoted(out));
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  expect_figures(out, {"trajectories", "graph_snapshots", "v_alpha", "v_beta", "headings", "speeds"});
+  expect_figures(out, {"trajectories", "graph_snapshots", "v_alpha", "v_beta", "headings", "speeds", "swarm_metrics"});
 }
 
 TEST(Plot, MonteCarloDirGetsEveryFigure) {

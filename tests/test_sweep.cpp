@@ -40,7 +40,9 @@ constexpr const char* kHeaderTail =
     "runs,successes,success_rate,success_ci95_low,success_ci95_high,ttg_mean,ttg_median,ttg_p95,"
     "clearance_min,clearance_mean,collisions_total,robot_contacts_mean,runs_with_contact,"
     "runs_with_robot_contact,interrobot_min,"
-    "leader_lost_runs,stalled_runs,followers_connected_runs,follower_spread_mean,gathered_fraction_mean,heading_spread_deg_mean,spacing_error_mean,polarisation_mean,wall_time_s";
+    "leader_lost_runs,stalled_runs,followers_connected_runs,follower_spread_mean,gathered_fraction_mean,heading_spread_deg_mean,spacing_error_mean,polarisation_mean,"
+    // the swarm metrics of every run (src/metrics/run_metrics.cpp)
+    "swarm_order_mean_mean,swarm_order_final_mean,swarm_polarisation_mean_mean,swarm_polarisation_final_mean,swarm_safety_min_mean,swarm_safety_obs_min_mean,swarm_union_mean_mean,swarm_union_final_mean,swarm_connectivity_mean_mean,swarm_connectivity_final_mean,swarm_deviation_energy_mean_m2_mean,swarm_cohesion_radius_final_m_mean,swarm_largest_cluster_final_mean,swarm_speed_mean_mps_mean,wall_time_s";
 
 std::vector<std::string> lines_of(const std::string& text) {
   std::vector<std::string> lines;

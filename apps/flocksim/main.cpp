@@ -278,6 +278,8 @@ int cmd_run(const std::string& path, const std::vector<ScenarioOverride>& overri
   fs::remove(fs::path(out) / trajectory_file_name(format == TrajectoryFormat::Hdf5 ? TrajectoryFormat::Csv
                                                                                    : TrajectoryFormat::Hdf5),
              stale);
+  // trajectory.h5 holds the metrics itself (metrics/); a metrics.csv here is an earlier run's.
+  if (format == TrajectoryFormat::Hdf5) fs::remove(fs::path(out) / kMetricsCsv, stale);
   write_file_atomic(summary_path, run_summary_json(s));
   write_file_atomic((fs::path(out) / "scenario.yaml").string(), scenario_text);
   write_file_atomic((fs::path(out) / "model.json").string(), model_json(scenario.model));

@@ -130,6 +130,15 @@ struct Mission {
   double stall_timeout = 600.0;  ///< run ends "stalled" when the leader's best distance to D has not shrunk by goal_tolerance for this long, s, >= 0 (0 = off)
 };
 
+/// The swarm metrics measured on every run (BASELINES M; scenario section `metrics:`,
+/// docs/metrics.md#in-runs): metrics.csv / trajectory.h5 `metrics/` and the `swarm_*` figures.
+struct MetricsConfig {
+  bool enabled = true;              ///< false: no time series, no swarm_* figures (and no cost)
+  double link_range = 0.0;          ///< r_link of the neighbour graph G, m, >= 0; 0: the robots' shortest comm range
+  double deviation_distance = 0.0;  ///< d of the deviation energy, m, >= 0; 0: link range / 1.2 (Olfati-Saber's ratio)
+  int every = 1;                    ///< λ₂ is recomputed at steps 0, k, 2k, ... and the last, carried in between; >= 1
+};
+
 /// The compiled, immutable description of a run (MuJoCo's mjModel in spirit).
 struct Model {
   std::string name;                    ///< scenario name
@@ -145,6 +154,7 @@ struct Model {
   Mission mission;
   AnyParams method_params;             ///< the method's parameter struct (its `<controller>:` section)
   Faults faults;
+  MetricsConfig metrics;               ///< the swarm metrics of every run (`metrics:`)
 
   /// Index of the leader robot, or -1.
   int leader_id() const;
@@ -154,5 +164,10 @@ struct Model {
   template <class P>
   P& params() { return method_params.get<P>(); }
 };
+
+/// MetricsConfig::link_range resolved: as given (> 0), else the robots' shortest comm range, m.
+double metrics_link_range(const Model& model);
+/// MetricsConfig::deviation_distance resolved: as given (> 0), else metrics_link_range / 1.2, m.
+double metrics_deviation_distance(const Model& model);
 
 }  // namespace flocksim

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "flocksim/batch.hpp"
 #include "flocksim/simulation.hpp"
@@ -22,6 +23,10 @@ class TrajectoryWriter {
   TrajectoryWriter& operator=(const TrajectoryWriter&) = delete;
   /// Logs the simulation's current step if the decimation rule keeps it.
   void write(const Simulation& sim);
+  /// Same, with the run's metrics row: `values` (finite, one per column of `columns`,
+  /// the same columns every step) goes to metrics.csv or trajectory.h5's metrics/.
+  /// Empty columns: no metrics.
+  void write(const Simulation& sim, const std::vector<std::string>& columns, const std::vector<double>& values);
   /// Finishes the file and renames it to its final path.
   virtual void commit() = 0;
   /// Whether step `step` is kept, `last` saying it is the run's final step.
@@ -31,26 +36,39 @@ class TrajectoryWriter {
  protected:
   /// Appends the simulation's current step.
   virtual void write_step(const Simulation& sim) = 0;
+  /// Appends the metrics row of the step about to be written by write_step (before it).
+  virtual void write_metrics(const Simulation& sim, const std::vector<std::string>& columns,
+                             const std::vector<double>& values) {
+    (void)sim, (void)columns, (void)values;
+  }
 
  private:
   int log_every_;
 };
 
-/// trajectory.csv: one row per robot per logged step, to `path.partial`, renamed to `path` by commit().
+/// trajectory.csv: one row per robot per logged step, to `path.partial`, renamed to `path` by commit();
+/// the metrics rows, if any, likewise to metrics.csv in the same directory (docs/metrics.md#in-runs).
 class CsvTrajectoryWriter final : public TrajectoryWriter {
  public:
   explicit CsvTrajectoryWriter(std::string path, int log_every = 1);
-  ~CsvTrajectoryWriter() override;  ///< removes the partial file if commit() was not called
+  ~CsvTrajectoryWriter() override;  ///< removes the partial files if commit() was not called
   void commit() override;
 
  private:
   void write_step(const Simulation& sim) override;
+  void write_metrics(const Simulation& sim, const std::vector<std::string>& columns,
+                     const std::vector<double>& values) override;
   std::string path_;
   std::string partial_;
   std::FILE* file_ = nullptr;
   bool header_written_ = false;
   std::string buffer_;
+  std::string metrics_path_, metrics_partial_;
+  std::FILE* metrics_file_ = nullptr;
 };
+
+/// metrics.csv: the name of the metrics time series beside trajectory.csv.
+inline constexpr const char* kMetricsCsv = "metrics.csv";
 
 /// The trajectory file formats of `flocksim run --format`.
 enum class TrajectoryFormat { Csv, Hdf5, Auto };

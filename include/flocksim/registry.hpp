@@ -53,6 +53,11 @@ class RunProbe {
   virtual void step(const Simulation& sim) { (void)sim; }
   /// At the end of the run: writes the method's figures.
   virtual void finish(const Simulation& sim, RunSummary& summary) = 0;
+  /// Columns of a per-step time series for the run log (metrics.csv, trajectory.h5's
+  /// `metrics/`), fixed for the run; empty: none. Asked once, after start().
+  virtual std::vector<std::string> series_columns() const { return {}; }
+  /// The current row of series_columns(), after start() or step(); finite values only.
+  virtual void series_values(std::vector<double>& out) const { (void)out; }
 };
 
 /// Reports a cross-field problem at a key path ("leader_flocking.sonar_range").
@@ -101,6 +106,7 @@ struct MetricInfo {
   std::string name;         ///< for `flocksim list`
   std::string description;  ///< one line
   std::vector<FigureInfo> figures;  ///< what its probe writes, described once
+  /// The run's probe; it may return null (the metric is off for this model, e.g. `metrics.enabled: false`).
   std::function<std::unique_ptr<RunProbe>(const Model&)> probe;
 };
 /// Every registered metric, in registration order.

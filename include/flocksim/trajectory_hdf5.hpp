@@ -18,7 +18,8 @@ struct Hdf5TrajectoryOptions {
 
 /// Writes trajectory.h5 to `path.partial` a block of steps at a time (datasets
 /// `step`, `time`, `position`, `velocity`, `heading`, `clearance`, `status`,
-/// `leader`, all extensible along T), renamed to `path` by commit().
+/// `leader`, all extensible along T; the metrics row, if any, as group `metrics/`
+/// with one dataset per column, attribute `columns`), renamed to `path` by commit().
 class Hdf5TrajectoryWriter final : public TrajectoryWriter {
  public:
   explicit Hdf5TrajectoryWriter(std::string path, Hdf5TrajectoryOptions options = {});
@@ -27,6 +28,9 @@ class Hdf5TrajectoryWriter final : public TrajectoryWriter {
 
  private:
   void write_step(const Simulation& sim) override;
+  void write_metrics(const Simulation& sim, const std::vector<std::string>& columns,
+                     const std::vector<double>& values) override;
+  void start(const Simulation& sim);  ///< the file's attributes and datasets, at the first row
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -113,3 +113,26 @@ def step_count(path: str, error: ErrorType = RunDirError) -> tuple[int, int]:
             return int(f["step"].shape[0]), int(f["leader"].shape[0])
     except (OSError, KeyError) as e:
         raise error(f"{path}: cannot read the HDF5 trajectory ({e})") from e
+
+
+def load_metrics(path: str, error: ErrorType = RunDirError) -> dict | None:
+    """The metrics time series of ``path`` (group ``metrics/``, one row per logged
+    step) as {"step": (T,), "time": (T,), column: (T,) ...} in the file's column
+    order, the same as metrics.csv's; None when the file has no metrics."""
+    try:
+        import h5py
+        import numpy as np
+    except ImportError as e:
+        raise error(f"{path}: reading an HDF5 trajectory needs h5py and numpy ({e}; {INSTALL_HINT})") from e
+    try:
+        with h5py.File(path, "r") as f:
+            if "metrics" not in f:
+                return None
+            group = f["metrics"]
+            names = [_text(c) for c in group.attrs["columns"]]
+            out = {"step": f["step"][()].astype(float), "time": f["time"][()].astype(float)}
+            for name in names:
+                out[name] = np.asarray(group[name][()], dtype=float)
+            return out
+    except (OSError, KeyError) as e:
+        raise error(f"{path}: cannot read the metrics of the HDF5 trajectory ({e})") from e

@@ -27,7 +27,8 @@ into RUN_DIR/figures/.
   run dir: the plot kinds its method lists in RUN_DIR/model.json ("method":
            {"plots": [...]}; `flocksim plot --help` lists every method's), of
            paths3d, views, gathering, clearance, trajectories, graph_snapshots,
-           v_alpha, v_beta, headings, speeds
+           v_alpha, v_beta, headings, speeds; and, for every method,
+           swarm_metrics from RUN_DIR/metrics.csv (or trajectory.h5's metrics/)
   Monte-Carlo dir (mc_summary.json): mc_time_to_goal, mc_success, mc_clearance
 
 Obstacles, the goal and d_r are read from RUN_DIR/model.json (written by
@@ -84,6 +85,12 @@ def plot_run(run_dir: str, out_dir: str) -> list[str]:
     written = []
     for name, draw in kinds.select(wanted, traj, lambda msg: print(f"{PROG}: note: {msg}", file=sys.stderr)):
         written += style.save(draw(traj, summary, scenario), out_dir, name)
+    # Whatever the method: the swarm metrics' time series, when the run logged them.
+    series = rundir.load_metrics(run_dir)
+    if series is not None:
+        from flocksim_plot import swarm
+
+        written += style.save(swarm.swarm_metrics(series, summary), out_dir, swarm.FIGURE)
     return written
 
 

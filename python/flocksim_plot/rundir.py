@@ -24,6 +24,7 @@ from flocksim_plot import RunDirError
 TRAJECTORY = "trajectory.csv"
 TRAJECTORY_H5 = trajectory_h5.TRAJECTORY_H5
 SUMMARY = "summary.json"
+METRICS = "metrics.csv"
 MC_SUMMARY = "mc_summary.json"
 SCENARIO = "scenario.yaml"
 MODEL = model.MODEL
@@ -200,6 +201,25 @@ def load_trajectory(path: str) -> Trajectory:
         columns[name] = grid
     time = np.nanmax(columns["time"], axis=1)  # every step has at least one row
     return Trajectory(path=path, steps=steps, time=time, robots=robots.astype(int), columns=columns)
+
+
+def load_metrics(run_dir: str) -> dict | None:
+    """The swarm-metrics time series of a run directory (docs/metrics.md#in-runs):
+    metrics.csv, else trajectory.h5's metrics/ group, as {"step": (T,), "time": (T,),
+    column: (T,) ...}; None when the run has none (`metrics.enabled: false`, or older)."""
+    path = os.path.join(run_dir, METRICS)
+    if os.path.isfile(path):
+        header, rows = _read_rows(path)
+        if "step" not in header or "time" not in header:
+            raise _fail(path, f"not a flocksim metrics.csv: the header lacks step or time (got '{','.join(header)[:120]}')")
+        if not rows:
+            raise _fail(path, "no data rows")
+        values = _to_floats(path, header, rows)
+        return {name: values[:, k] for k, name in enumerate(header)}
+    h5 = os.path.join(run_dir, TRAJECTORY_H5)
+    if os.path.isfile(h5):
+        return trajectory_h5.load_metrics(h5, RunDirError)
+    return None
 
 
 def load_json(path: str) -> dict:

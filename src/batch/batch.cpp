@@ -53,14 +53,27 @@ RunSummary run_once(const Scenario& scenario, std::uint64_t seed, TrajectoryWrit
   // probes on the true state.
   std::vector<std::unique_ptr<RunProbe>> probes;
   if (method.probe) probes.push_back(method.probe(scenario.model));
-  for (const MetricInfo& metric : metric_registry()) probes.push_back(metric.probe(scenario.model));
+  for (const MetricInfo& metric : metric_registry())
+    if (auto probe = metric.probe(scenario.model)) probes.push_back(std::move(probe));
   for (const auto& probe : probes) probe->start(sim);
-  if (log) log->write(sim);
+  // The probes' time series, one row per logged step beside the trajectory (metrics.csv).
+  std::vector<std::string> columns;
+  for (const auto& probe : probes)
+    for (auto& c : probe->series_columns()) columns.push_back(std::move(c));
+  std::vector<double> row;
+  const auto write_log = [&] {
+    if (!log) return;
+    row.clear();
+    if (!columns.empty() && log->keeps(sim.step_index(), sim.finished()))
+      for (const auto& probe : probes) probe->series_values(row);
+    log->write(sim, columns, row);
+  };
+  write_log();
   if (on_step) on_step(sim);
   while (!sim.finished()) {
     sim.step();
     for (const auto& probe : probes) probe->step(sim);
-    if (log) log->write(sim);
+    write_log();
     if (on_step) on_step(sim);
   }
   const auto t1 = std::chrono::steady_clock::now();

@@ -166,6 +166,17 @@ void TrajectoryWriter::write(const Simulation& sim) {
   if (keeps(sim.step_index(), sim.finished())) write_step(sim);
 }
 
+void TrajectoryWriter::write(const Simulation& sim, const std::vector<std::string>& columns,
+                             const std::vector<double>& values) {
+  if (!keeps(sim.step_index(), sim.finished())) return;
+  if (!columns.empty()) {
+    if (values.size() != columns.size())
+      throw std::logic_error(fmt::format("metrics row has {} values for {} columns", values.size(), columns.size()));
+    write_metrics(sim, columns, values);
+  }
+  write_step(sim);
+}
+
 TrajectoryFormat parse_trajectory_format(const std::string& name) {
   if (name == "csv") return TrajectoryFormat::Csv;
   if (name == "hdf5") return TrajectoryFormat::Hdf5;
@@ -203,6 +214,8 @@ std::unique_ptr<TrajectoryWriter> make_trajectory_writer(TrajectoryFormat f, con
 
 CsvTrajectoryWriter::CsvTrajectoryWriter(std::string path, int log_every)
     : TrajectoryWriter(log_every), path_(std::move(path)), partial_(path_ + ".partial") {
+  metrics_path_ = (std::filesystem::path(path_).parent_path() / kMetricsCsv).string();
+  metrics_partial_ = metrics_path_ + ".partial";
   file_ = std::fopen(partial_.c_str(), "wb");
   if (!file_) throw std::runtime_error("cannot write " + partial_ + ": " + std::strerror(errno));
 }
@@ -212,6 +225,28 @@ CsvTrajectoryWriter::~CsvTrajectoryWriter() {
     std::fclose(file_);
     std::remove(partial_.c_str());
   }
+  if (metrics_file_) {
+    std::fclose(metrics_file_);
+    std::remove(metrics_partial_.c_str());
+  }
+}
+
+void CsvTrajectoryWriter::write_metrics(const Simulation& sim, const std::vector<std::string>& columns,
+                                        const std::vector<double>& values) {
+  buffer_.clear();
+  if (!metrics_file_) {
+    metrics_file_ = std::fopen(metrics_partial_.c_str(), "wb");
+    if (!metrics_file_) throw std::runtime_error("cannot write " + metrics_partial_ + ": " + std::strerror(errno));
+    buffer_ += "step,time";
+    for (const auto& c : columns) buffer_ += "," + c;
+    buffer_ += '\n';
+  }
+  fmt::format_to(std::back_inserter(buffer_), "{},{:.3f}", sim.step_index(), sim.time());
+  // Shortest round-trip form: exact, and 1 stays "1".
+  for (double v : values) fmt::format_to(std::back_inserter(buffer_), ",{}", v);
+  buffer_ += '\n';
+  if (std::fwrite(buffer_.data(), 1, buffer_.size(), metrics_file_) != buffer_.size())
+    throw std::runtime_error("error writing " + metrics_partial_);
 }
 
 void CsvTrajectoryWriter::write_step(const Simulation& sim) {
@@ -248,6 +283,16 @@ void CsvTrajectoryWriter::commit() {
   }
   file_ = nullptr;
   std::filesystem::rename(partial_, path_);
+  if (metrics_file_) {
+    const int closed = std::fclose(metrics_file_);
+    metrics_file_ = nullptr;
+    if (closed != 0) throw std::runtime_error("error closing " + metrics_partial_);
+    std::filesystem::rename(metrics_partial_, metrics_path_);
+  } else {
+    // A rerun into the same directory without metrics must not leave an old series.
+    std::error_code stale;
+    std::filesystem::remove(metrics_path_, stale);
+  }
 }
 
 }  // namespace flocksim

@@ -76,9 +76,11 @@ struct Hdf5TrajectoryWriter::Impl {
   hsize_t buffered = 0;
   Series<std::int64_t> step;
   Series<double> time, position, velocity, heading, clearance, status;
+  Id metrics_group;              // metrics/: one dataset per column of the metrics row
+  std::vector<Series<double>> metrics;
 
   template <class T>
-  void create(Series<T>& s, const char* name, hid_t file_type, std::vector<hsize_t> row) {
+  void create(Series<T>& s, const char* name, hid_t file_type, std::vector<hsize_t> row, hid_t where = -1) {
     s.row = std::move(row);
     std::vector<hsize_t> dims{0}, max{H5S_UNLIMITED}, chunk{block};
     for (hsize_t d : s.row) {
@@ -92,7 +94,7 @@ struct Hdf5TrajectoryWriter::Impl {
     if (!space.valid() || !dcpl.valid() || H5Pset_chunk(dcpl.get(), rank, chunk.data()) < 0) fail(partial, name);
     if (options.gzip_level > 0 && H5Pset_deflate(dcpl.get(), static_cast<unsigned>(options.gzip_level)) < 0)
       fail(partial, name);
-    s.dataset = Id(H5Dcreate2(file.get(), name, file_type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+    s.dataset = Id(H5Dcreate2(where >= 0 ? where : file.get(), name, file_type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
                    H5Dclose);
     if (!s.dataset.valid()) fail(partial, fmt::format("creating dataset {}", name));
     s.buffer.reserve(block * s.row_size());
@@ -127,6 +129,7 @@ struct Hdf5TrajectoryWriter::Impl {
     append(heading, buffered);
     append(clearance, buffered);
     append(status, buffered);
+    for (auto& series : metrics) append(series, buffered);
     written += buffered;
     buffered = 0;
   }
@@ -135,6 +138,8 @@ struct Hdf5TrajectoryWriter::Impl {
     for (Id* id : {&step.dataset, &time.dataset, &position.dataset, &velocity.dataset, &heading.dataset,
                    &clearance.dataset, &status.dataset})
       id->reset();
+    for (auto& series : metrics) series.dataset.reset();
+    metrics_group.reset();
   }
 };
 
@@ -188,7 +193,23 @@ Hdf5TrajectoryWriter::~Hdf5TrajectoryWriter() {
   std::remove(impl_->partial.c_str());
 }
 
-void Hdf5TrajectoryWriter::write_step(const Simulation& sim) {
+void Hdf5TrajectoryWriter::write_metrics(const Simulation& sim, const std::vector<std::string>& columns,
+                                         const std::vector<double>& values) {
+  Impl& m = *impl_;
+  start(sim);
+  if (!m.metrics_group.valid()) {
+    // Rows of metrics/* are the file's rows: their step and time are /step and /time.
+    m.metrics_group = Id(H5Gcreate2(m.file.get(), "metrics", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+    if (!m.metrics_group.valid()) fail(m.partial, "creating group metrics");
+    write_string_attribute(m.metrics_group.get(), "columns", columns, false, m.partial);
+    m.metrics.resize(columns.size());
+    for (std::size_t k = 0; k < columns.size(); ++k)
+      m.create(m.metrics[k], columns[k].c_str(), H5T_IEEE_F64LE, {}, m.metrics_group.get());
+  }
+  for (std::size_t k = 0; k < m.metrics.size() && k < values.size(); ++k) m.metrics[k].buffer.push_back(values[k]);
+}
+
+void Hdf5TrajectoryWriter::start(const Simulation& sim) {
   Impl& m = *impl_;
   const auto& robots = sim.model().robots;
   const std::size_t n = sim.positions().size();
@@ -226,6 +247,14 @@ void Hdf5TrajectoryWriter::write_step(const Simulation& sim) {
     if (!d.valid() || (n > 0 && H5Dwrite(d.get(), H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, leader.data()) < 0))
       fail(m.partial, "writing leader");
   }
+}
+
+void Hdf5TrajectoryWriter::write_step(const Simulation& sim) {
+  Impl& m = *impl_;
+  start(sim);
+  const auto& robots = sim.model().robots;
+  const std::size_t n = sim.positions().size();
+  const std::size_t c = sim.status_columns().size();
   const auto& world = sim.model().world;
   m.step.buffer.push_back(sim.step_index());
   m.time.buffer.push_back(sim.time());

@@ -385,6 +385,7 @@ class Loader {
 
   void load_world(const Section& top);
   void load_faults(const Section& top, int count, bool count_ok, bool leaderless);
+  void load_metrics(const Section& top);
   /// A robot id at `key` of `s`: an integer in [0, count) or "leader" (Method B's N − 1).
   Field<long long> robot_id(const Section& s, std::string_view key, int count, bool count_ok, bool leaderless);
   /// A list of [x, y] points at `key` of `s` (polygon vertices, waypoints); nullopt if bad.

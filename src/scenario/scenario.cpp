@@ -187,6 +187,7 @@ void Loader::load(const YAML::Node& root) {
   model.comms.line_of_sight =
       choice(comms, "line_of_sight", needs.line_of_sight ? "true" : "false", {"true", "false"}).value == "true";
   load_faults(top, static_cast<int>(count.value), count.ok, !needs.leader);
+  load_metrics(top);
 
   // --- mission -------------------------------------------------------------
   const Section mission = open(top, "mission", keys_of("mission"));
@@ -231,6 +232,9 @@ void Loader::load(const YAML::Node& root) {
     r.sonar_ring = ring_;
   }
   if (method->resolve) method->resolve(model, method_keys);
+  // The metrics' defaults follow the robots' resolved ranges; the model holds the values used.
+  model.metrics.link_range = metrics_link_range(model);
+  model.metrics.deviation_distance = metrics_deviation_distance(model);
   // Unwritten, the followers' cube is half the shortest link range wide: a
   // start whose neighbour graph is likely connected (SPEC B.7: F_R / 2).
   if (!written_half_width_) {

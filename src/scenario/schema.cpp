@@ -20,7 +20,7 @@ namespace {
 /// The engine's own sections; every method adds its `<name>:` section (method_sections()).
 const Schema& engine_schema() {
   static const Schema sections = {
-      {"", {"name", "description", "controller", "seed", "time", "world", "swarm", "comms", "mission", "faults"}},
+      {"", {"name", "description", "controller", "seed", "time", "world", "swarm", "comms", "mission", "faults", "metrics"}},
       {"time", {"dt", "max_steps"}},
       {"world", {"obstacles", "contact", "periodic"}},
       {"world.obstacles[]", {"sphere", "box", "circle", "polygon", "regular_polygon", "rectangle", "plane", "cylinder"}},
@@ -48,6 +48,7 @@ const Schema& engine_schema() {
       {"faults.message_delay_steps", {"leader", "peer"}},
       {"faults.sensor_noise", {"neighbour_sigma", "sonar_sigma"}},
       {"faults.drift", {"velocity", "gradient"}},
+      {"metrics", {"enabled", "link_range", "deviation_distance", "every"}},
   };
   return sections;
 }
