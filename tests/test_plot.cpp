@@ -197,7 +197,7 @@ TEST(Plot, MethodBRunGetsEveryFigure) {
 // The swarm metrics' time series is drawn for every method, from metrics.csv or
 // from trajectory.h5's metrics/ (docs/metrics.md#in-runs).
 TEST(Plot, SwarmMetricsAreDrawnFromCsvAndHdf5) {
-  for (const std::string format : {"csv", "hdf5"}) {
+  for (const std::string& format : std::vector<std::string>{"csv", "hdf5"}) {
     const auto out = fresh_dir("plot_swarm_" + format);
     const auto run = run_cli("run " + kScenario4 + " --format " + format + " --log-every 3 --out " + quoted(out));
     ASSERT_EQ(run.exit_code, 0) << run.output;

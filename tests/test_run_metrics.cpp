@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -173,7 +174,7 @@ TEST(RunMetricsCsv, LogEveryKeepsTheTrajectorysStepsWithTheSameValues) {
   std::vector<int> steps;
   for (const auto& row : k5.rows) steps.push_back(std::stoi(row[0]));
   EXPECT_EQ(steps, (std::vector<int>{0, 5, 10, 15, 20, 23}));
-  for (std::size_t r = 0; r < k5.rows.size(); ++r) EXPECT_EQ(k5.rows[r], full.rows.at(steps[r])) << "step " << steps[r];
+  for (std::size_t r = 0; r < k5.rows.size(); ++r) EXPECT_EQ(k5.rows[r], full.rows.at(static_cast<std::size_t>(steps[r]))) << "step " << steps[r];
   // The summary does not depend on the decimation.
   EXPECT_EQ(run_summary_json(full_summary).size(), run_summary_json(decimated_summary).size());
   EXPECT_DOUBLE_EQ(full_summary.value_of("swarm_order_mean"), decimated_summary.value_of("swarm_order_mean"));
