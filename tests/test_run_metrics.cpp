@@ -190,7 +190,9 @@ TEST(RunMetricsCsv, ConnectivityEveryKIsCarriedBetween) {
   ASSERT_GT(t.rows.size(), 9u);
   EXPECT_GT(t.at(0, "algebraic_connectivity"), 0.0);
   for (std::size_t r = 1; r < t.rows.size() - 1; ++r)
-    if (r % 4 != 0) EXPECT_EQ(t.rows[r][c], t.rows[r - 1][c]) << "row " << r;
+    if (r % 4 != 0) {
+      EXPECT_EQ(t.rows[r][c], t.rows[r - 1][c]) << "row " << r;
+    }
 }
 
 TEST(RunMetricsCsv, NoObstacleNoGapColumnAndDisabledNoFile) {
