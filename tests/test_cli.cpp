@@ -131,12 +131,13 @@ TEST(Cli, RunWritesTrajectoryAndSummaryWithTheDocumentedFields) {
   ASSERT_TRUE(fs::exists(out / "summary.json"));
   ASSERT_TRUE(fs::exists(out / "scenario.yaml"));
   ASSERT_TRUE(fs::exists(out / "model.json"));
+  ASSERT_TRUE(fs::exists(out / "metrics.csv"));  // the swarm metrics of every run (docs/metrics.md#in-runs)
   EXPECT_EQ(flocksim::test_util::read_file((out / "scenario.yaml").string()),
             flocksim::test_util::read_file(kScenario2));  // a verbatim copy of the input
   for (const auto& e : fs::directory_iterator(out)) {
     const auto name = e.path().filename();
     EXPECT_TRUE(name == "trajectory.csv" || name == "summary.json" || name == "scenario.yaml" ||
-                name == "model.json" || name == "figures")
+                name == "model.json" || name == "metrics.csv" || name == "figures")
         << e.path();
   }
   const auto j = nlohmann::json::parse(flocksim::test_util::read_file((out / "summary.json").string()));
