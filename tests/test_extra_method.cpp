@@ -80,13 +80,17 @@ TEST_F(ExtraMethod, RunsAndReportsItsOwnFigure) {
   const RunSummary r = run_once(s, 1);
   EXPECT_EQ(r.end_reason, "time_limit");
   EXPECT_TRUE(r.success);
-  ASSERT_EQ(r.method_figures.size(), 1u);
+  // Its own figure first, then every registered metric's (the built-in swarm metrics).
+  std::size_t metric_figures = 0;
+  for (const MetricInfo& m : metric_registry()) metric_figures += m.figures.size();
+  ASSERT_EQ(r.method_figures.size(), 1u + metric_figures);
   EXPECT_EQ(r.method_figures[0].first, "distance_travelled_m");
   EXPECT_NEAR(r.method_figures[0].second.value, 0.5 * 20, 1e-9);  // speed × 20 steps of 1 s
   const auto j = nlohmann::json::parse(run_summary_json(r));
   EXPECT_NEAR(j.at("distance_travelled_m").get<double>(), 10.0, 1e-9);
   const McSummary mc = run_batch(s, 4, 7, 2);
-  ASSERT_EQ(mc.method_figures.size(), 1u);
+  ASSERT_EQ(mc.method_figures.size(), 1u + metric_figures);
+  EXPECT_EQ(mc.method_figures[0].first, "distance_travelled_m");
   EXPECT_NEAR(mc.method_figures[0].second.mean, 10.0, 1e-9);
   EXPECT_EQ(mc.method_figures[0].second.runs, 4);
 }
