@@ -35,6 +35,7 @@ set(FLOCKSIM_TEST_SUITES
   test_vasarhelyi
   test_reynolds
   test_compare
+  test_run_metrics
 )
 # Suites whose paper-claim tests (gtest suites named *Claims) run as one ctest
 # entry <suite>_claims labelled `claims`: Release-only, test.sh's ASan pass skips it.
@@ -67,6 +68,7 @@ foreach(suite IN LISTS FLOCKSIM_TEST_SUITES)
 endforeach()
 # Reads trajectory.h5 back through the HDF5 C API.
 target_link_libraries(test_trajectory PRIVATE HDF5::HDF5)
+target_link_libraries(test_run_metrics PRIVATE HDF5::HDF5 nlohmann_json::nlohmann_json)
 # A method defined in the test sources (tests/extra_method/), linked into its
 # suite and into flocksim-extra, the CLI with that method registered.
 if(TARGET test_extra_method)

@@ -21,7 +21,7 @@ namespace {
 const Schema& engine_schema() {
   static const Schema sections = {
       {"", {"name", "description", "controller", "seed", "time", "world", "swarm", "comms", "mission", "faults",
-           "compare"}},
+           "metrics", "compare"}},
       {"time", {"dt", "max_steps"}},
       {"world", {"obstacles", "contact", "periodic"}},
       {"world.obstacles[]", {"sphere", "box", "circle", "polygon", "regular_polygon", "rectangle", "plane", "cylinder"}},
@@ -51,6 +51,7 @@ const Schema& engine_schema() {
       {"faults.message_delay_steps", {"leader", "peer"}},
       {"faults.sensor_noise", {"neighbour_sigma", "sonar_sigma"}},
       {"faults.drift", {"velocity", "gradient"}},
+      {"metrics", {"enabled", "link_range", "deviation_distance", "every"}},
   };
   return sections;
 }
