@@ -1,7 +1,9 @@
 // Benchmarks run exactly what users run: the shipped scenario files.
 #include <benchmark/benchmark.h>
+#include <sys/resource.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <string>
 #include <vector>
@@ -206,6 +208,41 @@ void BM_Fiedler(benchmark::State& state) {
   state.counters["lambda2"] = lambda2;
 }
 BENCHMARK(BM_Fiedler)->Args({1000, 0})->Args({10000, 0})->Args({1000, 1})->Unit(benchmark::kMillisecond);
+
+// ARGoS's foot-bot flocking workload (BASELINES.md C.5, issue 12) at N robots:
+// scenarios/stress/argos_<N>.yaml (scripts/argos_scenarios.py), one thread.
+// The first 10 steps (the deployment's overlaps being pushed apart) run
+// untimed; then a fixed number of steps is timed. ARGoS on this machine kind:
+// 43,700 / 21,500 / 9,430 robot-steps/s at N = 100 / 1,000 / 10,000 (2 threads).
+// N = 100000 only on request: FLOCKSIM_BENCH_LARGE=1 flocksim_bench --benchmark_filter=BM_ArgosFlocking.
+void BM_ArgosFlocking(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const flocksim::Scenario s = flocksim::load_scenario_file(std::string(FLOCKSIM_SOURCE_DIR) +
+                                                            "/scenarios/stress/argos_" + std::to_string(n) + ".yaml");
+  const int timed = n <= 1000 ? 100 : (n <= 10000 ? 20 : 5);
+  long long robot_steps = 0;
+  std::uint64_t seed = 1;
+  for (auto _ : state) {
+    state.PauseTiming();
+    flocksim::Simulation sim(s.model, seed++);
+    for (int k = 0; k < 10; ++k) sim.step();
+    state.ResumeTiming();
+    for (int k = 0; k < timed; ++k) sim.step();
+    robot_steps += static_cast<long long>(timed) * n;
+  }
+  state.counters["robot-steps/s"] = benchmark::Counter(static_cast<double>(robot_steps), benchmark::Counter::kIsRate);
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  state.counters["peak_rss_MB"] = static_cast<double>(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
+}
+BENCHMARK(BM_ArgosFlocking)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+[[maybe_unused]] const bool argos_large = std::getenv("FLOCKSIM_BENCH_LARGE") != nullptr &&
+                         (benchmark::RegisterBenchmark("BM_ArgosFlocking", BM_ArgosFlocking)
+                              ->Arg(100000)
+                              ->Unit(benchmark::kMillisecond)
+                              ->Iterations(1)
+                              ->UseRealTime(),
+                          true);
 
 }  // namespace
 

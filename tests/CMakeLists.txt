@@ -12,6 +12,8 @@ set(FLOCKSIM_TEST_SUITES
   test_leader_flocking
   test_method_b_family
   test_sa_flocking
+  test_argos_flocking
+  test_argos_flocking_claims
   test_simulation
   test_batch
   test_end_to_end
@@ -43,6 +45,9 @@ foreach(suite IN LISTS FLOCKSIM_TEST_SUITES)
     # whose pass excludes the `soak` label.
     if(suite STREQUAL "test_soak")
       gtest_discover_tests(${suite} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS soak)
+    elseif(suite MATCHES "_claims$")
+      # End-to-end paper/workload claims: Release-only (test.sh's ASan pass skips the label).
+      gtest_discover_tests(${suite} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS claims)
     else()
       gtest_discover_tests(${suite} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
     endif()

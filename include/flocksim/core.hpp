@@ -41,6 +41,7 @@ constexpr std::uint64_t derive_seed(std::uint64_t seed, std::uint64_t stream) {
 /// Stream tags for consumers that are not robots (robot streams use 0..N-1).
 inline constexpr std::uint64_t kStreamDeployment = 1ULL << 40;
 inline constexpr std::uint64_t kStreamMedium = (1ULL << 40) + 1;
+inline constexpr std::uint64_t kStreamHeadings = (1ULL << 40) + 2;  ///< random initial headings
 inline constexpr std::uint64_t kStreamController = 1ULL << 41;  ///< + robot id
 inline constexpr std::uint64_t kStreamSensor = 1ULL << 42;      ///< + robot id: sensor noise (faults)
 

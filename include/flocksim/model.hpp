@@ -50,6 +50,10 @@ struct RobotSpec {
   double wheel_max_speed = 0.75;   ///< unicycle wheel speed limit, m/s, > 0
   bool use_sonar_ring = false;     ///< obstacle sensing by the sonar ring instead of closest points
   SonarRingSpec sonar_ring;        ///< ring geometry when use_sonar_ring
+  /// Neighbour sensing drops a robot whose line of sight is crossed by another
+  /// robot's body (a disc of its body_radius in the xy-plane; swarm.occlusion: robots),
+  /// as ARGoS's omnidirectional camera does (BASELINES C.5)
+  bool occluded_by_robots = false;
 };
 
 /// Loss and delay of one class of radio links.
@@ -119,6 +123,11 @@ struct Deployment {
   double follower_half_width = 5.0;   ///< followers uniform in leader ± this cube, m, > 0
   int max_redraws = 1000;             ///< attempts to find a connected, collision-free draw, >= 1
   std::vector<Vec3> positions;        ///< explicit positions for every robot (overrides drawing) if non-empty
+  /// > 0: robots uniform in the square [c ± side/2]² at z = c.z (c = square_center), no
+  /// redraws, bodies may overlap (BASELINES C.5's deployment); 0: the follower cube, m, >= 0
+  double square_side = 0.0;
+  Vec3 square_center{0, 0, 0};        ///< centre of the deployment square, m
+  bool random_headings = false;       ///< initial headings uniform in [−π, π) (own RNG stream), overriding headings
   std::vector<double> headings;       ///< initial headings θ, rad (unicycle, constant-speed and double-integrator robots), empty = all 0
   double initial_speed = 0.0;         ///< initial forward speed of unicycle and double-integrator robots (along the heading), m/s, >= 0
 };
@@ -138,6 +147,11 @@ struct Model {
   int max_steps = 1000;                ///< time limit, steps, >= 1
   double process_noise_sigma = 0.5;    ///< σ of the N(0, σ²I) position noise per step, m, >= 0
   ContactPolicy contact = ContactPolicy::EndRun;  ///< robot–obstacle contact handling (world.contact)
+  /// Robots are solid discs (world.robot_collisions: resolve): after every step
+  /// overlapping pairs are pushed apart by robot_collision_iterations passes of
+  /// pairwise positional projection (BASELINES C.5); false keeps bodies interpenetrable
+  bool resolve_robot_collisions = false;
+  int robot_collision_iterations = 10;  ///< projection passes per step, >= 1
   World world;
   std::vector<RobotSpec> robots;       ///< N >= 2 robots
   CommsConfig comms;

@@ -39,6 +39,8 @@ struct MethodNeeds {
   double body_radius = 0.5;     ///< default swarm.body_radius, m
   double process_noise_sigma = 0.5;  ///< default swarm.process_noise_sigma, m
   double comm_range = 10.0;     ///< default swarm.comm_range (and sensing range), m
+  double wheel_base = 0.28;     ///< default swarm.wheel_base, m (the AmigoBot's)
+  double wheel_max_speed = 0.75;  ///< default swarm.wheel_max_speed, m/s (the AmigoBot's)
   std::string information;      ///< one line: who localises, who knows the goal, what is communicated
 };
 

@@ -17,9 +17,24 @@ namespace flocksim {
 /// Robots j ≠ i with ‖p_j − p_i‖ < range and a clear line of sight (SPEC B.2),
 /// as relative readings in ascending id order. `grid` must index `positions`;
 /// `velocities` (m/s, same indexing), if given, fills NeighbourReading::velocity.
+/// With `occluder_radii` (m, indexed like positions) it is sense_neighbours_occluded.
 void sense_neighbours(int i, double range, const std::vector<Vec3>& positions, const World& world,
                       const SpatialGrid& grid, std::vector<int>& scratch, std::vector<NeighbourReading>& out,
-                      const std::vector<Vec3>* velocities = nullptr);
+                      const std::vector<Vec3>* velocities = nullptr,
+                      const std::vector<double>* occluder_radii = nullptr, double max_occluder_radius = 0.0);
+
+/// sense_neighbours where robot j is also hidden when the segment from robot i to
+/// robot j passes through the body of a third robot m (a ball of radii[m], m, about
+/// its centre: a disc for planar robots), as ARGoS's omnidirectional camera rays are
+/// stopped by bodies (BASELINES C.5). Every robot within range + max_radius (the
+/// largest of radii) can occlude, whether or not it is itself seen. O(k²) for the k robots in reach.
+void sense_neighbours_occluded(int i, double range, const std::vector<Vec3>& positions, const World& world,
+                               const SpatialGrid& grid, std::vector<int>& scratch, std::vector<NeighbourReading>& out,
+                               const std::vector<Vec3>* velocities, const std::vector<double>& radii,
+                               double max_radius);
+
+/// True if the segment from the origin to `target` passes strictly within `radius` of `centre` (m).
+bool segment_hits_ball(const Vec3& target, const Vec3& centre, double radius);
 
 /// Active sonar: the closest boundary point of every obstacle within `range`,
 /// relative to `position`, nearest first (so out[0] is C_No − u_N). This is also

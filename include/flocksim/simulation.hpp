@@ -85,6 +85,7 @@ class Simulation {
   void apply_faults();
   void add_sensor_noise(int i, Observation& obs);
   void resolve_contacts();
+  void resolve_robot_collisions();  // world.robot_collisions: resolve (Model::resolve_robot_collisions)
   bool cut(int a, int b) const;
 
   const Model& model_;
@@ -107,6 +108,7 @@ class Simulation {
   std::vector<std::string> status_columns_;
   std::vector<double> status_;  // N × columns
   std::vector<bool> in_contact_;
+  std::vector<std::pair<int, int>> pairs_;  // candidate pairs of resolve_robot_collisions, reused
   std::vector<std::pair<int, int>> pair_contacts_;  // robot pairs in contact after the last step, sorted
   bool robot_contact_fails_ = false;  // the controller's success rule counts robot–robot contacts
   RunMetrics metrics_;

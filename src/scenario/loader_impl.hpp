@@ -416,6 +416,7 @@ class Loader {
   double wheel_base_ = 0.28, wheel_max_speed_ = 0.75, comm_range_ = 10.0, ideal_range_ = 5.0;
   bool sonar_ring_ = false;
   SonarRingSpec ring_;
+  bool occlusion_ = false;  // swarm.occlusion: robots
   double max_acceleration_ = kInfinity;      ///< swarm.max_acceleration, m/s²
   bool planar_motion_ = false;               ///< swarm.planar
 };

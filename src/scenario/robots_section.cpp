@@ -40,15 +40,17 @@ void Loader::load_hardware(const Section& swarm, int count, bool count_ok, const
   if (max_acceleration.ok) max_acceleration_ = max_acceleration.value;
   planar_motion_ = choice(swarm, "planar", "false", {"true", "false"}, " (true: motion, noise and drift stay in the xy-plane)")
                            .value == "true";
-  const UnicycleParams amigobot;
-  Field<double> wheel_base = number(swarm, "wheel_base", amigobot.wheel_base);
+  Field<double> wheel_base = number(swarm, "wheel_base", needs.wheel_base);
   check(wheel_base, wheel_base.value > 0.0, "must be > 0");
-  Field<double> wheel_max = number(swarm, "wheel_max_speed", amigobot.wheel_max_speed);
+  Field<double> wheel_max = number(swarm, "wheel_max_speed", needs.wheel_max_speed);
   check(wheel_max, wheel_max.value > 0.0, "must be > 0");
   Field<std::string> sensor =
       choice(swarm, "obstacle_sensor", needs.sonar_ring ? "sonar_ring" : "ideal", {"sonar_ring", "ideal"});
   Field<double> ideal_range = number(swarm, "ideal_sensor_range", 5.0);
   check(ideal_range, ideal_range.value > 0.0, "must be > 0");
+  occlusion_ = choice(swarm, "occlusion", "none", {"none", "robots"},
+                      " (robots: another robot's body on the sight line hides a neighbour)")
+                   .value == "robots";
   Field<double> comm_range = number(swarm, "comm_range", needs.comm_range);
   check(comm_range, comm_range.value > 0.0, "must be > 0");
 
@@ -81,6 +83,14 @@ void Loader::load_hardware(const Section& swarm, int count, bool count_ok, const
   Field<double> initial_speed = number(deployment, "initial_speed", 0.0);
   check(initial_speed, initial_speed.value >= 0.0, "must be >= 0");
   model.deployment.initial_speed = initial_speed.value;
+  Field<double> square_side = number(deployment, "square_side", 0.0);
+  check(square_side, square_side.value >= 0.0, "must be >= 0 (m; 0 = the follower cube)");
+  model.deployment.square_side = square_side.value;
+  Field<Vec3> square_center = vector(deployment, "square_center", Vec3::Zero());
+  model.deployment.square_center = square_center.value;
+  model.deployment.random_headings =
+      choice(deployment, "random_headings", "false", {"true", "false"}, " (true: uniform in [-180°, 180°))").value ==
+      "true";
   if (count_ok) model.deployment.headings.assign(static_cast<std::size_t>(count), heading.value * kDeg);
   if (auto headings = numbers(deployment, "headings_deg")) {
     if (count_ok && headings->size() != static_cast<std::size_t>(count)) {

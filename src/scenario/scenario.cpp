@@ -229,6 +229,7 @@ void Loader::load(const YAML::Node& root) {
     r.use_sonar_ring = sonar_ring_;
     r.sonar_range = sonar_ring_ ? 0.0 : ideal_range_;
     r.sonar_ring = ring_;
+    r.occluded_by_robots = occlusion_;
   }
   if (method->resolve) method->resolve(model, method_keys);
   // Unwritten, the followers' cube is half the shortest link range wide: a

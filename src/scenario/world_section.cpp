@@ -24,6 +24,10 @@ void Loader::load_world(const Section& top) {
   Field<std::string> contact = choice(world, "contact", "end_run", {"end_run", "resolve"},
                                       " (end_run: a contact ends the run as a collision, as in the papers)");
   scenario_.model.contact = contact.value == "resolve" ? ContactPolicy::Resolve : ContactPolicy::EndRun;
+  scenario_.model.resolve_robot_collisions =
+      choice(world, "robot_collisions", "off", {"off", "resolve"},
+             " (resolve: robots are solid discs, pushed apart after every step; off: bodies may overlap)")
+          .value == "resolve";
   const Section::Entry* list = world.find("obstacles");
   std::vector<Sphere> spheres;
   std::vector<Box> boxes;

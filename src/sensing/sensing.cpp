@@ -10,10 +10,16 @@ namespace flocksim {
 
 void sense_neighbours(int i, double range, const std::vector<Vec3>& positions, const World& world,
                       const SpatialGrid& grid, std::vector<int>& scratch, std::vector<NeighbourReading>& out,
-                      const std::vector<Vec3>* velocities) {
+                      const std::vector<Vec3>* velocities, const std::vector<double>* occluder_radii,
+                      double max_occluder_radius) {
   out.clear();
   scratch.clear();
   const Vec3& self = positions[static_cast<std::size_t>(i)];
+  if (occluder_radii != nullptr) {
+    sense_neighbours_occluded(i, range, positions, world, grid, scratch, out, velocities, *occluder_radii,
+                              max_occluder_radius);
+    return;
+  }
   grid.query(self, range, scratch);
   // scratch is ascending, so out inherits the ascending-id order controllers rely on.
   for (int j : scratch) {
@@ -26,6 +32,60 @@ void sense_neighbours(int i, double range, const std::vector<Vec3>& positions, c
     r.relative_position = world.offset(self, other);
     r.distance = r.relative_position.norm();
     if (velocities) r.velocity = (*velocities)[static_cast<std::size_t>(j)];
+    out.push_back(r);
+  }
+}
+
+bool segment_hits_ball(const Vec3& target, const Vec3& centre, double radius) {
+  const double tt = target.squaredNorm();
+  const double t = tt > 0.0 ? std::clamp(centre.dot(target) / tt, 0.0, 1.0) : 0.0;
+  return (centre - t * target).squaredNorm() < radius * radius;
+}
+
+void sense_neighbours_occluded(int i, double range, const std::vector<Vec3>& positions, const World& world,
+                               const SpatialGrid& grid, std::vector<int>& scratch, std::vector<NeighbourReading>& out,
+                               const std::vector<Vec3>* velocities, const std::vector<double>& radii,
+                               double max_radius) {
+  out.clear();
+  scratch.clear();
+  const Vec3& self = positions[static_cast<std::size_t>(i)];
+  // A body can cut a sight line inside the range while its centre lies up to
+  // one radius beyond it, so occluders are gathered out to range + max_radius.
+  grid.query(self, range + max_radius, scratch);
+  struct Body {
+    int id;
+    Vec3 offset;
+    double distance;
+  };
+  thread_local std::vector<Body> bodies;
+  bodies.clear();
+  for (int j : scratch) {
+    if (j == i) continue;
+    const Vec3 d = world.offset(self, positions[static_cast<std::size_t>(j)]);
+    bodies.push_back({j, d, d.norm()});
+  }
+  // O(k²) per robot for its k bodies in reach (k ≈ 60 at BASELINES C.5's
+  // 10 robots/m² and 1.35 m), so a step stays O(N·k²): linear in N. A body
+  // farther than the target by more than its radius cannot lie on the segment.
+  for (const Body& b : bodies) {
+    if (!(b.distance < range)) continue;
+    bool hidden = false;
+    for (const Body& o : bodies) {
+      const double ro = radii[static_cast<std::size_t>(o.id)];
+      // A camera inside another body (overlap, possible only without
+      // world.robot_collisions) is degenerate: that body hides nothing.
+      if (o.id == b.id || o.distance - ro >= b.distance || o.distance < ro) continue;
+      if (segment_hits_ball(b.offset, o.offset, ro)) {
+        hidden = true;
+        break;
+      }
+    }
+    if (hidden || world.sight_blocked(self, positions[static_cast<std::size_t>(b.id)])) continue;
+    NeighbourReading r;
+    r.id = b.id;
+    r.relative_position = b.offset;
+    r.distance = b.distance;
+    if (velocities) r.velocity = (*velocities)[static_cast<std::size_t>(b.id)];
     out.push_back(r);
   }
 }

@@ -35,6 +35,28 @@ std::vector<Vec3> draw_deployment(const Model& model, std::uint64_t seed) {
   }
   if (n == 0) return {};
 
+  // BASELINES C.5: uniform in a square at a given density; bodies may overlap
+  // (world.robot_collisions separates them on the first step) and the swarm is
+  // dense enough to be connected, so only obstacle contact is redrawn, per robot.
+  if (deployment.square_side > 0.0) {
+    Rng rng(derive_seed(seed, kStreamDeployment));
+    const double h = 0.5 * deployment.square_side;
+    const Vec3& c = deployment.square_center;
+    std::vector<Vec3> positions(n, c);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (int attempt = 0;; ++attempt) {
+        const double x = rng.uniform(-h, h);
+        const double y = rng.uniform(-h, h);
+        positions[i] = c + Vec3(x, y, 0.0);
+        if (model.world.clearance(positions[i]) > model.robots[i].body_radius) break;
+        if (attempt + 1 >= deployment.max_redraws)
+          deployment_error("swarm.deployment.square_side",
+                           fmt::format("robot {} found no obstacle-free place in {} draws", i, deployment.max_redraws));
+      }
+    }
+    return positions;
+  }
+
   // A Model may be built in code, so the drawing parameters are checked here too.
   const double half_width = deployment.follower_half_width;
   // The graph must be connected over the shortest radio link (SPEC B.7: F_R).

@@ -1,6 +1,8 @@
 #include "flocksim/simulation.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -58,8 +60,10 @@ void Simulation::init(std::vector<Vec3> initial_positions) {
   velocities_.assign(n, Vec3::Zero());
   headings_.assign(n, 0.0);
   speeds_.assign(n, 0.0);
+  Rng heading_rng(derive_seed(seed_, kStreamHeadings));
   for (int i = 0; i < n; ++i) {
     if (i < static_cast<int>(model_.deployment.headings.size())) headings_[i] = model_.deployment.headings[i];
+    if (model_.deployment.random_headings) headings_[i] = heading_rng.uniform(-std::numbers::pi, std::numbers::pi);
     const Kinematics kin = model_.robots[i].kinematics;
     if (kin == Kinematics::Unicycle || kin == Kinematics::DoubleIntegrator || kin == Kinematics::ConstantSpeed) {
       // A constant-speed particle always moves at v₀; the others start at initial_speed.
@@ -148,7 +152,8 @@ void Simulation::sense(int i, Observation& obs) const {
   obs.velocity = spec.kinematics == Kinematics::DoubleIntegrator || spec.kinematics == Kinematics::ConstantSpeed
                      ? std::optional<Vec3>(velocities_[i])
                      : std::nullopt;
-  sense_neighbours(i, spec.sensing_range, positions_, model_.world, grid_, scratch_, obs.neighbours, &velocities_);
+  sense_neighbours(i, spec.sensing_range, positions_, model_.world, grid_, scratch_, obs.neighbours, &velocities_,
+                   spec.occluded_by_robots ? &body_radii_ : nullptr, max_body_radius_);
   if (!active_cuts_.empty())
     std::erase_if(obs.neighbours, [&](const NeighbourReading& r) { return cut(i, r.id); });
   if (spec.use_sonar_ring && spec.sonar_ring.see_robots)
@@ -299,6 +304,7 @@ void Simulation::step() {
   if (model_.world.periodic())
     for (Vec3& p : positions_) p = model_.world.wrap(p);
   grid_.build(positions_, grid_cell_, model_.world.periodic());
+  if (model_.resolve_robot_collisions) resolve_robot_collisions();
   if (model_.contact == ContactPolicy::Resolve) resolve_contacts();
   apply_faults();
   update_metrics();
@@ -372,6 +378,49 @@ void Simulation::resolve_contacts() {
       for (Vec3& p : positions_) p = model_.world.wrap(p);
     grid_.build(positions_, grid_cell_, model_.world.periodic());
   }
+}
+
+void Simulation::resolve_robot_collisions() {
+  // Robots as solid discs (BASELINES C.5): ARGoS's 2D rigid-body engine
+  // resolves contacts with impulses over 10 sub-steps; here each pass projects
+  // every overlapping pair apart along the line of centres, half each
+  // (momentum-free: positions only, as in position-based dynamics). Pairs are
+  // found once per step through the grid with a margin of one body radius, so
+  // the passes cost O(contacts) each; a pair pushed into contact from farther
+  // than that margin in one step is resolved on the next step.
+  const int n = static_cast<int>(positions_.size());
+  if (!(max_body_radius_ > 0.0)) return;
+  pairs_.clear();
+  for (int i = 0; i < n; ++i) {
+    scratch_.clear();
+    grid_.query(positions_[i], 3.0 * max_body_radius_, scratch_);
+    for (int j : scratch_)
+      if (j > i) pairs_.emplace_back(i, j);
+  }
+  bool moved = false;
+  for (int pass = 0; pass < model_.robot_collision_iterations; ++pass) {
+    bool any = false;
+    for (const auto& [i, j] : pairs_) {
+      const double touch = body_radii_[i] + body_radii_[j];
+      Vec3 d = model_.world.offset(positions_[i], positions_[j]);
+      const bool planar = model_.robots[i].kinematics == Kinematics::Unicycle || model_.robots[i].planar;
+      if (planar) d.z() = 0.0;
+      const double dist = d.norm();
+      if (dist >= touch) continue;
+      // Coincident robots: a fixed direction from the ids keeps it deterministic.
+      const Vec3 u = dist > 1e-12 ? Vec3(d / dist) : Vec3(std::cos(i + 0.5 * j), std::sin(i + 0.5 * j), 0.0);
+      const Vec3 push = 0.5 * (touch - dist) * u;
+      positions_[i] -= push;
+      positions_[j] += push;
+      any = true;
+    }
+    if (!any) break;
+    moved = true;
+  }
+  if (!moved) return;
+  if (model_.world.periodic())
+    for (Vec3& p : positions_) p = model_.world.wrap(p);
+  grid_.build(positions_, grid_cell_, model_.world.periodic());
 }
 
 void Simulation::run() {

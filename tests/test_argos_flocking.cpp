@@ -1,0 +1,236 @@
+// ARGoS foot-bot flocking (BASELINES.md C.5): the Lennard-Jones magnitude, the
+// hysteretic turning rule, the controller's frames, and the engine options the
+// workload needs (occluding camera, solid-disc robots, square deployment).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "flocksim/errors.hpp"
+#include "flocksim/scenario.hpp"
+#include "flocksim/sensing.hpp"
+#include "flocksim/simulation.hpp"
+#include "flocksim/spatial_grid.hpp"
+#include "methods/argos_flocking/argos_flocking.hpp"
+
+namespace flocksim {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// ARGoS's own formula in its centimetre units: f in cm/s for r in cm.
+double lj_cm(double r_cm) {
+  const double x = std::pow(75.0 / r_cm, 2.0);
+  return -1000.0 / r_cm * (x * x - x);
+}
+
+TEST(ArgosLennardJones, ValuesByHand) {
+  const ArgosFlockingParams p;
+  // f(1 m): (0.75)² = 0.5625, (0.75)⁴ = 0.31640625, f = −0.1·(0.31640625 − 0.5625) = 0.024609375 m/s.
+  EXPECT_NEAR(lennard_jones(1.0, p.target_distance, p.gain, p.exponent), 0.024609375, 1e-15);
+  // f(0.5 m): 1.5² = 2.25, 1.5⁴ = 5.0625, f = −0.2·2.8125 = −0.5625 m/s (strong repulsion).
+  EXPECT_NEAR(lennard_jones(0.5, p.target_distance, p.gain, p.exponent), -0.5625, 1e-15);
+  // Zero at D, attraction just beyond and repulsion just inside.
+  EXPECT_NEAR(lennard_jones(0.75, p.target_distance, p.gain, p.exponent), 0.0, 1e-15);
+  EXPECT_GT(lennard_jones(0.80, p.target_distance, p.gain, p.exponent), 0.0);
+  EXPECT_LT(lennard_jones(0.70, p.target_distance, p.gain, p.exponent), 0.0);
+  // At the blob cutoff 1.8·D = 1.35 m: (0.75/1.35)² = 0.308642, f = 0.0158061 m/s.
+  EXPECT_NEAR(lennard_jones(1.35, p.target_distance, p.gain, p.exponent), 0.0158061, 1e-6);
+  // The metre units are ARGoS's centimetre numbers scaled: f_m(r) = 0.01·f_cm(100 r).
+  for (double r : {0.2, 0.5, 0.75, 1.0, 1.3})
+    EXPECT_NEAR(lennard_jones(r, p.target_distance, p.gain, p.exponent), 0.01 * lj_cm(100.0 * r), 1e-12) << r;
+}
+
+TEST(ArgosTurning, HysteresisTransitions) {
+  const ArgosFlockingParams p;  // 90°, 70°, 10°
+  using T = TurningMechanism;
+  EXPECT_EQ(next_turning(T::NoTurn, 5 * kDeg, p), T::NoTurn);
+  EXPECT_EQ(next_turning(T::NoTurn, 10 * kDeg, p), T::NoTurn);  // "at or below" keeps NO
+  EXPECT_EQ(next_turning(T::NoTurn, 20 * kDeg, p), T::SoftTurn);
+  EXPECT_EQ(next_turning(T::NoTurn, 100 * kDeg, p), T::HardTurn);
+  EXPECT_EQ(next_turning(T::SoftTurn, 50 * kDeg, p), T::SoftTurn);
+  EXPECT_EQ(next_turning(T::SoftTurn, 90 * kDeg, p), T::SoftTurn);  // only above 90° is HARD
+  EXPECT_EQ(next_turning(T::SoftTurn, 95 * kDeg, p), T::HardTurn);
+  EXPECT_EQ(next_turning(T::SoftTurn, 10 * kDeg, p), T::NoTurn);
+  // The hysteresis: once HARD, it stays HARD down to 70°.
+  EXPECT_EQ(next_turning(T::HardTurn, 80 * kDeg, p), T::HardTurn);
+  EXPECT_EQ(next_turning(T::HardTurn, 70 * kDeg, p), T::SoftTurn);
+  // HARD → SOFT → NO within one step, in ARGoS's order of tests.
+  EXPECT_EQ(next_turning(T::HardTurn, 5 * kDeg, p), T::NoTurn);
+}
+
+TEST(ArgosTurning, WheelSpeeds) {
+  const ArgosFlockingParams p;
+  using T = TurningMechanism;
+  const double vmax = 0.1;
+  WheelSpeeds w = wheel_speeds({0.05, 0.0}, T::NoTurn, vmax, p);
+  EXPECT_DOUBLE_EQ(w.left, 0.05);
+  EXPECT_DOUBLE_EQ(w.right, 0.05);
+  w = wheel_speeds({0.5, 0.0}, T::NoTurn, vmax, p);  // |h| clamped to max_speed
+  EXPECT_DOUBLE_EQ(w.left, 0.1);
+  // SOFT at +45°, |h| = 0.2 → base 0.1, f = 0.5: inner (left) 0.05, outer (right) 0.15.
+  const Eigen::Vector2d h45(0.2 * std::cos(45 * kDeg), 0.2 * std::sin(45 * kDeg));
+  w = wheel_speeds(h45, T::SoftTurn, vmax, p);
+  EXPECT_NEAR(w.left, 0.05, 1e-12);
+  EXPECT_NEAR(w.right, 0.15, 1e-12);
+  w = wheel_speeds({h45.x(), -h45.y()}, T::SoftTurn, vmax, p);  // turning right: mirrored
+  EXPECT_NEAR(w.left, 0.15, 1e-12);
+  EXPECT_NEAR(w.right, 0.05, 1e-12);
+  w = wheel_speeds({-0.01, 0.01}, T::HardTurn, vmax, p);  // on the spot, to the left
+  EXPECT_DOUBLE_EQ(w.left, -0.1);
+  EXPECT_DOUBLE_EQ(w.right, 0.1);
+}
+
+RobotSpec footbot() {
+  RobotSpec r;
+  r.kinematics = Kinematics::Unicycle;
+  r.max_speed = 0.1;
+  r.wheel_base = 0.14;
+  r.localised = true;
+  return r;
+}
+
+TEST(ArgosController, BlobsAreReadInTheRobotFrame) {
+  ArgosFlockingParams p;
+  p.light_factor = 0.0;
+  ArgosFlockingController c(p, footbot());
+  // Facing +y, a blob 1 m along world +y is straight ahead: f(1) = 0.0246 m/s forward, no turn.
+  Observation obs;
+  obs.position = Vec3(0, 0, 0);
+  obs.heading = 90 * kDeg;
+  obs.neighbours.push_back({.id = 1, .relative_position = Vec3(0, 1.0, 0), .distance = 1.0});
+  Decision d = c.decide(obs);
+  EXPECT_NEAR(d.command.forward_speed, 0.024609375, 1e-12);
+  EXPECT_NEAR(d.command.turn_rate, 0.0, 1e-12);
+  EXPECT_EQ(c.turning(), TurningMechanism::NoTurn);
+  // A blob beyond 1.8·D is ignored; an empty view gives a zero command.
+  obs.neighbours[0].relative_position = Vec3(0, 1.4, 0);
+  obs.neighbours[0].distance = 1.4;
+  d = c.decide(obs);
+  EXPECT_DOUBLE_EQ(d.command.forward_speed, 0.0);
+  std::vector<double> status(2);
+  c.status(status);
+  EXPECT_EQ(status[1], 0.0);
+}
+
+TEST(ArgosController, LightBehindTurnsHardOnTheSpot) {
+  ArgosFlockingParams p;
+  p.light_position = {-5.0, 0.0};
+  ArgosFlockingController c(p, footbot());
+  Observation obs;
+  obs.position = Vec3(0, 0.001, 0);  // the light slightly to the right of straight behind: turn right
+  obs.heading = 0.0;
+  const Decision d = c.decide(obs);
+  EXPECT_EQ(c.turning(), TurningMechanism::HardTurn);
+  EXPECT_NEAR(d.command.forward_speed, 0.0, 1e-12);
+  EXPECT_NEAR(d.command.turn_rate, -2.0 * 0.1 / 0.14, 1e-12);  // ω = (r − l)/L with wheels ±max_speed
+  // The light vector has length 0.25·max_speed.
+  EXPECT_NEAR(c.light_vector(obs).norm(), 0.025, 1e-12);
+}
+
+TEST(ArgosOcclusion, ARobotBehindAnotherIsNotSeen) {
+  const std::vector<Vec3> pos{{0, 0, 0}, {0.5, 0, 0}, {1.0, 0, 0}, {1.0, 0.3, 0}};
+  const std::vector<double> radii(pos.size(), 0.085);
+  const World world;
+  SpatialGrid grid;
+  grid.build(pos, 1.35);
+  std::vector<int> scratch;
+  std::vector<NeighbourReading> out;
+  sense_neighbours(0, 1.35, pos, world, grid, scratch, out);
+  EXPECT_EQ(out.size(), 3u);  // without occlusion: everyone in range
+  sense_neighbours(0, 1.35, pos, world, grid, scratch, out, nullptr, &radii, 0.085);
+  std::vector<int> ids;
+  for (const auto& r : out) ids.push_back(r.id);
+  // Robot 2 is straight behind robot 1; robot 3's line passes 0.15 m from robot 1 (> 0.085): seen.
+  EXPECT_EQ(ids, (std::vector<int>{1, 3}));
+  // A segment grazing a disc at 0.08 m from its centre is blocked, at 0.09 m it is not.
+  EXPECT_TRUE(segment_hits_ball(Vec3(1, 0, 0), Vec3(0.5, 0.08, 0), 0.085));
+  EXPECT_FALSE(segment_hits_ball(Vec3(1, 0, 0), Vec3(0.5, 0.09, 0), 0.085));
+  // An occluder beyond the target hides nothing.
+  EXPECT_FALSE(segment_hits_ball(Vec3(1, 0, 0), Vec3(1.2, 0.0, 0), 0.085));
+}
+
+// Two foot-bots driven head on at a light between them (Lennard-Jones made negligible).
+std::string head_on(const char* collisions) {
+  return std::string(R"(
+name: head-on
+controller: argos_flocking
+time: {dt: 0.1, max_steps: 100}
+world: {robot_collisions: )") + collisions + R"(}
+swarm:
+  count: 2
+  deployment:
+    positions: [[-0.4, 0], [0.4, 0]]
+    headings_deg: [0, 180]
+argos_flocking:
+  gain: 1.0e-12
+  light_factor: 1.0
+  light_position: [0, 0]
+)";
+}
+
+double min_gap_over_run(const std::string& yaml) {
+  const Scenario s = load_scenario_text(yaml);
+  Simulation sim(s.model, 1);
+  double min_d = kInfinity;
+  while (!sim.finished()) {
+    sim.step();
+    min_d = std::min(min_d, (sim.positions()[0] - sim.positions()[1]).norm());
+  }
+  return min_d;
+}
+
+TEST(ArgosCollisions, SolidDiscsNeverOverlap) {
+  // With resolution the bodies (2 × 0.085 m) never interpenetrate by more than rounding.
+  EXPECT_GE(min_gap_over_run(head_on("resolve")), 0.17 - 1e-9);
+  // Off (the default): they drive through each other.
+  EXPECT_LT(min_gap_over_run(head_on("off")), 0.05);
+}
+
+TEST(ArgosScenario, DefaultsAndOptions) {
+  const Scenario s = load_scenario_file(std::string(FLOCKSIM_SOURCE_DIR) + "/scenarios/baselines/argos_flocking.yaml");
+  const Model& m = s.model;
+  EXPECT_TRUE(m.resolve_robot_collisions);
+  EXPECT_DOUBLE_EQ(m.dt, 0.1);
+  ASSERT_EQ(m.robots.size(), 100u);
+  EXPECT_TRUE(m.robots[0].occluded_by_robots);
+  EXPECT_DOUBLE_EQ(m.robots[0].wheel_base, 0.14);
+  EXPECT_DOUBLE_EQ(m.robots[0].body_radius, 0.085);
+  EXPECT_DOUBLE_EQ(m.robots[0].max_speed, 0.1);
+  EXPECT_GE(m.robots[0].sensing_range, 1.35);
+  // The square deployment: inside the square, in the plane, reproducible; headings random in [−π, π).
+  Simulation a(m, 7), b(m, 7), c(m, 8);
+  const double h = 0.5 * m.deployment.square_side;
+  for (const Vec3& p : a.positions()) {
+    EXPECT_LE(std::abs(p.x()), h + 0.2);  // the first contact resolution may push a robot out a little
+    EXPECT_LE(std::abs(p.y()), h + 0.2);
+    EXPECT_EQ(p.z(), 0.0);
+  }
+  EXPECT_EQ(a.positions(), b.positions());
+  EXPECT_EQ(a.headings(), b.headings());
+  EXPECT_NE(a.headings(), c.headings());
+  double spread = 0.0;
+  for (double t : a.headings()) {
+    EXPECT_GE(t, -std::numbers::pi);
+    EXPECT_LE(t, std::numbers::pi);
+    spread = std::max(spread, std::abs(t));
+  }
+  EXPECT_GT(spread, 2.5);
+  // Defaults of the new engine options leave other scenarios as they were.
+  const Scenario plain = load_scenario_text(head_on("off"));
+  EXPECT_FALSE(plain.model.resolve_robot_collisions);
+  EXPECT_FALSE(plain.model.robots[0].occluded_by_robots);
+  EXPECT_FALSE(plain.model.deployment.random_headings);
+  EXPECT_EQ(plain.model.deployment.square_side, 0.0);
+}
+
+TEST(ArgosScenario, BadOptionsAreRejected) {
+  EXPECT_THROW(load_scenario_text(head_on("sometimes")), ScenarioError);
+  std::string bad = head_on("resolve");
+  bad.replace(bad.find("count: 2"), 8, "count: 2\n  occlusion: walls");
+  EXPECT_THROW(load_scenario_text(bad), ScenarioError);
+}
+
+}  // namespace
+}  // namespace flocksim
