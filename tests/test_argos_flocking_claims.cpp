@@ -53,7 +53,12 @@ TEST(ArgosFlockingClaims, HundredFootBotsFlockTowardsTheLight) {
                 static_cast<unsigned long long>(seed), d0, d1, nn0, nn1, u);
     EXPECT_LT(d1, d0 - 1.0) << "the swarm's centroid moves towards the light";
     EXPECT_EQ(u, 1.0) << "one group at link range 1.8·D";
-    // NN_BAND
+    // f(r) = 0 at r = D for one pair, but each robot averages over every blob
+    // within 1.8·D, whose second ring still attracts: the crowd settles a little
+    // tighter than D (measured 0.59 m at 80 s for both seeds, from 0.15–0.16 m at
+    // deployment). Band: within 30 % of D below, 10 % above.
+    EXPECT_GT(nn1, 0.7 * p.target_distance);
+    EXPECT_LT(nn1, 1.1 * p.target_distance);
   }
 }
 
