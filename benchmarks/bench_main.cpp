@@ -235,13 +235,12 @@ void BM_ArgosFlocking(benchmark::State& state) {
   getrusage(RUSAGE_SELF, &usage);
   state.counters["peak_rss_MB"] = static_cast<double>(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
 }
-BENCHMARK(BM_ArgosFlocking)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
+BENCHMARK(BM_ArgosFlocking)->Arg(100)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->Iterations(1);
 [[maybe_unused]] const bool argos_large = std::getenv("FLOCKSIM_BENCH_LARGE") != nullptr &&
                          (benchmark::RegisterBenchmark("BM_ArgosFlocking", BM_ArgosFlocking)
                               ->Arg(100000)
                               ->Unit(benchmark::kMillisecond)
-                              ->Iterations(1)
-                              ->UseRealTime(),
+                              ->Iterations(1),
                           true);
 
 }  // namespace

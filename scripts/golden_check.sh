@@ -49,6 +49,8 @@ while IFS= read -r f; do
   id=${id//\//__}
   seeds="1 2 3 4 5"
   case $rel in
+    # The ARGoS workloads (up to 10^5 robots) are benchmarks, not goldens (BM_ArgosFlocking).
+    stress/argos_*) continue ;;
     stress/*) [[ $quick == 1 ]] && continue ;;
   esac
   [[ $rel == stress/soak-method-a.yaml ]] && seeds="1"
