@@ -16,6 +16,8 @@ set(FLOCKSIM_TEST_SUITES
   test_olfati_saber_claims
   test_vicsek
   test_vicsek_claims
+  test_argos_flocking
+  test_argos_flocking_claims
   test_simulation
   test_batch
   test_end_to_end
