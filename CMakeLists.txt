@@ -191,6 +191,46 @@ if(FLOCKSIM_BUILD_MPI)
     $<$<BOOL:${FLOCKSIM_WARNINGS_AS_ERRORS}>:-Werror>)
 endif()
 
+# The Python module `flocksim` (docs/python.md): the extension _flocksim and the
+# package python/flocksim/ around it, assembled in build/python/flocksim/.
+if(FLOCKSIM_TOP_LEVEL)
+  if(EXISTS /usr/bin/python3 AND NOT Python3_EXECUTABLE)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module QUIET)
+  if(Python3_FOUND)
+    set(PYBIND11_FINDPYTHON ON)
+    find_package(pybind11 CONFIG QUIET)
+  endif()
+  option(FLOCKSIM_BUILD_PYTHON "Build the Python module flocksim (needs pybind11: apt-get install pybind11-dev)" ${pybind11_FOUND})
+endif()
+if(FLOCKSIM_BUILD_PYTHON)
+  if(NOT pybind11_FOUND)
+    message(FATAL_ERROR "FLOCKSIM_BUILD_PYTHON is ON but pybind11 was not found (Debian: apt-get install pybind11-dev python3-dev)")
+  endif()
+  set(FLOCKSIM_PYTHON_BUILD_DIR ${CMAKE_CURRENT_BINARY_DIR}/python)
+  pybind11_add_module(flocksim_python MODULE
+    python/_flocksim/module.cpp
+    python/_flocksim/scenario_bindings.cpp
+    python/_flocksim/simulation_bindings.cpp
+    python/_flocksim/batch_bindings.cpp
+    python/_flocksim/observation.cpp
+    python/_flocksim/py_controller.cpp
+    python/_flocksim/parallel_env.cpp)
+  set_target_properties(flocksim_python PROPERTIES OUTPUT_NAME _flocksim
+    LIBRARY_OUTPUT_DIRECTORY ${FLOCKSIM_PYTHON_BUILD_DIR}/flocksim)
+  target_link_libraries(flocksim_python PRIVATE flocksim fmt::fmt)
+  target_compile_options(flocksim_python PRIVATE ${FLOCKSIM_WARNINGS}
+    $<$<BOOL:${FLOCKSIM_WARNINGS_AS_ERRORS}>:-Werror>)
+  # The package's Python files next to the extension, copied on every build.
+  add_custom_target(flocksim_python_files ALL
+    COMMAND ${CMAKE_COMMAND} -E copy_directory ${CMAKE_CURRENT_SOURCE_DIR}/python/flocksim ${FLOCKSIM_PYTHON_BUILD_DIR}/flocksim
+    COMMENT "flocksim Python package files")
+  add_dependencies(flocksim_python flocksim_python_files)
+  install(TARGETS flocksim_python LIBRARY DESTINATION ${FLOCKSIM_INSTALL_PYTHONDIR}/flocksim)
+  install(DIRECTORY python/flocksim DESTINATION ${FLOCKSIM_INSTALL_PYTHONDIR} PATTERN __pycache__ EXCLUDE)
+endif()
+
 include(CMakePackageConfigHelpers)
 install(TARGETS flocksim flocksim_cli EXPORT flocksimTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -3,7 +3,9 @@
 # `deps.sh --test` adds what the test suite needs on top (Chromium for the
 # viewer's browser tests; clang 14 and its libFuzzer/sanitizer runtimes for
 # scripts/fuzz.sh; Open MPI for flocksim-mpi and its tests, docs/cluster.md;
-# dpkg-dev, whose dpkg-shlibdeps lists the Debian package's library Depends).
+# dpkg-dev, whose dpkg-shlibdeps lists the Debian package's library Depends;
+# pytest and pandas for the tests of the Python module flocksim, docs/python.md,
+# which pybind11-dev and python3-dev of the main list build).
 set -euo pipefail
 
 packages=(
@@ -12,11 +14,13 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libspectra-dev libhdf5-dev
   python3-matplotlib python3-numpy python3-yaml python3-h5py
+  pybind11-dev python3-dev
 )
 # The viewer bundle is built with Node.js and npm; machines of this kind ship
 # them outside Debian's packages, so Debian's are installed only when absent.
 command -v node >/dev/null 2>&1 && command -v npm >/dev/null 2>&1 || packages+=(nodejs npm)
-[ "${1:-}" = "--test" ] && packages+=(chromium clang-14 libclang-rt-14-dev libopenmpi-dev openmpi-bin dpkg-dev)
+[ "${1:-}" = "--test" ] && packages+=(chromium clang-14 libclang-rt-14-dev libopenmpi-dev openmpi-bin dpkg-dev
+  python3-pytest python3-pandas)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -16,7 +16,7 @@ bash scripts/build.sh ci --test
 ctest --preset ci -j "$(nproc)"
 if [ "${FLOCKSIM_SKIP_SANITIZERS:-0}" != "1" ]; then
   bash scripts/build.sh asan --test
-  ctest --preset asan -j "$(nproc)" -LE "browser|soak|mpi|install|claims"
+  ctest --preset asan -j "$(nproc)" -LE "browser|soak|mpi|install|claims|python"
 fi
 if [ "${FLOCKSIM_SKIP_FUZZ:-0}" != "1" ]; then
   bash scripts/fuzz.sh 60

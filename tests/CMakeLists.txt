@@ -122,3 +122,21 @@ add_test(NAME install_test
 set_tests_properties(install_test PROPERTIES TIMEOUT 600 LABELS install)
 add_test(NAME deb_test COMMAND ${FLOCKSIM_BASH} ${CMAKE_CURRENT_SOURCE_DIR}/install/deb_test.sh ${PROJECT_BINARY_DIR})
 set_tests_properties(deb_test PROPERTIES TIMEOUT 600 LABELS "install;deb" SKIP_RETURN_CODE 77)
+
+# The Python module flocksim (docs/python.md): its pytest suite and each example
+# under /usr/bin/python3, with PYTHONPATH at the build's package directory.
+# Label `python`: the ASan pass skips them (the interpreter is not sanitised).
+if(TARGET flocksim_python)
+  set(FLOCKSIM_PYTEST_ENV "PYTHONPATH=${FLOCKSIM_PYTHON_BUILD_DIR}" "PYTHONDONTWRITEBYTECODE=1" "MPLBACKEND=Agg"
+    "FLOCKSIM_CLI=$<TARGET_FILE:flocksim_cli>")
+  add_test(NAME python_bindings_tests
+    COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_bindings_tests PROPERTIES TIMEOUT 600 LABELS python ENVIRONMENT "${FLOCKSIM_PYTEST_ENV}")
+  foreach(example run_paper_scenario sweep_dataframe python_controller)
+    add_test(NAME python_example_${example}
+      COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/examples/python/${example}.py
+        --out ${CMAKE_CURRENT_BINARY_DIR}/python_examples/${example})
+    set_tests_properties(python_example_${example} PROPERTIES TIMEOUT 120 LABELS python
+      ENVIRONMENT "${FLOCKSIM_PYTEST_ENV}")
+  endforeach()
+endif()

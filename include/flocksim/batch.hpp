@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -15,6 +16,7 @@
 namespace flocksim {
 
 class TrajectoryWriter;
+class RunProbe;
 
 /// Per-run result (the content of summary.json).
 struct RunSummary {
@@ -50,6 +52,39 @@ struct RunSummary {
   /// The number / the series of method figure `name`; throws std::out_of_range if the run has none.
   double value_of(std::string_view name) const;
   const std::vector<double>& series_of(std::string_view name) const;
+};
+
+/// One run stepped by its caller (the Python bindings): the simulation of
+/// run_once() with the method's and the metrics' probes, so summary() gives
+/// the numbers run_once() gives for the same scenario and seed.
+class SteppedRun {
+ public:
+  /// Draws the deployment of `seed` and starts the probes; `scenario` must outlive the run.
+  SteppedRun(const Scenario& scenario, std::uint64_t seed);
+  ~SteppedRun();
+  SteppedRun(const SteppedRun&) = delete;
+  SteppedRun& operator=(const SteppedRun&) = delete;
+  /// One step of the simulation, then the probes (a no-op once finished).
+  void step();
+  /// The split step of Simulation::begin_step()/end_step(), with the probes after end_step().
+  void end_step();
+  Simulation& simulation() { return *sim_; }
+  const Simulation& simulation() const { return *sim_; }
+  /// The run summary of the state so far (the probes' figures as if the run
+  /// ended now; call it once, at the end: a probe may finish only once).
+  /// wall_time: seconds from construction to this call.
+  RunSummary summary();
+  /// Same, with the wall time given, s.
+  RunSummary summary(double wall_time);
+  /// Seconds since construction (steady clock).
+  double elapsed() const;
+
+ private:
+  const Scenario& scenario_;
+  std::uint64_t seed_;
+  double t0_;  // steady-clock seconds at construction
+  std::unique_ptr<Simulation> sim_;
+  std::vector<std::unique_ptr<RunProbe>> probes_;
 };
 
 /// Runs one simulation of `scenario` with `seed`; logs every step to `log` if

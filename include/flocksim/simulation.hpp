@@ -53,6 +53,15 @@ class Simulation {
   /// One step: sense → decide (all robots, same snapshot) → deliver messages →
   /// integrate with process noise → metrics. No-op once finished().
   void step();
+  /// The first half of step(): delivers the messages due and senses, so that
+  /// observation() holds what every robot will decide from (a no-op if begun or finished).
+  void begin_step();
+  /// The second half of step(): decide, send, integrate, metrics (begins the step first if needed).
+  void end_step();
+  /// Robot i's observation of the step begun by begin_step() (sensor noise
+  /// included); nullptr when no step is begun or the robot is disabled.
+  /// Valid until end_step(). For a driver that acts for the robots (flocksim.ParallelEnv).
+  const Observation* observation(int i) const;
   /// Runs until the goal, a collision or the time limit.
   void run();
   /// True once the run has ended.
@@ -90,6 +99,7 @@ class Simulation {
   const Model& model_;
   std::uint64_t seed_;
   int step_ = 0;
+  bool begun_ = false;  // begin_step() ran, end_step() not yet
   std::vector<Vec3> positions_;
   std::vector<Vec3> velocities_;
   std::vector<double> headings_;

@@ -44,37 +44,54 @@ void fill_follower_cohesion(const Simulation& sim, RunSummary& s) {
 
 }  // namespace
 
-RunSummary run_once(const Scenario& scenario, std::uint64_t seed, TrajectoryWriter* log,
-                    const std::function<void(const Simulation&)>& on_step) {
-  const auto t0 = std::chrono::steady_clock::now();
-  Simulation sim(scenario.model, seed, draw_deployment(scenario, seed));
+namespace {
+double steady_seconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+}  // namespace
+
+SteppedRun::SteppedRun(const Scenario& scenario, std::uint64_t seed)
+    : scenario_(scenario), seed_(seed), t0_(steady_seconds()) {
+  sim_ = std::make_unique<Simulation>(scenario.model, seed, draw_deployment(scenario, seed));
   const MethodInfo& method = method_of(scenario.model);
   // The method's own figures and every registered metric's, measured by their
   // probes on the true state.
-  std::vector<std::unique_ptr<RunProbe>> probes;
-  if (method.probe) probes.push_back(method.probe(scenario.model));
-  for (const MetricInfo& metric : metric_registry()) probes.push_back(metric.probe(scenario.model));
-  for (const auto& probe : probes) probe->start(sim);
-  if (log) log->write(sim);
-  if (on_step) on_step(sim);
-  while (!sim.finished()) {
-    sim.step();
-    for (const auto& probe : probes) probe->step(sim);
-    if (log) log->write(sim);
-    if (on_step) on_step(sim);
-  }
-  const auto t1 = std::chrono::steady_clock::now();
+  if (method.probe) probes_.push_back(method.probe(scenario.model));
+  for (const MetricInfo& metric : metric_registry()) probes_.push_back(metric.probe(scenario.model));
+  for (const auto& probe : probes_) probe->start(*sim_);
+}
 
+SteppedRun::~SteppedRun() = default;
+
+void SteppedRun::step() {
+  if (sim_->finished()) return;
+  sim_->step();
+  for (const auto& probe : probes_) probe->step(*sim_);
+}
+
+void SteppedRun::end_step() {
+  if (sim_->finished()) return;
+  sim_->end_step();
+  for (const auto& probe : probes_) probe->step(*sim_);
+}
+
+double SteppedRun::elapsed() const { return steady_seconds() - t0_; }
+
+RunSummary SteppedRun::summary() { return summary(elapsed()); }
+
+RunSummary SteppedRun::summary(double wall_time) {
+  const Simulation& sim = *sim_;
+  const MethodInfo& method = method_of(scenario_.model);
   const RunMetrics& m = sim.metrics();
   RunSummary s;
-  s.scenario = scenario.model.name;
-  s.seed = seed;
+  s.scenario = scenario_.model.name;
+  s.seed = seed_;
   s.end_reason = to_string(m.end);
   // Each method's own rule (MethodInfo::success_rule): with a goal, success
   // is reaching it, without one completing the run; never touching an obstacle;
   // and, where the method says so (Method A), never touching another robot.
   const bool robot_contact_fails = method.robot_contact_fails;
-  s.success = (scenario.model.mission.goal ? m.end == EndReason::Goal : m.end == EndReason::TimeLimit) &&
+  s.success = (scenario_.model.mission.goal ? m.end == EndReason::Goal : m.end == EndReason::TimeLimit) &&
               m.collisions == 0 && (!robot_contact_fails || m.robot_contacts == 0);
   s.robot_contacts = m.robot_contacts;
   if (m.first_robot_contact_time >= 0.0) s.first_robot_contact_time = m.first_robot_contact_time;
@@ -91,9 +108,24 @@ RunSummary run_once(const Scenario& scenario, std::uint64_t seed, TrajectoryWrit
   s.disabled_robots = m.disabled_robots;
   if (m.leader_lost_time >= 0.0) s.leader_lost_time = m.leader_lost_time;
   fill_follower_cohesion(sim, s);
-  for (const auto& probe : probes) probe->finish(sim, s);
-  s.wall_time = std::chrono::duration<double>(t1 - t0).count();
+  for (const auto& probe : probes_) probe->finish(sim, s);
+  s.wall_time = wall_time;
   return s;
+}
+
+RunSummary run_once(const Scenario& scenario, std::uint64_t seed, TrajectoryWriter* log,
+                    const std::function<void(const Simulation&)>& on_step) {
+  SteppedRun run(scenario, seed);
+  const Simulation& sim = run.simulation();
+  if (log) log->write(sim);
+  if (on_step) on_step(sim);
+  while (!sim.finished()) {
+    run.step();
+    if (log) log->write(sim);
+    if (on_step) on_step(sim);
+  }
+  // The clock stops before the probes finish, as it always has.
+  return run.summary(run.elapsed());
 }
 
 void RunSummary::add_figure(const std::string& name, FigureValue value) {

@@ -199,7 +199,14 @@ void Simulation::add_sensor_noise(int i, Observation& obs) {
 
 void Simulation::step() {
   if (finished()) return;
+  if (!begun_) begin_step();
+  end_step();
+}
+
+void Simulation::begin_step() {
+  if (finished() || begun_) return;
   const int n = static_cast<int>(positions_.size());
+  begun_ = true;
 
   // 1. Deliver what is due now, then sense: every observation is taken from
   //    the same snapshot of positions (grid_ indexes positions_). A disabled
@@ -210,6 +217,18 @@ void Simulation::step() {
     sense(i, observations_[i]);
     add_sensor_noise(i, observations_[i]);
   }
+}
+
+const Observation* Simulation::observation(int i) const {
+  if (!begun_ || disabled_[static_cast<std::size_t>(i)]) return nullptr;
+  return &observations_[static_cast<std::size_t>(i)];
+}
+
+void Simulation::end_step() {
+  if (finished()) return;
+  if (!begun_) begin_step();
+  begun_ = false;
+  const int n = static_cast<int>(positions_.size());
 
   // 2. Decide: all controllers from the same snapshot, in id order.
   for (int i = 0; i < n; ++i)

@@ -52,4 +52,25 @@ echo "consumer: $out"
 [[ "$out" =~ ^kim2023-scenario1:\ [a-z_]+\ after\ [0-9]+\ steps$ ]] || fail "consumer: unexpected output: $out"
 reason_cli=$(/usr/bin/python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["end_reason"])' run/summary.json)
 [[ "$out" == *": $reason_cli after "* ]] || fail "consumer ended with '$out', flocksim run with '$reason_cli'"
+
+# The Python module from the moved prefix: /usr/bin/python3 with the prefix's
+# dist-packages (under /usr or /usr/local it needs no PYTHONPATH).
+pydir=$(ls -d "$prefix"/lib/python3*/dist-packages 2>/dev/null | head -1)
+if [ -n "$pydir" ] && [ -d "$pydir/flocksim" ]; then
+  PYTHONPATH="$pydir" MPLBACKEND=Agg /usr/bin/python3 - "$prefix" <<'PY' || fail "python: import flocksim from the prefix"
+import sys
+import flocksim
+prefix = sys.argv[1]
+assert flocksim.__file__.startswith(prefix), flocksim.__file__
+assert flocksim.shipped_scenario_dir().startswith(prefix), flocksim.shipped_scenario_dir()
+s = flocksim.run(flocksim.load(flocksim.shipped("kim2023/scenario1"), overrides={"time.max_steps": 20}), seed=1)
+assert s.steps == 20, s
+print("python: flocksim from", flocksim.__file__)
+PY
+  PYTHONPATH="$pydir" MPLBACKEND=Agg /usr/bin/python3 "$source_dir/examples/python/run_paper_scenario.py" \
+    --out pyexample --max-steps 100 || fail "python: examples/python/run_paper_scenario.py"
+  [ -s pyexample/tracks.png ] || fail "python: no pyexample/tracks.png"
+else
+  echo "install_test: no Python module installed (built without pybind11): not tested"
+fi
 echo "install_test: OK ($prefix)"
