@@ -13,7 +13,7 @@ py::object payload_object(const Payload& p) {
   if (!body) return py::none();
   py::bytes bytes(body->data);
   if (body->pickled) return py::module_::import("pickle").attr("loads")(bytes);
-  return std::move(bytes);
+  return bytes;
 }
 
 Payload payload_of(py::handle value) {
@@ -21,7 +21,7 @@ Payload payload_of(py::handle value) {
   if (py::isinstance<py::bytes>(value)) {
     body.data = value.cast<std::string>();
   } else if (PyByteArray_Check(value.ptr())) {
-    body.data = py::bytes(value).cast<std::string>();
+    body.data.assign(PyByteArray_AsString(value.ptr()), static_cast<std::size_t>(PyByteArray_Size(value.ptr())));
   } else if (py::isinstance<py::dict>(value)) {
     body.data = py::module_::import("pickle").attr("dumps")(value).cast<std::string>();
     body.pickled = true;

@@ -211,8 +211,38 @@ class ParallelEnv {
 
 }  // namespace
 
+// The engine's cost per step with a trivial C++ controller (every robot's
+// command a constant velocity, the "external" method), for the bridge
+// measurement of docs/python.md (benchmarks/python_bridge.py): seconds for `steps` steps.
+double time_constant_velocity(const ScenarioPtr& sp, std::uint64_t seed, int steps, const Vec3& velocity) {
+  Scenario scenario = sp->scenario;
+  scenario.model.controller = "external";
+  scenario.model.method_params = AnyParams::of(NoParams{});
+  auto buffer = std::make_shared<ActionBuffer>();
+  buffer->commands.assign(scenario.model.robots.size(), Command{});
+  for (Command& c : buffer->commands) c.velocity = velocity;
+  {
+    std::lock_guard lock(g_buffers_mutex);
+    g_buffers[&scenario.model] = buffer;
+  }
+  double seconds = 0.0;
+  {
+    py::gil_scoped_release release;
+    SteppedRun run(scenario, seed);
+    const double t0 = run.elapsed();
+    for (int k = 0; k < steps && !run.simulation().finished(); ++k) run.step();
+    seconds = run.elapsed() - t0;
+  }
+  std::lock_guard lock(g_buffers_mutex);
+  g_buffers.erase(&scenario.model);
+  return seconds;
+}
+
 void bind_parallel_env(py::module_& m) {
   if (!find_method("external")) register_method(external_method());
+  m.def("_time_constant_velocity", [](const ScenarioPtr& sp, std::uint64_t seed, int steps, py::object velocity) {
+    return time_constant_velocity(sp, seed, steps, to_vec3(velocity, "velocity"));
+  }, py::arg("scenario"), py::arg("seed"), py::arg("steps"), py::arg("velocity"));
   py::class_<ParallelEnv>(m, "ParallelEnv", R"doc(
 ParallelEnv(scenario, seed=None)
 

@@ -61,8 +61,6 @@ __all__ = [
     "ScenarioError", "ScenarioIssue", "RunSummary", "McSummary", "SweepSummary", "batch_run_seed",
 ]
 
-_NO_SEED = None
-
 
 def _yaml_value(value):
     """A Python value as the YAML flow text of a --set override."""

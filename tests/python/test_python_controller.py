@@ -71,7 +71,7 @@ def test_python_controller_moves_robots_with_scenario_params():
     start = np.array(sim.positions)
     sim.step(4)
     assert np.allclose(sim.positions - start, [[1.0, 0, 0]] * 4)
-    assert list(sim.status["seen"]) == [1, 2, 2, 1]  # default sensing range 10 m: all in range? see below
+    assert list(sim.status["seen"]) == [3, 3, 3, 3]  # 2 m apart, all within the default sensing range
     assert sim.scenario.controller == "py_straight"
 
 
