@@ -24,7 +24,7 @@ def main():
     args = ap.parse_args()
     os.makedirs(args.out, exist_ok=True)
 
-    sc = flocksim.load(flocksim.shipped("kim2023/scenario1"), overrides={"time.max_steps": 150})
+    sc = flocksim.load(flocksim.shipped("kim2023/scenario1"), overrides={"time.max_steps": 300})
     result = flocksim.sweep(sc, {"swarm.count": [4, 6, 8]}, runs=args.runs, seed=1, threads=args.threads,
                             out=os.path.join(args.out, "sweep"), force=True)
     df = result.to_dataframe()
@@ -33,7 +33,8 @@ def main():
 
     fig, ax = plt.subplots(figsize=(5, 3.5))
     ax.errorbar(df["swarm.count"], df["success_rate"],
-                yerr=[df["success_rate"] - df["success_ci95_low"], df["success_ci95_high"] - df["success_rate"]],
+                yerr=[(df["success_rate"] - df["success_ci95_low"]).clip(lower=0),
+                      (df["success_ci95_high"] - df["success_rate"]).clip(lower=0)],
                 fmt="o-", capsize=3)
     ax.set_xlabel("swarm.count")
     ax.set_ylabel("success rate")
