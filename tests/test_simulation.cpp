@@ -250,3 +250,24 @@ TEST(Registry, EveryControllerHasDescriptionAndStatusColumns) {
   }
   EXPECT_EQ(find_method("no_such_controller"), nullptr);
 }
+
+// The split step (begin_step: sense; end_step: decide and integrate) is step():
+// same trajectory, and the observations it exposes are the ones decided on.
+TEST(Simulation, SplitStepEqualsStepAndExposesTheObservations) {
+  Scenario s = load_scenario_text(kOpenWater);
+  s.model.faults.neighbour_noise_sigma = 0.1;  // the exposed observation includes the sensor noise draw
+  SteppedRun whole(s, 3), split(s, 3);
+  Simulation& a = whole.simulation();
+  Simulation& b = split.simulation();
+  EXPECT_EQ(b.observation(0), nullptr);  // no step begun
+  for (int k = 0; k < 30 && !a.finished(); ++k) {
+    whole.step();
+    b.begin_step();
+    ASSERT_NE(b.observation(0), nullptr);
+    EXPECT_EQ(b.observation(0)->step, k);
+    split.end_step();
+    EXPECT_EQ(b.observation(0), nullptr);
+    ASSERT_EQ(a.positions(), b.positions()) << "step " << k;
+  }
+  EXPECT_EQ(run_summary_json(whole.summary(1.0)), run_summary_json(split.summary(1.0)));
+}
