@@ -46,7 +46,7 @@ if(EXISTS /usr/bin/python3)
     OUTPUT_VARIABLE FLOCKSIM_PYTHON_VERSION OUTPUT_STRIP_TRAILING_WHITESPACE)
 endif()
 set(FLOCKSIM_INSTALL_PYTHONDIR "lib/python${FLOCKSIM_PYTHON_VERSION}/dist-packages" CACHE STRING
-  "Install directory of the Python packages (flocksim_plot, flocksim_view), relative to the prefix")
+  "Install directory of the Python packages (flocksim, flocksim_plot, flocksim_view), relative to the prefix")
 function(flocksim_from_bindir out path)
   file(RELATIVE_PATH rel ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_PREFIX}/${path})
   set(${out} ${rel} PARENT_SCOPE)
