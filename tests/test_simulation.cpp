@@ -301,6 +301,8 @@ TEST(Simulation, ThreadCountDoesNotChangeSoaksWithEveryFault) {
     ASSERT_EQ(s.model.robots.size(), 24u);
     expect_thread_count_invariant(s, 150);
   }
+}
+
 // The split step (begin_step: sense; end_step: decide and integrate) is step():
 // same trajectory, and the observations it exposes are the ones decided on.
 TEST(Simulation, SplitStepEqualsStepAndExposesTheObservations) {
@@ -318,5 +320,6 @@ TEST(Simulation, SplitStepEqualsStepAndExposesTheObservations) {
     split.end_step();
     EXPECT_EQ(b.observation(0), nullptr);
     ASSERT_EQ(a.positions(), b.positions()) << "step " << k;
+  }
   EXPECT_EQ(run_summary_json(whole.summary(1.0)), run_summary_json(split.summary(1.0)));
 }

@@ -44,8 +44,13 @@ compare:
   # robot and its ranges are cut to the field's scale.
   leader_flocking: {leader_flocking.follower_range: 3, leader_flocking.leader_range: 4,
                     leader_flocking.sonar_range: 10}
-# --- baselines (issue 11): uncomment after merging their branches ----------
-#  olfati_saber: {}
-#  reynolds: {}
-#  vicsek: {}
-#  vasarhelyi: {}
+  # The baselines at the AmigoBots' scale (docs/comparison.md): spacing 1 m,
+  # 0.1 m/s (twice Cheng & Wang's v_max), distances scaled by 1/7 (Olfati-Saber)
+  # or 1/25 (Vásárhelyi's repulsion and friction ranges).
+  olfati_saber: {olfati_saber.d: 1.0, olfati_saber.r: 1.2, olfati_saber.d_beta: 0.6, olfati_saber.r_beta: 0.72,
+                 swarm.max_speed: 0.1, swarm.max_acceleration: 0.1}
+  reynolds: {reynolds.migration: goal, reynolds.w_mig: 1.0, reynolds.scale: 0.4, reynolds.avoid_margin: 0.2, swarm.max_speed: 0.1, swarm.ideal_sensor_range: 1.0,
+             swarm.max_acceleration: 0.1}
+  vicsek: {}
+  vasarhelyi: {vasarhelyi.propulsion: goal, vasarhelyi.v_flock: 0.1, swarm.max_speed: 0.12, vasarhelyi.r0_rep: 1.0,
+               vasarhelyi.r0_frict: 3.4, vasarhelyi.r0_shill: 0.3, vasarhelyi.max_acceleration: 0.2}

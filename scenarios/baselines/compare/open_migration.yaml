@@ -27,8 +27,10 @@ leader_flocking:
   leader_range: 20
 compare:
   leader_flocking: {leader_flocking.follower_range: 10, leader_flocking.leader_range: 20}
-# --- baselines (issue 11): uncomment after merging their branches ----------
-#  olfati_saber: {}
-#  reynolds: {}
-#  vicsek: {}
-#  vasarhelyi: {}
+  # The baselines (docs/comparison.md): the world's speed (3 m/s) and an
+  # acceleration limit; each navigates to the goal its own way.
+  olfati_saber: {swarm.max_speed: 3.0, swarm.max_acceleration: 2.0}
+  reynolds: {reynolds.migration: goal, reynolds.w_mig: 1.0, reynolds.scale: 2.0, swarm.max_speed: 3.0, swarm.ideal_sensor_range: 8.0,
+             swarm.max_acceleration: 2.0}
+  vicsek: {}
+  vasarhelyi: {vasarhelyi.propulsion: goal, vasarhelyi.v_flock: 3.0, swarm.max_speed: 3.5}
