@@ -41,6 +41,9 @@ constexpr const char* kHeaderTail =
     "clearance_min,clearance_mean,collisions_total,robot_contacts_mean,runs_with_contact,"
     "runs_with_robot_contact,interrobot_min,"
     "leader_lost_runs,stalled_runs,followers_connected_runs,follower_spread_mean,gathered_fraction_mean,heading_spread_deg_mean,spacing_error_mean,polarisation_mean,"
+    // the baselines' own figures (a column two methods share appears once)
+    "union_final_mean,deviation_energy_final_mean,va_mean,va_sd_mean,order_final_mean,safety_min_mean,"
+    "order_second_half_mean,speed_ratio_second_half_mean,"
     // the swarm metrics of every run (src/metrics/run_metrics.cpp)
     "swarm_order_mean_mean,swarm_order_final_mean,swarm_polarisation_mean_mean,swarm_polarisation_final_mean,swarm_safety_min_mean,swarm_safety_obs_min_mean,swarm_union_mean_mean,swarm_union_final_mean,swarm_connectivity_mean_mean,swarm_connectivity_final_mean,swarm_deviation_energy_mean_m2_mean,swarm_cohesion_radius_final_m_mean,swarm_largest_cluster_final_mean,swarm_speed_mean_mps_mean,wall_time_s";
 
@@ -225,7 +228,7 @@ TEST(SweepTables, CsvHasOneRowPerCellAndEmptyUndefinedFields) {
   EXPECT_EQ(lines[0], std::string("swarm.count,") + kHeaderTail);
   EXPECT_EQ(lines[1],
             "5,4,2,0.5,0.15003898915214947,0.8499610108478506,15,15,19.5,1.5,2.25,3,1.25,3,2,0.25,1,1,3,3,"
-            "0.625,20,0.2,0.8," + std::string(14, ',') + "3.5");  // the 14 swarm_* columns: not in this hand-made batch
+            "0.625,20,0.2,0.8," + std::string(22, ',') + "3.5");  // 8 baseline + 14 swarm_* columns: not in this hand-made batch
   // A quote is doubled inside a quoted field; undefined figures are empty.
   EXPECT_EQ(lines[2].substr(0, lines[2].find(',', 8)), "\"a\"\"b\",1");
   EXPECT_THAT(lines[2], HasSubstr(",,,,"));

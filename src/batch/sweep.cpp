@@ -278,9 +278,13 @@ SweepCell summarise_cell(const McSummary& mc, std::size_t index, std::vector<std
   add("follower_spread_mean", mean(spread, n));
   // Every registered method figure with a batch column (FigureInfo::batch), in
   // registry order: the mean over the cell's runs, empty where the method has none.
+  // A column several methods share (the same figure name) appears once.
+  std::vector<std::string> added;
   const auto add_batch = [&](const std::vector<FigureInfo>& figures) {
     for (const FigureInfo& f : figures) {
       if (f.batch.empty() || f.series) continue;
+      if (std::find(added.begin(), added.end(), f.batch) != added.end()) continue;
+      added.push_back(f.batch);
       const McSummary::FigureStats* stats = mc.figure(f.name);
       add(f.batch, stats && stats->runs > 0 ? std::optional<double>(stats->mean) : std::nullopt);
     }

@@ -110,6 +110,7 @@ MethodInfo olfati_saber_method() {
        .batch = "deviation_energy_final_mean", .label = "E_dev"},
       {.name = "deviation_energy_peak_m2", .unit = "m²", .doc = "its largest value over the run"},
   };
+  m.plots = {"trajectories", "speeds"};  // xy (top view in 3D)
   return m;
 }
 

@@ -126,7 +126,7 @@ MethodInfo reynolds_method() {
        .batch = "safety_min_mean", .label = "safety"},
       {.name = "union_min", .unit = "fraction", .doc = "smallest union over the run, start included"},
   };
-  m.plots = {};
+  m.plots = {"trajectories", "speeds"};  // xy (top view in 3D)
   return m;
 }
 

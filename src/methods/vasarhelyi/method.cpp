@@ -137,6 +137,7 @@ MethodInfo vasarhelyi_method() {
        .doc = "smallest over the steps after the first second of the agent-agent safety (BASELINES M) with swarm.body_radius",
        .after = "speed_ratio_second_half", .batch = "safety_min_mean", .label = "safety"},
   };
+  m.plots = {"trajectories", "speeds"};  // xy (top view in 3D)
   return m;
 }
 
