@@ -7,7 +7,7 @@
 #
 #   scripts/comparison.sh [--runs N] [--quick]
 #
-# --runs N: runs per method and world (default 20); --quick: 3 runs, for a
+# --runs N: runs per method and world (default 100); --quick: 3 runs, for a
 # check that the machinery works (the numbers then mean little).
 # The binary: $FLOCKSIM_BIN, else build/release/flocksim.
 set -euo pipefail
@@ -22,7 +22,7 @@ while [[ $# -gt 0 ]]; do
     *) echo "usage: $0 [--runs N] [--quick]" >&2; exit 2 ;;
   esac
 done
-[[ -n $runs ]] || { [[ $quick == 1 ]] && runs=3 || runs=20; }
+[[ -n $runs ]] || { [[ $quick == 1 ]] && runs=3 || runs=100; }
 [[ -x $bin ]] || { echo "$0: no flocksim binary at $bin (build it, or set FLOCKSIM_BIN)" >&2; exit 2; }
 
 # The registered methods: the names under "controllers:" in `flocksim list`.
