@@ -1,14 +1,34 @@
 #!/usr/bin/env bash
 # Regenerates docs/baselines.md and its figures (docs/figures/baselines/): one
 # section per baseline method, each written by scripts/baselines/<method>.py,
-# which runs the CLI, measures the paper's claims and draws the figures.
-# Usage: scripts/baselines.sh [--quick]     (FLOCKSIM_BIN: default build/release/flocksim)
+# which runs the CLI, measures the paper's claims and draws the figures. Each
+# section is kept in docs/figures/baselines/<method>_section.md, so one method
+# can be rerun alone; docs/baselines.md is always assembled from all of them.
+# Usage: scripts/baselines.sh [--quick] [METHOD...]   (default: all four)
+#        FLOCKSIM_BIN: the CLI (default build/release/flocksim)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bin=${FLOCKSIM_BIN:-build/release/flocksim}
 py=/usr/bin/python3
 out=docs/figures/baselines
+all=(olfati_saber reynolds vicsek vasarhelyi)
+quick=()
+methods=()
+for a in "$@"; do
+  case $a in
+    --quick) quick=(--quick) ;;
+    *) methods+=("$a") ;;
+  esac
+done
+[[ ${#methods[@]} -gt 0 ]] || methods=("${all[@]}")
+[[ -x $bin ]] || { echo "$0: no flocksim binary at $bin (build it, or set FLOCKSIM_BIN)" >&2; exit 2; }
 mkdir -p "$out"
+for m in "${methods[@]}"; do
+  [[ -f scripts/baselines/$m.py ]] || { echo "$0: no scripts/baselines/$m.py" >&2; exit 2; }
+  echo "== $m"
+  "$py" "scripts/baselines/$m.py" --bin "$bin" --out "$out" "${quick[@]}" > "$out/${m}_section.md.tmp"
+  mv "$out/${m}_section.md.tmp" "$out/${m}_section.md"
+done
 tmp=$(mktemp)
 trap 'rm -f "$tmp"' EXIT
 {
@@ -20,19 +40,22 @@ trap 'rm -f "$tmp"' EXIT
   echo "folder in \`src/methods/\` implemented from \`../shared/BASELINES.md\` (C.1–C.4),"
   echo "each seeing only its observation. Every claim below is measured by the"
   echo "script named in its section and checked by a test (ctest label \`claims\`)."
-  echo "The side-by-side comparison with the papers' methods is docs/comparison.md."
+  echo "The side-by-side comparison with the papers' methods is docs/comparison.md;"
+  echo "ARGoS's foot-bot flocking (C.5), the performance workload, is in"
+  echo "docs/performance.md."
   echo
   echo "Neighbour velocities: the baselines need each sensed neighbour's velocity;"
   echo "flocksim's neighbour sensor reports it (\`NeighbourReading::velocity\`, the"
   echo "velocity the neighbour moved with in the last step, as a tracking sensor"
   echo "would estimate it from range and bearing rates; noise-free even with"
   echo "\`faults.sensor_noise\`). The papers' methods ignore it."
-  for m in olfati_saber reynolds vicsek vasarhelyi; do
-    if [ -f "scripts/baselines/$m.py" ]; then
+  for m in "${all[@]}"; do
+    if [[ -f $out/${m}_section.md ]]; then
       echo
-      "$py" "scripts/baselines/$m.py" --bin "$bin" --out "$out" "$@"
+      cat "$out/${m}_section.md"
     fi
   done
 } > "$tmp"
 mv "$tmp" docs/baselines.md
+trap - EXIT
 echo "wrote docs/baselines.md"

@@ -175,8 +175,9 @@ TEST(RunMetricsCsv, LogEveryKeepsTheTrajectorysStepsWithTheSameValues) {
   for (const auto& row : k5.rows) steps.push_back(std::stoi(row[0]));
   EXPECT_EQ(steps, (std::vector<int>{0, 5, 10, 15, 20, 23}));
   for (std::size_t r = 0; r < k5.rows.size(); ++r) EXPECT_EQ(k5.rows[r], full.rows.at(static_cast<std::size_t>(steps[r]))) << "step " << steps[r];
-  // The summary does not depend on the decimation.
-  EXPECT_EQ(run_summary_json(full_summary).size(), run_summary_json(decimated_summary).size());
+  // The summary does not depend on the decimation (the wall time aside).
+  full_summary.wall_time = decimated_summary.wall_time = 0.0;
+  EXPECT_EQ(run_summary_json(full_summary), run_summary_json(decimated_summary));
   EXPECT_DOUBLE_EQ(full_summary.value_of("swarm_order_mean"), decimated_summary.value_of("swarm_order_mean"));
 }
 
