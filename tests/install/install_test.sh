@@ -70,6 +70,11 @@ PY
   PYTHONPATH="$pydir" MPLBACKEND=Agg /usr/bin/python3 "$source_dir/examples/python/run_paper_scenario.py" \
     --out pyexample --max-steps 100 || fail "python: examples/python/run_paper_scenario.py"
   [ -s pyexample/tracks.png ] || fail "python: no pyexample/tracks.png"
+  # The other examples too: a sweep into a DataFrame, a Python controller against a built-in method.
+  for ex in sweep_dataframe python_controller; do
+    PYTHONPATH="$pydir" MPLBACKEND=Agg /usr/bin/python3 "$source_dir/examples/python/$ex.py" --out "py_$ex" --runs 2 \
+      || fail "python: examples/python/$ex.py"
+  done
 else
   echo "install_test: no Python module installed (built without pybind11): not tested"
 fi
