@@ -5,6 +5,7 @@
 # section is kept in docs/figures/baselines/<method>_section.md, so one method
 # can be rerun alone; docs/baselines.md is always assembled from all of them.
 # Usage: scripts/baselines.sh [--quick] [METHOD...]   (default: all four)
+#        scripts/baselines.sh --assemble   (only rebuild docs/baselines.md from the kept sections)
 #        FLOCKSIM_BIN: the CLI (default build/release/flocksim)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,16 +15,18 @@ out=docs/figures/baselines
 all=(olfati_saber reynolds vicsek vasarhelyi)
 quick=()
 methods=()
+assemble=0
 for a in "$@"; do
   case $a in
     --quick) quick=(--quick) ;;
+    --assemble) assemble=1 ;;
     *) methods+=("$a") ;;
   esac
 done
-[[ ${#methods[@]} -gt 0 ]] || methods=("${all[@]}")
-[[ -x $bin ]] || { echo "$0: no flocksim binary at $bin (build it, or set FLOCKSIM_BIN)" >&2; exit 2; }
+[[ ${#methods[@]} -gt 0 || $assemble == 1 ]] || methods=("${all[@]}")
+[[ $assemble == 1 || -x $bin ]] || { echo "$0: no flocksim binary at $bin (build it, or set FLOCKSIM_BIN)" >&2; exit 2; }
 mkdir -p "$out"
-for m in "${methods[@]}"; do
+for m in "${methods[@]+"${methods[@]}"}"; do
   [[ -f scripts/baselines/$m.py ]] || { echo "$0: no scripts/baselines/$m.py" >&2; exit 2; }
   echo "== $m"
   "$py" "scripts/baselines/$m.py" --bin "$bin" --out "$out" "${quick[@]}" > "$out/${m}_section.md.tmp"
@@ -50,9 +53,13 @@ trap 'rm -f "$tmp"' EXIT
   echo "would estimate it from range and bearing rates; noise-free even with"
   echo "\`faults.sensor_noise\`). The papers' methods ignore it."
   for m in "${all[@]}"; do
+    echo
     if [[ -f $out/${m}_section.md ]]; then
-      echo
       cat "$out/${m}_section.md"
+    else
+      echo "## \`$m\`"
+      echo
+      echo "Not measured in this checkout yet: \`scripts/baselines.sh $m\` writes this section."
     fi
   done
 } > "$tmp"
