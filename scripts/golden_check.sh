@@ -4,22 +4,26 @@
 # trajectory.csv, one file per run under tests/data/golden/.
 #
 #   scripts/golden_check.sh record [--quick] [--bin PATH]   # rewrite the goldens
-#   scripts/golden_check.sh check  [--quick] [--bin PATH]   # exit 1 on any difference
+#   scripts/golden_check.sh check  [--quick] [--bin PATH] [--seeds "1 2"]   # exit 1 on any difference
 #
 # --quick skips scenarios/stress/ (the soak files; ctest's test_golden uses it).
+# --seeds checks only those of the recorded seeds (the sanitizer build's
+# test_golden checks seed 1: a run there is ~4x slower).
 # soak-method-a takes ~50 s per run, so it runs seed 1 only.
 # Re-record only together with a deliberate behaviour change (docs/architecture.md).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 mode=${1:-}
-[[ $mode == record || $mode == check ]] || { echo "usage: $0 record|check [--quick] [--bin PATH]" >&2; exit 2; }
+[[ $mode == record || $mode == check ]] || { echo "usage: $0 record|check [--quick] [--bin PATH] [--seeds LIST]" >&2; exit 2; }
 shift
 quick=0
+only_seeds=""
 bin=$root/build/release/flocksim
 while [[ $# -gt 0 ]]; do
   case $1 in
     --quick) quick=1 ;;
     --bin) bin=$2; shift ;;
+    --seeds) only_seeds=$2; shift ;;
     *) echo "$0: unknown option $1" >&2; exit 2 ;;
   esac
   shift
@@ -55,6 +59,7 @@ while IFS= read -r f; do
   esac
   [[ $rel == stress/soak-method-a.yaml ]] && seeds="1"
   for s in $seeds; do
+    [[ -n $only_seeds && " $only_seeds " != *" $s "* ]] && continue
     out=$work/run
     rm -rf "$out"
     # --format csv: the stress runs log more rows than --format auto keeps in CSV (10^6).

@@ -137,10 +137,13 @@ set_tests_properties(browser_viewer_tests PROPERTIES
   RUN_SERIAL TRUE TIMEOUT 900 LABELS browser)
 
 # Golden summaries: every shipped non-soak scenario, seeds 1-5, must reproduce
-# tests/data/golden/ exactly (scripts/golden_check.sh; ~3 s in Release).
+# tests/data/golden/ exactly (scripts/golden_check.sh; ~50 s in Release).
+# FLOCKSIM_GOLDEN_SEEDS: the recorded seeds checked (the asan preset: 1 only).
+set(FLOCKSIM_GOLDEN_SEEDS "1 2 3 4 5" CACHE STRING "seeds test_golden checks")
 add_test(NAME test_golden
-  COMMAND ${FLOCKSIM_BASH} ${PROJECT_SOURCE_DIR}/scripts/golden_check.sh check --quick --bin $<TARGET_FILE:flocksim_cli>)
-set_tests_properties(test_golden PROPERTIES TIMEOUT 300 LABELS golden)
+  COMMAND ${FLOCKSIM_BASH} ${PROJECT_SOURCE_DIR}/scripts/golden_check.sh check --quick
+          --bin $<TARGET_FILE:flocksim_cli> --seeds ${FLOCKSIM_GOLDEN_SEEDS})
+set_tests_properties(test_golden PROPERTIES TIMEOUT 900 LABELS golden)
 
 # The installed prefix, moved, used alone (tests/install/install_test.sh); and
 # the Debian package, installed with apt-get (only as root with CI=true,

@@ -47,6 +47,10 @@ def clearance_of(summary):
     return float("nan") if c is None else float(c)
 
 
+def fmt_clearance(c):
+    return "— (no obstacles)" if math.isnan(c) else f"{c:.2f}"
+
+
 def links(q):
     diff = q[:, None, :] - q[None, :, :]
     dist = np.linalg.norm(diff, axis=2)
@@ -212,7 +216,7 @@ def main():
     for (a, s), r in sorted(rows.items()):
         ratio = r["e_early"] / max(r["e_final"], 1e-12)
         p(f"| {a} | {s} | {r['end']} | {r['union']:.3f} | {r['e_early']:.3g} | {r['e_final']:.3g} | {ratio:.3g} | "
-          f"{r['contacts']} | {r['clearance']:.2f} |")
+          f"{r['contacts']} | {fmt_clearance(r['clearance'])} |")
     p("")
     p("Claims: Algorithm 1 fragments (union < 1) — "
       + ("holds" if all(rows[(1, s)]["union"] < 1 for s in seeds) else "FAILS")
