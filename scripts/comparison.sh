@@ -51,6 +51,12 @@ FIXED = {"method", "reason", "runs", "successes", "success_rate", "success_ci95_
          "min_clearance_min_m", "min_clearance_mean_m", "min_clearance_sd_m", "wall_per_run_s", "information"}
 
 
+LABEL = {"swarm_safety_min_mean": "safety (run min)", "swarm_safety_obs_min_mean": "safety_obs (run min)",
+         "swarm_order_final_mean": "order (end)", "swarm_union_final_mean": "union (end)",
+         "swarm_largest_cluster_final_mean": "largest cluster (end)", "swarm_speed_mean_mps_mean": "speed (m/s)"}
+SWARM = list(LABEL)
+
+
 def num(v):
     return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
 
@@ -68,10 +74,11 @@ parts = []
 for w in worlds:
     data = json.load(open(f"{work}/{w}/comparison.json"))
     rows = data["rows"]
-    # The registered figures' columns that some method filled (docs/comparison.md "Columns").
-    extra = [c for c in data["columns"] if c["name"] not in FIXED and any(num(r.get(c["name"])) for r in rows)]
+    # The swarm metrics every method has (BASELINES M); comparison.csv/json keep every column.
+    extra = [c for c in data["columns"] if c["name"] in SWARM and any(num(r.get(c["name"])) for r in rows)]
+    extra.sort(key=lambda c: SWARM.index(c["name"]))
     head = ["method", "success", "time to goal", "closest c-c (min; mean ± sd)", "robot contacts/run",
-            "obstacle contacts/run", "min clearance (min; mean ± sd)"] + [c["name"] for c in extra] + ["wall/run", "information"]
+            "obstacle contacts/run", "min clearance (min; mean ± sd)"] + [LABEL[c["name"]] for c in extra] + ["wall/run", "information"]
     lines = [f"### {data['scenario']} (`scenarios/baselines/compare/{w}.yaml`)", "",
              f"{data['runs']} runs per method, seed {data['seed']}.", "",
              "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]

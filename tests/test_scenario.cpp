@@ -817,6 +817,69 @@ leader_flocking: {follower_range: 0.001}
   }
 }
 
+// position_jitter: the written start moved per run, within ±j per axis, clear of
+// the obstacles and of each other, the same for a seed whatever the method.
+TEST(Deployment, JitterMovesWrittenPositionsPerSeedWithinTheBox) {
+  const std::string text = R"(world:
+  obstacles:
+    - sphere: {center: [0, 0, 3], radius: 1.2}
+swarm:
+  count: 3
+  body_radius: 0.3
+  max_acceleration: 1.0
+  deployment:
+    positions: [[0, 0, 0], [1, 0, 0], [2, 0, 0]]
+    position_jitter: [0.4, 0.4, 1.5]
+mission: {goal: [200, 200, 200]}
+)";
+  const Scenario s = load_scenario_text(text);
+  const Scenario other = load_scenario_text("controller: reynolds\n" + text);  // another method, the same start
+  std::set<double> xs;
+  for (std::uint64_t seed = 0; seed < 100; ++seed) {
+    const auto p = draw_deployment(s, seed);
+    ASSERT_EQ(p.size(), 3u);
+    EXPECT_EQ(p, draw_deployment(other, seed));
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const Vec3 d = p[i] - s.model.deployment.positions[i];
+      EXPECT_LE(std::abs(d.x()), 0.4);
+      EXPECT_LE(std::abs(d.y()), 0.4);
+      EXPECT_LE(std::abs(d.z()), 1.5);
+      EXPECT_GT(s.model.world.clearance(p[i]), 0.3) << "seed " << seed;
+      for (std::size_t j = 0; j < i; ++j) EXPECT_GT((p[i] - p[j]).norm(), 0.6) << "seed " << seed;
+    }
+    xs.insert(p[0].x());
+  }
+  EXPECT_GT(xs.size(), 90u);
+  // [jx, jy] keeps z as written; without jitter the positions are returned as written.
+  const Scenario planar = load_scenario_text(R"(swarm:
+  count: 2
+  deployment: {positions: [[0, 0, 1], [3, 0, 1]], position_jitter: [0.5, 0.5]}
+mission: {goal: [200, 200, 200]}
+)");
+  for (const Vec3& q : draw_deployment(planar, 7)) EXPECT_EQ(q.z(), 1.0);
+  EXPECT_NE(draw_deployment(planar, 7), planar.model.deployment.positions);
+}
+
+TEST(Deployment, JitterNeedsPositionsAndNonNegativeValues) {
+  const auto none = issues_of(R"(swarm:
+  count: 2
+  deployment: {position_jitter: [0.5, 0.5]}
+mission: {goal: [200, 200, 200]}
+)");
+  const ScenarioIssue* a = find_issue(none, "swarm.deployment.position_jitter");
+  ASSERT_NE(a, nullptr) << all(none);
+  EXPECT_THAT(a->message, HasSubstr("needs swarm.deployment.positions"));
+  EXPECT_EQ(a->line, 3);
+  const auto negative = issues_of(R"(swarm:
+  count: 2
+  deployment: {positions: [[0, 0, 0], [3, 0, 0]], position_jitter: [0.5, -1, 0]}
+mission: {goal: [200, 200, 200]}
+)");
+  const ScenarioIssue* b = find_issue(negative, "swarm.deployment.position_jitter");
+  ASSERT_NE(b, nullptr) << all(negative);
+  EXPECT_THAT(b->message, HasSubstr("must be >= 0"));
+}
+
 TEST(Deployment, InvalidHandBuiltModelThrows) {
   Model model = deployment_scenario().model;
   model.deployment.max_redraws = 0;

@@ -43,6 +43,7 @@ inline constexpr std::uint64_t kStreamDeployment = 1ULL << 40;
 inline constexpr std::uint64_t kStreamMedium = (1ULL << 40) + 1;
 inline constexpr std::uint64_t kStreamInitialVelocity = (1ULL << 40) + 2;  ///< swarm.deployment.initial_velocity
 inline constexpr std::uint64_t kStreamHeadings = (1ULL << 40) + 3;  ///< random initial headings (draw_headings)
+inline constexpr std::uint64_t kStreamJitter = (1ULL << 40) + 4;  ///< swarm.deployment.position_jitter
 inline constexpr std::uint64_t kStreamController = 1ULL << 41;  ///< + robot id
 inline constexpr std::uint64_t kStreamSensor = 1ULL << 42;      ///< + robot id: sensor noise (faults)
 

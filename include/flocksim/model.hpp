@@ -135,6 +135,9 @@ struct Deployment {
   double follower_half_width = 5.0;   ///< followers uniform in leader ± this cube, m, > 0
   int max_redraws = 1000;             ///< attempts to find a connected, collision-free draw, >= 1
   std::vector<Vec3> positions;        ///< explicit positions for every robot (overrides drawing) if non-empty
+  /// Explicit positions each moved by uniform [−j, j) per axis, drawn per run from its own
+  /// stream (so every method of a comparison starts alike for a seed), m, >= 0; 0 = as written
+  Vec3 position_jitter{0, 0, 0};
   /// > 0: robots uniform in the square [c ± side/2]² at z = c.z (c = square_center), no
   /// redraws, bodies may overlap (BASELINES C.5's deployment); 0: the follower cube, m, >= 0
   double square_side = 0.0;
@@ -154,6 +157,10 @@ struct Mission {
   double goal_tolerance = 3.0;   ///< run succeeds when the leader (leaderless: the enabled robots' centroid) is within this of D, m, > 0
   double stall_timeout = 600.0;  ///< run ends "stalled" when the leader's best distance to D has not shrunk by goal_tolerance for this long, s, >= 0 (0 = off)
 };
+
+/// Olfati-Saber's (2006) ratio κ = r/d of interaction range to lattice spacing: the
+/// default d of the deviation energy is link_range / κ (BASELINES M).
+inline constexpr double kMetricsRangeToSpacing = 1.2;
 
 /// The swarm metrics measured on every run (BASELINES M; scenario section `metrics:`,
 /// docs/metrics.md#in-runs): metrics.csv / trajectory.h5 `metrics/` and the `swarm_*` figures.

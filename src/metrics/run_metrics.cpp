@@ -18,10 +18,6 @@ namespace flocksim {
 
 namespace {
 
-// Olfati-Saber's (2006) ratio κ = r/d of interaction range to lattice spacing,
-// the default d of the deviation energy when a scenario does not give one.
-constexpr double kRangeToSpacing = 1.2;
-
 // A running mean, minimum and final value of one metric over the steps it was computed at.
 struct Track {
   double sum = 0.0, min = 0.0, last = 0.0;
@@ -129,7 +125,7 @@ double metrics_link_range(const Model& model) {
 
 double metrics_deviation_distance(const Model& model) {
   if (model.metrics.deviation_distance > 0.0) return model.metrics.deviation_distance;
-  return metrics_link_range(model) / kRangeToSpacing;
+  return metrics_link_range(model) / kMetricsRangeToSpacing;
 }
 
 MetricInfo swarm_metric() {

@@ -88,6 +88,15 @@ void Loader::load_hardware(const Section& swarm, int count, bool count_ok, const
   model.deployment.square_side = square_side.value;
   Field<Vec3> square_center = vector(deployment, "square_center", Vec3::Zero());
   model.deployment.square_center = square_center.value;
+  {
+    // [jx, jy] (jz = 0, the plane) or [jx, jy, jz].
+    const Section::Entry* e = deployment.find("position_jitter");
+    Field<Vec3> jitter = vector(deployment, "position_jitter", Vec3::Zero(), e && e->value.IsSequence() && e->value.size() == 2);
+    check(jitter, (jitter.value.array() >= 0.0).all(), "must be >= 0 on every axis (m)");
+    if (e && jitter.ok && !deployment.find("positions"))
+      add(value_mark(*e), child(deployment.path, "position_jitter"), "moves explicit positions: needs swarm.deployment.positions");
+    if (jitter.ok) model.deployment.position_jitter = jitter.value;
+  }
   if (count_ok) model.deployment.headings.assign(static_cast<std::size_t>(count), heading.value * kDeg);
   if (auto headings = numbers(deployment, "headings_deg")) {
     if (count_ok && headings->size() != static_cast<std::size_t>(count)) {

@@ -39,7 +39,7 @@ const Schema& engine_schema() {
       {"swarm.sonar_ring", {"bearings_deg", "cone_deg", "rays_per_sonar", "min_range", "max_range", "see_robots"}},
       {"swarm.deployment", {"leader", "follower_half_width", "max_redraws", "positions", "heading_deg",
                             "headings_deg", "initial_speed", "initial_velocity", "region",
-                            "random_headings", "square_side", "square_center"}},
+                            "random_headings", "square_side", "square_center", "position_jitter"}},
       {"swarm.deployment.initial_velocity", {"min", "max"}},
       {"comms", {"delay_steps", "loss_probability", "line_of_sight"}},
       {"mission", {"goal", "goal_tolerance", "stall_timeout"}},

@@ -47,6 +47,37 @@ std::vector<Vec3> draw_periodic_box(const Model& model, std::uint64_t seed) {
                                                    deployment.max_redraws));
 }
 
+// Explicit positions moved per run (position_jitter), robot by robot and x, y, z
+// in that order; a robot whose draw touches an obstacle or an earlier robot's
+// body is redrawn, so the start is as sound as the written one.
+std::vector<Vec3> jittered(const Model& model, std::uint64_t seed) {
+  const Deployment& deployment = model.deployment;
+  std::vector<Vec3> positions = deployment.positions;
+  const Vec3& j = deployment.position_jitter;
+  if (!(j.array() > 0.0).any()) return positions;
+  Rng rng(derive_seed(seed, kStreamJitter));
+  for (std::size_t i = 0; i < positions.size(); ++i) {
+    const double body = model.robots[i].body_radius;
+    for (int attempt = 0;; ++attempt) {
+      Vec3 p = deployment.positions[i];
+      for (int k = 0; k < 3; ++k)
+        if (j[k] > 0.0) p[k] += rng.uniform(-j[k], j[k]);
+      bool clear = model.world.clearance(p) > body;
+      for (std::size_t m = 0; m < i && clear; ++m)
+        clear = model.world.offset(p, positions[m]).norm() > body + model.robots[m].body_radius;
+      if (clear) {
+        positions[i] = p;
+        break;
+      }
+      if (attempt + 1 >= deployment.max_redraws)
+        deployment_error("swarm.deployment.position_jitter",
+                         fmt::format("robot {} found no place clear of obstacles and robots in {} draws", i,
+                                     deployment.max_redraws));
+    }
+  }
+  return positions;
+}
+
 }  // namespace
 
 std::vector<double> draw_headings(const Model& model, std::uint64_t seed) {
@@ -65,13 +96,13 @@ std::vector<Vec3> draw_deployment(const Model& model, std::uint64_t seed) {
   const Deployment& deployment = model.deployment;
   const std::size_t n = model.robots.size();
 
-  // Explicit positions are the user's choice and are returned as written; the
-  // loader has already checked them against the obstacles.
+  // Explicit positions are the user's choice and are returned as written (or
+  // jittered); the loader has already checked them against the obstacles.
   if (!deployment.positions.empty()) {
     if (deployment.positions.size() != n)
       deployment_error("swarm.deployment.positions",
                        fmt::format("expected one position per robot ({}), got {}", n, deployment.positions.size()));
-    return deployment.positions;
+    return jittered(model, seed);
   }
   if (n == 0) return {};
   if (deployment.region == DeploymentRegion::PeriodicBox) return draw_periodic_box(model, seed);

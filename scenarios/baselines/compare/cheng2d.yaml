@@ -25,6 +25,7 @@ swarm:
   kinematics: unicycle    # kept for methods that can drive it, else the method's own
   body_radius: 0.165      # AmigoBot, m, fixed by the world
   deployment:
+    position_jitter: [0.15, 0.15]   # m per axis, drawn per run: every method gets the same start for a seed
     positions: [[0, 2], [0, 1], [0, 0], [0, -1], [0, -2]]
     heading_deg: 0
 mission:

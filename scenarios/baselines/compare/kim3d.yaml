@@ -20,6 +20,7 @@ swarm:
   count: 10
   body_radius: 0.5        # m, fixed by the world
   deployment:
+    position_jitter: [0.5, 0.5, 0.5]   # m per axis, drawn per run: every method gets the same start for a seed
     positions: [[3.38, -2.27, 1.22], [-4.00, -3.04, 3.84], [-0.20, -4.97, 0.14], [-1.97, -3.95, -4.60],
                 [-4.97, 1.90, -0.37], [0.86, -1.55, -1.08], [0.66, -0.30, 3.61], [4.30, -0.28, 3.84],
                 [4.15, -4.46, -1.63], [0, 0, 0]]

@@ -15,6 +15,7 @@ swarm:
   count: 12
   body_radius: 0.5        # m, fixed by the world
   deployment:
+    position_jitter: [0.5, 0.5, 0.5]   # m per axis, drawn per run: every method gets the same start for a seed
     positions: [[-3.54, -2.27, 2.79], [-4.29, 1.30, -3.79], [-4.32, 4.13, -2.47], [-1.88, 1.90, -4.31],
                 [2.63, -0.58, 4.18], [1.78, -2.86, -3.51], [0.81, -2.59, 1.16], [-2.78, 2.56, -1.79],
                 [0.96, -4.98, -1.19], [1.68, 0.22, 2.13], [3.13, -3.89, -1.94], [0, 0, 0]]

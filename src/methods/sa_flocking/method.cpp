@@ -16,6 +16,9 @@ namespace flocksim {
 
 namespace {
 
+// The paper's network reaches every robot (SPEC A.2): a range no world spans, m.
+constexpr double kUnlimitedComm = 1e9;
+
 std::unique_ptr<Controller> create(const Model& model, int robot, std::uint64_t seed) {
   return std::make_unique<SaFlockingController>(model.params<SaFlockingParams>(),
                                                 model.robots.at(static_cast<std::size_t>(robot)), model.dt, seed);
@@ -28,6 +31,14 @@ void resolve(Model& model, const std::vector<std::string>& keys) {
     p.neighbour_expiry = 3.0 * p.share_period;
   p.search.obstacle_surface_offset =
       p.obstacle_distance_surface && !model.robots.empty() ? model.robots.front().body_radius : 0.0;
+  // The paper's network is unlimited (comm_range kUnlimitedComm), which would make the
+  // swarm metrics' graph complete and the deviation energy's d ≈ 8·10⁸ m. Unwritten,
+  // their link range is the flock's own scale instead: 1.2·d_r, so d = d_r (eq. 5;
+  // Olfati-Saber's r = 1.2 d, BASELINES M).
+  double link = kInfinity;
+  for (const RobotSpec& r : model.robots) link = std::min(link, r.comm_range);
+  if (model.metrics.link_range == 0.0 && link >= kUnlimitedComm)
+    model.metrics.link_range = kMetricsRangeToSpacing * p.search.desired_spacing;
 }
 
 void check(const Model& model, const IssueSink& issue) {
@@ -109,7 +120,7 @@ MethodInfo sa_flocking_method() {
   m.needs.body_radius = amigobot.body_radius;
   m.needs.process_noise_sigma = 0.0;
   // "With full information of all the other robots" (SPEC A.2): unlimited by default.
-  m.needs.comm_range = 1e9;
+  m.needs.comm_range = kUnlimitedComm;
   m.needs.information = "every robot localises; no goal (an optional shared c-agent); own sonar ring; "
                         "periodic broadcast of own position, heading and speed";
   m.status_columns = {"V_alpha", "V_beta", "target_x", "target_y", "neighbours"};
