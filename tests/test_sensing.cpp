@@ -610,4 +610,104 @@ TEST(PeriodicSensing, SonarRingHearsARobotAcrossTheSeam) {
   EXPECT_NEAR((normals[0] - Vec3(-1, 0, 0)).norm(), 0.0, 1e-12);
 }
 
+// ------------------------------------------------------- occluded sensing
+
+namespace {
+
+
+// The rule of sense_neighbours_occluded written the plain O(k²) way: the
+// optimized version (distance order, azimuth bins) must agree exactly.
+std::vector<NeighbourReading> occluded_reference(int i, double range, const std::vector<Vec3>& pos,
+                                                 const World& world, const SpatialGrid& grid,
+                                                 const std::vector<double>& radii, double max_radius) {
+  std::vector<int> scratch;
+  grid.query(pos[static_cast<std::size_t>(i)], range + max_radius, scratch);
+  std::vector<NeighbourReading> out;
+  for (int b : scratch) {
+    if (b == i) continue;
+    const Vec3 tb = world.offset(pos[static_cast<std::size_t>(i)], pos[static_cast<std::size_t>(b)]);
+    const double db = tb.norm();
+    if (!(db < range)) continue;
+    bool hidden = false;
+    for (int o : scratch) {
+      if (o == i || o == b) continue;
+      const Vec3 to = world.offset(pos[static_cast<std::size_t>(i)], pos[static_cast<std::size_t>(o)]);
+      const double d = to.norm(), ro = radii[static_cast<std::size_t>(o)];
+      if (d - ro >= db || d < ro) continue;
+      if (segment_hits_ball(tb, to, ro)) hidden = true;
+    }
+    if (hidden || world.sight_blocked(pos[static_cast<std::size_t>(i)], pos[static_cast<std::size_t>(b)])) continue;
+    NeighbourReading r;
+    r.id = b;
+    r.relative_position = tb;
+    r.distance = db;
+    out.push_back(r);
+  }
+  return out;
+}
+
+void expect_occluded_matches_reference(std::uint64_t seed, bool planar, double density_half_width, int n,
+                                       double min_radius, double max_radius_draw) {
+  Rng rng(seed);
+  std::vector<Vec3> pos(static_cast<std::size_t>(n));
+  std::vector<double> radii(static_cast<std::size_t>(n));
+  double max_radius = 0.0;
+  for (int j = 0; j < n; ++j) {
+    const double h = density_half_width;
+    const double x = rng.uniform(-h, h), y = rng.uniform(-h, h), z = rng.uniform(-h, h);
+    pos[static_cast<std::size_t>(j)] = Vec3(x, y, planar ? 0.0 : z);
+    radii[static_cast<std::size_t>(j)] = rng.uniform(min_radius, max_radius_draw);
+    max_radius = std::max(max_radius, radii[static_cast<std::size_t>(j)]);
+  }
+  // Degenerate placements the bins must survive: a body exactly on the ±π seam,
+  // one straight above (no bearing) and a coincident pair.
+  pos[1] = pos[0] + Vec3(-0.5, 0.0, 0.0);
+  pos[2] = pos[0] + Vec3(-0.9, 0.0, 0.0);
+  if (!planar) pos[3] = pos[0] + Vec3(0.0, 0.0, 0.4);
+  pos[4] = pos[5];
+  const double range = 1.35;
+  const World world;
+  SpatialGrid grid;
+  grid.build(pos, range);
+  std::vector<int> scratch;
+  std::vector<NeighbourReading> out;
+  long long seen = 0, tested = 0;
+  for (int i = 0; i < n; ++i) {
+    sense_neighbours_occluded(i, range, pos, world, grid, scratch, out, nullptr, radii, max_radius);
+    const std::vector<NeighbourReading> want = occluded_reference(i, range, pos, world, grid, radii, max_radius);
+    ASSERT_EQ(out.size(), want.size()) << "robot " << i << " seed " << seed;
+    for (std::size_t k = 0; k < out.size(); ++k) {
+      ASSERT_EQ(out[k].id, want[k].id) << "robot " << i << " reading " << k;
+      // Bitwise: the readings are the same offsets.
+      ASSERT_EQ(out[k].relative_position, want[k].relative_position);
+      ASSERT_EQ(out[k].distance, want[k].distance);
+    }
+    seen += static_cast<long long>(out.size());
+    std::vector<int> all;
+    grid.query(pos[static_cast<std::size_t>(i)], range, all);
+    tested += static_cast<long long>(all.size()) - 1;
+  }
+  // The configurations are dense enough that occlusion actually hides robots.
+  EXPECT_LT(seen, tested);
+  EXPECT_GT(seen, 0);
+}
+
+}  // namespace
+
+TEST(OccludedSensing, MatchesBruteForcePlanar) {
+  // ~10 robots/m² (BASELINES C.5), foot-bot radii and varied ones.
+  for (std::uint64_t seed = 1; seed <= 6; ++seed) expect_occluded_matches_reference(seed, true, 5.0, 1000, 0.085, 0.085);
+  for (std::uint64_t seed = 7; seed <= 12; ++seed) expect_occluded_matches_reference(seed, true, 4.0, 800, 0.01, 0.3);
+}
+
+TEST(OccludedSensing, MatchesBruteForce3d) {
+  for (std::uint64_t seed = 21; seed <= 26; ++seed) expect_occluded_matches_reference(seed, false, 2.0, 1200, 0.02, 0.25);
+}
+
+TEST(OccludedSensing, MatchesBruteForceOverlappingBodies) {
+  // Radii far larger than the spacing: cameras inside bodies, discs around the camera.
+  for (std::uint64_t seed = 31; seed <= 33; ++seed) expect_occluded_matches_reference(seed, true, 2.0, 400, 0.05, 0.6);
+  for (std::uint64_t seed = 34; seed <= 36; ++seed) expect_occluded_matches_reference(seed, false, 1.5, 400, 0.05, 0.6);
+}
+
 }  // namespace flocksim

@@ -27,7 +27,9 @@ void sense_neighbours(int i, double range, const std::vector<Vec3>& positions, c
 /// robot j passes through the body of a third robot m (a ball of radii[m], m, about
 /// its centre: a disc for planar robots), as ARGoS's omnidirectional camera rays are
 /// stopped by bodies (BASELINES C.5). Every robot within range + max_radius (the
-/// largest of radii) can occlude, whether or not it is itself seen. O(k²) for the k robots in reach.
+/// largest of radii) can occlude, whether or not it is itself seen. Occluders are tested nearest first and
+/// binned by azimuth, so a target checks only those that can reach its bearing:
+/// about O(k log k) for the k robots in reach (the brute-force rule is O(k²)).
 void sense_neighbours_occluded(int i, double range, const std::vector<Vec3>& positions, const World& world,
                                const SpatialGrid& grid, std::vector<int>& scratch, std::vector<NeighbourReading>& out,
                                const std::vector<Vec3>* velocities, const std::vector<double>& radii,

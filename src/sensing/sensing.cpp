@@ -42,6 +42,31 @@ bool segment_hits_ball(const Vec3& target, const Vec3& centre, double radius) {
   return (centre - t * target).squaredNorm() < radius * radius;
 }
 
+namespace {
+
+// Is body b (an index into `bodies`) hidden by a body of `cands` (indices into
+// `bodies`, nearest first)? Exactly the brute-force rule: some other body o with
+// o.distance - r_o < b.distance, the camera outside it, and segment_hits_ball.
+// The list is sorted by distance, so once fl(o.distance - max_radius) >= b.distance
+// every later body fails the first condition too (rounding is monotone and
+// r_o <= max_radius), and the scan stops.
+template <class Body>
+bool hidden_by(const Body& b, const std::vector<Body>& bodies, const int* cands, std::size_t count,
+               const std::vector<double>& radii, double max_radius) {
+  for (std::size_t k = 0; k < count; ++k) {
+    const Body& o = bodies[static_cast<std::size_t>(cands[k])];
+    if (o.distance - max_radius >= b.distance) break;
+    const double ro = radii[static_cast<std::size_t>(o.id)];
+    // A camera inside another body (overlap, possible only without
+    // world.robot_collisions) is degenerate: that body hides nothing.
+    if (o.id == b.id || o.distance - ro >= b.distance || o.distance < ro) continue;
+    if (segment_hits_ball(b.offset, o.offset, ro)) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 void sense_neighbours_occluded(int i, double range, const std::vector<Vec3>& positions, const World& world,
                                const SpatialGrid& grid, std::vector<int>& scratch, std::vector<NeighbourReading>& out,
                                const std::vector<Vec3>* velocities, const std::vector<double>& radii,
@@ -64,21 +89,98 @@ void sense_neighbours_occluded(int i, double range, const std::vector<Vec3>& pos
     const Vec3 d = world.offset(self, positions[static_cast<std::size_t>(j)]);
     bodies.push_back({j, d, d.norm()});
   }
-  // O(k²) per robot for its k bodies in reach (k ≈ 60 at BASELINES C.5's
-  // 10 robots/m² and 1.35 m), so a step stays O(N·k²): linear in N. A body
-  // farther than the target by more than its radius cannot lie on the segment.
+  const int k = static_cast<int>(bodies.size());
+
+  // The brute-force rule tests every body against every target: O(k²) per robot
+  // for its k bodies in reach (k ≈ 60 at BASELINES C.5's 10 robots/m² and
+  // 1.35 m), 69% of a step at 10^4 robots. Whether a target is hidden is an "any
+  // occluder" question, so the occluders may be tested in any order and any
+  // subset that surely contains every one that would hit may be tested: the
+  // decision (and the readings, copied from the same offsets) cannot change.
+  // Two such reductions: occluders nearest first, stopping where none can be
+  // nearer than the target (hidden_by); and binning by azimuth, so a target
+  // tests only the bodies whose angular extent, seen from the camera, can
+  // contain its sight line.
+  thread_local std::vector<int> order;  // indices into bodies, nearest first
+  order.resize(static_cast<std::size_t>(k));
+  for (int a = 0; a < k; ++a) order[static_cast<std::size_t>(a)] = a;
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    const Body& x = bodies[static_cast<std::size_t>(a)];
+    const Body& y = bodies[static_cast<std::size_t>(b)];
+    return x.distance != y.distance ? x.distance < y.distance : a < b;
+  });
+
+  // Azimuth bins (the xy-plane; in 3D the argument holds for the projections).
+  // Projection onto the plane shortens distances, so a segment that hits a ball
+  // also hits its projected disc (same radius, centre at planar distance dxy
+  // from the camera). If dxy > r the camera is outside that disc, the hit point
+  // is not the camera, and it lies on the target's bearing inside the disc's
+  // cone of half-angle asin(r / dxy). The radius is inflated by a slack far
+  // above the rounding of segment_hits_ball (relative 1e-9 of the reach vs
+  // ~1e-16) and the bearing range padded by a bin each side (floor of rounded
+  // angles near a bin edge, or across the ±π seam), so the filter is
+  // conservative; bodies whose disc comes near the camera (dxy <= r', e.g. one
+  // straight above in 3D) go on a list every target checks.
+  constexpr int kBins = 64;
+  constexpr double kPi = std::numbers::pi;
+  const double per_rad = kBins / (2.0 * kPi);
+  const double slack = 1e-9 * (range + max_radius);
+  thread_local std::vector<int> bin_start, bin_fill, binned, everywhere;
+  bin_start.assign(kBins + 1, 0);
+  everywhere.clear();
+  thread_local std::vector<std::pair<int, int>> spans;  // per body in `order`: first, last bin (unwrapped)
+  spans.resize(static_cast<std::size_t>(k));
+  int binned_total = 0;
+  for (int a = 0; a < k; ++a) {
+    const Body& o = bodies[static_cast<std::size_t>(order[static_cast<std::size_t>(a)])];
+    const double ro = radii[static_cast<std::size_t>(o.id)];
+    auto& span = spans[static_cast<std::size_t>(a)];
+    span = {0, -1};
+    if (o.distance < ro) continue;  // hides nothing (hidden_by's rule)
+    const double r_in = ro + slack;
+    const double dxy = std::sqrt(o.offset.x() * o.offset.x() + o.offset.y() * o.offset.y());
+    if (!(dxy > r_in * (1.0 + 1e-6))) {
+      everywhere.push_back(order[static_cast<std::size_t>(a)]);
+      continue;
+    }
+    const double theta = std::atan2(o.offset.y(), o.offset.x());
+    const double half = std::asin(r_in / dxy) + 1e-9;
+    const int lo = static_cast<int>(std::floor((theta - half + kPi) * per_rad)) - 1;
+    const int hi = static_cast<int>(std::floor((theta + half + kPi) * per_rad)) + 1;
+    if (hi - lo + 1 >= kBins) {
+      everywhere.push_back(order[static_cast<std::size_t>(a)]);
+      continue;
+    }
+    span = {lo, hi};
+    for (int bin = lo; bin <= hi; ++bin) ++bin_start[static_cast<std::size_t>(((bin % kBins) + kBins) % kBins + 1)];
+    binned_total += hi - lo + 1;
+  }
+  for (int bin = 0; bin < kBins; ++bin) bin_start[static_cast<std::size_t>(bin + 1)] += bin_start[static_cast<std::size_t>(bin)];
+  bin_fill.assign(bin_start.begin(), bin_start.end() - 1);
+  binned.resize(static_cast<std::size_t>(binned_total));
+  // Filled in distance order, so every bin is nearest first too.
+  for (int a = 0; a < k; ++a) {
+    const auto [lo, hi] = spans[static_cast<std::size_t>(a)];
+    for (int bin = lo; bin <= hi; ++bin)
+      binned[static_cast<std::size_t>(bin_fill[static_cast<std::size_t>(((bin % kBins) + kBins) % kBins)]++)] =
+          order[static_cast<std::size_t>(a)];
+  }
+
+  // Targets in scratch order (ascending id), which out must keep.
   for (const Body& b : bodies) {
     if (!(b.distance < range)) continue;
-    bool hidden = false;
-    for (const Body& o : bodies) {
-      const double ro = radii[static_cast<std::size_t>(o.id)];
-      // A camera inside another body (overlap, possible only without
-      // world.robot_collisions) is degenerate: that body hides nothing.
-      if (o.id == b.id || o.distance - ro >= b.distance || o.distance < ro) continue;
-      if (segment_hits_ball(b.offset, o.offset, ro)) {
-        hidden = true;
-        break;
-      }
+    bool hidden;
+    if (b.offset.x() == 0.0 && b.offset.y() == 0.0) {
+      // No bearing (a target straight above or below, or coincident): test all.
+      hidden = hidden_by(b, bodies, order.data(), order.size(), radii, max_radius);
+    } else {
+      const double theta = std::atan2(b.offset.y(), b.offset.x());
+      const int bin = ((static_cast<int>(std::floor((theta + kPi) * per_rad)) % kBins) + kBins) % kBins;
+      const int first = bin_start[static_cast<std::size_t>(bin)];
+      hidden = hidden_by(b, bodies, binned.data() + first,
+                         static_cast<std::size_t>(bin_start[static_cast<std::size_t>(bin + 1)] - first), radii,
+                         max_radius) ||
+               hidden_by(b, bodies, everywhere.data(), everywhere.size(), radii, max_radius);
     }
     if (hidden || world.sight_blocked(self, positions[static_cast<std::size_t>(b.id)])) continue;
     NeighbourReading r;
