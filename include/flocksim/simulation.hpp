@@ -134,6 +134,13 @@ class Simulation {
   std::vector<Observation> observations_;
   std::vector<Decision> decisions_;
   mutable std::vector<int> scratch_;
+  // Per-robot slots of update_metrics, filled on the simulation's threads and
+  // reduced serially in index order, so the metrics are bit-identical for any
+  // thread count (scratch_ is shared and serves only serial code).
+  std::vector<double> clearance_;                     // obstacle clearance of each robot's surface, m
+  std::vector<double> nearest_higher_;                // distance to the closest robot j > i in the grid cell, m
+  std::vector<std::vector<int>> contacts_of_;         // robots j > i touching robot i, ascending
+  mutable std::vector<std::vector<int>> links_of_;    // graph_connected: robots linked to robot i, ascending
 };
 
 }  // namespace flocksim

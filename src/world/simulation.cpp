@@ -481,16 +481,37 @@ bool Simulation::graph_connected() const {
   std::vector<char> seen(disabled_.begin(), disabled_.end());
   const int active = n - static_cast<int>(std::count(seen.begin(), seen.end(), 1));
   if (active <= 1) return true;
+  // Every robot's links are found first, each on its own slot and spread over
+  // the threads (the grid queries and line-of-sight tests are the cost); the
+  // search below then walks the same lists in the same order on one thread, so
+  // the answer cannot depend on the thread count. With an unlimited radio range
+  // the lists would be N² long, so that case keeps the search's own queries.
+  const bool listed = std::isfinite(link);
+  if (listed) {
+    links_of_.resize(static_cast<std::size_t>(n));
+    parallel_for(n, threads_, [&](int u) {
+      std::vector<int>& links = links_of_[static_cast<std::size_t>(u)];
+      links.clear();
+      if (disabled_[static_cast<std::size_t>(u)]) return;
+      grid_.query(positions_[u], link, links);
+      std::erase_if(links, [&](int v) {
+        return v == u || disabled_[static_cast<std::size_t>(v)] || cut(u, v) ||
+               model_.world.sight_blocked(positions_[u], positions_[v]);
+      });
+    });
+  }
   const int start = static_cast<int>(std::find(seen.begin(), seen.end(), 0) - seen.begin());
   std::vector<int> queue{start};
   seen[start] = 1;
   int reached = 1;
   for (std::size_t head = 0; head < queue.size(); ++head) {
     const int u = queue[head];
-    scratch_.clear();
-    grid_.query(positions_[u], link, scratch_);
-    for (int v : scratch_) {
-      if (seen[v] || cut(u, v) || model_.world.sight_blocked(positions_[u], positions_[v])) continue;
+    if (!listed) {
+      scratch_.clear();
+      grid_.query(positions_[u], link, scratch_);
+    }
+    for (int v : listed ? links_of_[static_cast<std::size_t>(u)] : scratch_) {
+      if (seen[v] || (!listed && (cut(u, v) || model_.world.sight_blocked(positions_[u], positions_[v])))) continue;
       seen[v] = 1;
       ++reached;
       queue.push_back(v);
@@ -504,6 +525,33 @@ void Simulation::update_metrics() {
   RunMetrics& m = metrics_;
   m.steps = step_;
 
+  // The per-robot parts (a clearance, a grid query for the closest pair and
+  // body contacts) run on the simulation's threads into per-robot slots; the
+  // counts and minima below are then taken serially in index order, exactly
+  // as a single thread would.
+  clearance_.resize(static_cast<std::size_t>(n));
+  nearest_higher_.resize(static_cast<std::size_t>(n));
+  contacts_of_.resize(static_cast<std::size_t>(n));
+  parallel_for(n, threads_, [&](int i) {
+    const std::size_t si = static_cast<std::size_t>(i);
+    if (!disabled_[si]) clearance_[si] = model_.world.clearance(positions_[i]) - model_.robots[i].body_radius;
+    // Closest pair and body contacts, via the grid (pairs farther than a cell
+    // are never the minimum of interest, nor in contact).
+    thread_local std::vector<int> near;
+    near.clear();
+    grid_.query(positions_[i], grid_cell_, near);
+    double nearest = kInfinity;
+    std::vector<int>& touching = contacts_of_[si];
+    touching.clear();
+    for (int j : near) {
+      if (j <= i) continue;
+      const double d = model_.world.offset(positions_[j], positions_[i]).norm();
+      nearest = std::min(nearest, d);
+      if (d < model_.robots[i].body_radius + model_.robots[j].body_radius + kContactSlop) touching.push_back(j);
+    }
+    nearest_higher_[si] = nearest;
+  });
+
   // Clearance: robot surface to obstacle surface; a contact onset is a collision.
   double step_min = kInfinity;
   bool collided = false;
@@ -514,7 +562,7 @@ void Simulation::update_metrics() {
       in_contact_[i] = false;
       continue;
     }
-    const double c = model_.world.clearance(positions_[i]) - model_.robots[i].body_radius;
+    const double c = clearance_[static_cast<std::size_t>(i)];
     step_min = std::min(step_min, c);
     const bool contact = c <= kContactSlop;
     if (contact && !in_contact_[i]) {
@@ -527,18 +575,10 @@ void Simulation::update_metrics() {
   m.min_clearance = std::min(m.min_clearance, step_min);
   if (std::isfinite(step_min)) m.clearance_sum += step_min;
 
-  // Closest pair and body contacts, via the grid (pairs farther than a cell
-  // are never the minimum of interest, nor in contact).
   std::vector<std::pair<int, int>> contacts;
   for (int i = 0; i < n; ++i) {
-    scratch_.clear();
-    grid_.query(positions_[i], grid_cell_, scratch_);
-    for (int j : scratch_) {
-      if (j <= i) continue;
-      const double d = model_.world.offset(positions_[j], positions_[i]).norm();
-      m.min_interrobot = std::min(m.min_interrobot, d);
-      if (d < model_.robots[i].body_radius + model_.robots[j].body_radius + kContactSlop) contacts.emplace_back(i, j);
-    }
+    m.min_interrobot = std::min(m.min_interrobot, nearest_higher_[static_cast<std::size_t>(i)]);
+    for (int j : contacts_of_[static_cast<std::size_t>(i)]) contacts.emplace_back(i, j);
   }
   std::sort(contacts.begin(), contacts.end());
   bool robots_touched = false;
