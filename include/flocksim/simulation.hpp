@@ -134,6 +134,7 @@ class Simulation {
   std::vector<Observation> observations_;
   std::vector<Decision> decisions_;
   mutable std::vector<int> scratch_;
+  int bookkeeping_threads(int n) const;  // threads for update_metrics' per-robot parts
   // Per-robot slots of update_metrics, filled on the simulation's threads and
   // reduced serially in index order, so the metrics are bit-identical for any
   // thread count (scratch_ is shared and serves only serial code).

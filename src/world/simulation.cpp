@@ -472,6 +472,12 @@ void Simulation::run() {
   while (!finished()) step();
 }
 
+int Simulation::bookkeeping_threads(int n) const {
+  // A small swarm's bookkeeping costs less than waking the threads twice more
+  // per step (on a busy machine, far less); the result is the same either way.
+  return n >= 2048 ? threads_ : 1;
+}
+
 bool Simulation::graph_connected() const {
   const int n = static_cast<int>(positions_.size());
   // G's links: the shortest radio range (Method B's F_R, SPEC B.2).
@@ -489,7 +495,7 @@ bool Simulation::graph_connected() const {
   const bool listed = std::isfinite(link);
   if (listed) {
     links_of_.resize(static_cast<std::size_t>(n));
-    parallel_for(n, threads_, [&](int u) {
+    parallel_for(n, bookkeeping_threads(n), [&](int u) {
       std::vector<int>& links = links_of_[static_cast<std::size_t>(u)];
       links.clear();
       if (disabled_[static_cast<std::size_t>(u)]) return;
@@ -532,7 +538,7 @@ void Simulation::update_metrics() {
   clearance_.resize(static_cast<std::size_t>(n));
   nearest_higher_.resize(static_cast<std::size_t>(n));
   contacts_of_.resize(static_cast<std::size_t>(n));
-  parallel_for(n, threads_, [&](int i) {
+  parallel_for(n, bookkeeping_threads(n), [&](int i) {
     const std::size_t si = static_cast<std::size_t>(i);
     if (!disabled_[si]) clearance_[si] = model_.world.clearance(positions_[i]) - model_.robots[i].body_radius;
     // Closest pair and body contacts, via the grid (pairs farther than a cell
