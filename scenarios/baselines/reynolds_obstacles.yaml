@@ -2,7 +2,7 @@ name: reynolds-obstacles
 description: "boids (BASELINES C.2) migrating (v_mig = 0.7 m/s along x) through a field of posts, 2D"
 controller: reynolds
 seed: 1
-time: {dt: 0.1, max_steps: 700}
+time: {dt: 0.1, max_steps: 1200}
 world:
   obstacles:
     - cylinder: {center: [8.25, -9.21], radius: 0.89}

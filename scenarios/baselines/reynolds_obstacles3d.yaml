@@ -2,7 +2,7 @@ name: reynolds-obstacles-3d
 description: "boids (BASELINES C.2) migrating (v_mig = 0.7 m/s along x) through a 3D field of spheres"
 controller: reynolds
 seed: 1
-time: {dt: 0.1, max_steps: 700}
+time: {dt: 0.1, max_steps: 1200}
 world:
   obstacles:
     - sphere: {center: [7.26, -7.50, -4.80], radius: 0.82}

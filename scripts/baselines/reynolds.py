@@ -6,7 +6,7 @@ Usage: reynolds.py --bin build/release/flocksim --out docs/figures/baselines [--
 (a) free space: from a random start with random headings, a cohesive
     (union 1 at r_coh), collision-free (safety 1 throughout) flock, order ~ 1;
 (b) migration through a field of posts (2D) and of spheres (3D): no
-    robot-obstacle contact, one flock after.
+    robot-obstacle or robot-robot contact, one flock after, past the field.
 Every run is `flocksim run SCENARIO --seed S` with the start written through
 --set (positions >= 0.6 m apart, connected at r_coh = 3 m, headings uniform),
 drawn here from numpy's default_rng(seed). Prints the markdown section for
@@ -228,11 +228,21 @@ def main():
     print("\n![boids trajectories](figures/baselines/reynolds_trajectories.png)\n")
     print("![boids union, order and safety over time](figures/baselines/reynolds_metrics.png)\n")
     print("Choices where BASELINES.md and the papers are silent:\n")
-    print("* **Priority** (Reynolds 1987's prioritised acceleration allocation): when an obstacle echo is in the "
-          "look-ahead cylinder, w_obs·a_obs (clamped to max_accel) is taken first and the weighted sum of the other "
-          "steerings is clamped to the budget left, max_accel − ‖w_obs·a_obs‖. With the default w_obs = 2 and "
-          "‖a_obs‖ = max_accel the avoidance takes the whole budget while it is active. Without avoidance "
-          "u = clamp(Σ w a, max_accel) as BASELINES writes it.")
+    print("* **Priority** (`reynolds.allocation: prioritized`, the default; Reynolds 1987's prioritised "
+          "acceleration allocation, collision avoidance first): the weighted requests are taken in the order "
+          "(1) obstacle avoidance w_obs·urgency·a_obs, (2) separation w_sep·a_sep, (3) w_ali·a_ali + w_coh·a_coh + "
+          "w_mig·a_mig, each clamped to the budget left, max_accel − Σ‖requests taken‖ (magnitudes accumulate, as "
+          "in the paper); ‖u‖ ≤ max_accel. The urgency is 1 − along/length of the threat in the look-ahead cylinder "
+          "(1 at the robot, 0 at the far end), so a far echo leaves budget for separation and migration; with "
+          "w_obs = 2 avoidance takes the whole budget only over the nearer half of the cylinder. Without obstacles "
+          "this is clamp(w_sep a_sep, max_accel) + the rest in what is left, not BASELINES' clamp(Σ w a, max_accel): "
+          "separation is never diluted. Why the last three share one level: the strict order (alignment, then "
+          "cohesion, then migration, each its own level) left migration almost nothing behind separation in a dense "
+          "flock — on 8 seeds of the posts field the flock moved at ≈ 0.35 m/s, 7/8 got past the field in 120 s and "
+          "1/8 ended as one flock, against 8/8 and 3/8 with the grouping. The former rule is kept as "
+          "`allocation: avoidance_first` (w_obs·a_obs at full max_accel first, the weighted sum of the rest in what "
+          "is left, i.e. nothing while avoiding with w_obs ≥ 1): it gave robot–robot contacts in 17 of 20 posts runs "
+          "and 16 of 20 sphere runs, and the flock got past the field in 2/20 and 0/20 (70 s runs).")
     print("* **Avoidance cylinder**: axis unit(p_i) from the robot's centre, radius body_radius + `avoid_margin` "
           "(0.5 m, ours), length look_ahead·‖p_i‖ + that radius (the extension lets a slow robot still see a "
           "surface it is about to touch). Echoes are the ideal sensor's closest obstacle points "
@@ -255,10 +265,13 @@ def main():
           "in most runs of every case: one seed gave 4 contacts free, 36 in the posts; with 4 m/s² order dropped); "
           "reynolds_free.yaml sets `w_coh: 0.5` because BASELINES' w_coh = 1 gives robot-robot contacts in 7 of 20 "
           "runs (row 2 above); the method's defaults stay BASELINES'.")
-    print("* **Stalls**: a flock can stop in front of a cluster of obstacles: while avoidance is active it takes the "
-          "whole acceleration budget (w_obs·max_accel > max_accel), so migration and cohesion get nothing, and the "
-          "lateral push and the migration pull can balance (the 3D seed-1 trajectory above). The last column counts "
-          "the runs whose flock got through.")
+    print("* **Duration of the obstacle runs**: 120 s (`time.max_steps: 1200`; it was 70 s). A 20-robot flock "
+          "migrates at ≈ 0.5–0.6 m/s, below v_mig = 0.7 m/s, because separation and cohesion keep steering the "
+          "robots in a dense flock; the field ends 38 m from the start, out of reach in 70 s even without a stall. "
+          f"The last column counts the runs whose centroid is past the field (x > {FIELD_END_X:.0f} m) at the end.")
+    print("* **Final union in the posts field**: the flock can split around a post into groups whose nearest "
+          "members end up more than r_coh = 3 m apart; they then migrate in parallel at the same speed and, "
+          "seeing nothing of each other, never rejoin (usually one or two robots left behind).")
     print("* **Figures** on every run (summary.json): order_final, union_final, polarisation_final, safety_min, "
           "union_min, measured on the true state with links closer than r_coh.")
 

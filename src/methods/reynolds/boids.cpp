@@ -73,6 +73,14 @@ FlockSteering flock_steering(const ReynoldsParams& p, const Vec3& velocity, std:
 std::optional<Vec3> avoidance_steering(const Vec3& velocity, std::span<const Vec3> echoes,
                                        std::span<const Vec3> normals, double look_ahead, double radius,
                                        double max_accel) {
+  const std::optional<AvoidanceThreat> t = avoidance_threat(velocity, echoes, normals, look_ahead, radius, max_accel);
+  if (!t) return std::nullopt;
+  return t->steering;
+}
+
+std::optional<AvoidanceThreat> avoidance_threat(const Vec3& velocity, std::span<const Vec3> echoes,
+                                                std::span<const Vec3> normals, double look_ahead, double radius,
+                                                double max_accel) {
   const double speed = velocity.norm();
   if (speed < kTiny) return std::nullopt;
   const Vec3 axis = velocity / speed;
@@ -100,7 +108,22 @@ std::optional<Vec3> avoidance_steering(const Vec3& velocity, std::span<const Vec
     lateral = Vec3::UnitZ().cross(axis);
     if (lateral.norm() < 1e-6) lateral = Vec3::UnitX().cross(axis);
   }
-  return Vec3(max_accel * unit_or_zero(lateral));
+  AvoidanceThreat t;
+  t.steering = max_accel * unit_or_zero(lateral);
+  t.urgency = std::clamp(1.0 - nearest / length, 0.0, 1.0);
+  return t;
+}
+
+Vec3 prioritized_allocate(std::span<const Vec3> weighted_in_priority_order, double max_accel) {
+  Vec3 u = Vec3::Zero();
+  double budget = max_accel;
+  for (const Vec3& term : weighted_in_priority_order) {
+    if (budget <= 0.0) break;
+    const Vec3 taken = clamp_length(term, budget);
+    u += taken;
+    budget -= taken.norm();
+  }
+  return u;
 }
 
 Vec3 allocate(const std::optional<Vec3>& weighted_avoidance, const Vec3& weighted_rest, double max_accel) {
@@ -122,18 +145,33 @@ Vec3 Boid::acceleration(const Observation& obs) {
   const Vec3 v = obs.velocity.value_or(Vec3::Zero());
   const FlockSteering f = flock_steering(p_, v, obs.neighbours, max_speed_, max_accel_);
   seen_ = f.seen;
-  Vec3 rest = p_.w_sep * f.separation + p_.w_ali * f.alignment + p_.w_coh * f.cohesion;
+  Vec3 mig = Vec3::Zero();
   if (p_.w_mig > 0.0) {
     if (p_.migration == ReynoldsMigration::Velocity) {
-      rest += p_.w_mig * steer(Vec3(p_.v_mig_x, p_.v_mig_y, p_.v_mig_z), v, max_accel_);
+      mig = p_.w_mig * steer(Vec3(p_.v_mig_x, p_.v_mig_y, p_.v_mig_z), v, max_accel_);
     } else if (goal_ && obs.position) {
-      rest += p_.w_mig * steer(max_speed_ * unit_or_zero(*goal_ - *obs.position), v, max_accel_);
+      mig = p_.w_mig * steer(max_speed_ * unit_or_zero(*goal_ - *obs.position), v, max_accel_);
     }
   }
-  const std::optional<Vec3> avoid =
-      avoidance_steering(v, obs.obstacle_echoes, obs.obstacle_normals, p_.look_ahead, radius_, max_accel_);
-  avoiding_ = avoid.has_value();
-  Vec3 u = allocate(avoid ? std::optional<Vec3>(p_.w_obs * *avoid) : std::nullopt, rest, max_accel_);
+  const std::optional<AvoidanceThreat> threat =
+      avoidance_threat(v, obs.obstacle_echoes, obs.obstacle_normals, p_.look_ahead, radius_, max_accel_);
+  avoiding_ = threat.has_value();
+  Vec3 u;
+  if (p_.allocation == ReynoldsAllocation::Prioritized) {
+    // Reynolds 1987's priority: collision avoidance first — obstacles (scaled
+    // by the threat's urgency, so a far echo leaves budget), then flockmates
+    // (separation) — then the rest: velocity matching, flock centring and
+    // migration summed as one last request. (The strict five-level order,
+    // alignment before cohesion before migration, starved migration and
+    // cohesion behind separation: the flock crawled and split in the posts.)
+    const Vec3 avoid = threat ? Vec3(p_.w_obs * threat->urgency * threat->steering) : Vec3::Zero();
+    const Vec3 sep = p_.w_sep * f.separation, ali = p_.w_ali * f.alignment, coh = p_.w_coh * f.cohesion;
+    const Vec3 terms[] = {avoid, sep, ali + coh + mig};
+    u = prioritized_allocate(terms, max_accel_);
+  } else {
+    const Vec3 rest = p_.w_sep * f.separation + p_.w_ali * f.alignment + p_.w_coh * f.cohesion + mig;
+    u = allocate(threat ? std::optional<Vec3>(p_.w_obs * threat->steering) : std::nullopt, rest, max_accel_);
+  }
   if (planar_) u.z() = 0.0;
   return u;
 }

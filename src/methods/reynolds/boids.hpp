@@ -47,7 +47,26 @@ std::optional<Vec3> avoidance_steering(const Vec3& velocity, std::span<const Vec
                                        std::span<const Vec3> normals, double look_ahead, double radius,
                                        double max_accel);
 
-/// Prioritised acceleration allocation: the weighted avoidance w_obs·a_obs
+/// The threat avoidance_steering() reacts to: its steering (max_accel long),
+/// and its urgency, 1 − along/length in [0, 1] (`along`: the echo's distance
+/// along the cylinder axis, `length` the cylinder's length): 1 at the robot,
+/// 0 at the cylinder's far end (ours; BASELINES C.2 is silent on the strength).
+struct AvoidanceThreat {
+  Vec3 steering{0, 0, 0};
+  double urgency = 0.0;
+};
+std::optional<AvoidanceThreat> avoidance_threat(const Vec3& velocity, std::span<const Vec3> echoes,
+                                                std::span<const Vec3> normals, double look_ahead, double radius,
+                                                double max_accel);
+
+/// Reynolds' (1987) prioritised acceleration allocation: the weighted terms,
+/// given most important first, are accumulated in that order, each clamped to
+/// the budget left, max_accel − Σ‖terms already taken‖ (magnitudes accumulate,
+/// as in the paper); once the budget is spent the later terms get nothing.
+/// ‖result‖ ≤ max_accel.
+Vec3 prioritized_allocate(std::span<const Vec3> weighted_in_priority_order, double max_accel);
+
+/// The former allocation (`allocation: avoidance_first`): the weighted avoidance w_obs·a_obs
 /// (clamped to max_accel) is taken first; the weighted sum of the rest is
 /// clamped to the budget left, max_accel − ‖w_obs·a_obs‖. Without avoidance it
 /// is BASELINES' clamp(Σ w a, max_accel).

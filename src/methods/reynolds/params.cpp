@@ -16,7 +16,7 @@ void ReynoldsParams::visit(ParamVisitor& v) {
   v.number(non_negative({.key = "w_sep", .unit = "", .doc = "separation weight (ours: 1.5)"}), w_sep);
   v.number(non_negative({.key = "w_ali", .unit = "", .doc = "alignment weight (ours: 1)"}), w_ali);
   v.number(non_negative({.key = "w_coh", .unit = "", .doc = "cohesion weight (ours: 1)"}), w_coh);
-  v.number(non_negative({.key = "w_obs", .unit = "", .doc = "obstacle-avoidance weight, allocated first (ours: 2)"}), w_obs);
+  v.number(non_negative({.key = "w_obs", .unit = "", .doc = "obstacle-avoidance weight, first in the allocation (ours: 2)"}), w_obs);
   v.number(non_negative({.key = "w_mig", .unit = "", .doc = "migration weight; 0 = no migration term"}), w_mig);
   v.number(positive({.key = "look_ahead", .unit = "s", .doc = "avoidance cylinder length = look_ahead·speed (+ its radius) (ours: 2)"}), look_ahead);
   v.number(non_negative({.key = "avoid_margin", .unit = "m", .doc = "avoidance cylinder radius = body_radius + avoid_margin (ours: 0.5)"}), avoid_margin);
@@ -27,6 +27,10 @@ void ReynoldsParams::visit(ParamVisitor& v) {
                    .doc = "velocity: a_mig = v_mig − p_i; goal: toward mission.goal at max_speed (every robot then localises)",
                    .note = " (velocity: toward v_mig; goal: toward mission.goal, robots localise)"},
                migration, {"velocity", "goal"});
+  visit_choice(v, {.key = "allocation", .unit = "",
+                   .doc = "prioritized: Reynolds 1987's prioritised allocation — w_obs·urgency·a_obs, then w_sep·a_sep, then the sum of alignment, cohesion and migration, each clamped to the budget left (ours, default); avoidance_first: the full-strength avoidance first, the weighted sum of the rest in what is left",
+                   .note = " (prioritized: avoidance, separation, the rest; avoidance_first: full avoidance, then the rest)"},
+               allocation, {"prioritized", "avoidance_first"});
 }
 
 }  // namespace flocksim

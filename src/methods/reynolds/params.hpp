@@ -13,6 +13,19 @@ enum class ReynoldsMigration {
   Goal = 1,      ///< desired = max_speed·unit(goal − q_i): every robot localises and knows mission.goal
 };
 
+/// How the weighted steerings share the acceleration budget max_accel (ours; BASELINES C.2 is silent).
+enum class ReynoldsAllocation {
+  /// Reynolds 1987's prioritised acceleration allocation (prioritized_allocate()):
+  /// collision avoidance first — obstacles, w_obs·urgency·a_obs (urgency 1 − along/
+  /// length of the threat in the look-ahead cylinder), then flockmates, w_sep·a_sep —
+  /// then the sum w_ali·a_ali + w_coh·a_coh + w_mig·a_mig, each clamped to the
+  /// budget left, max_accel − Σ‖terms taken‖.
+  Prioritized = 0,
+  /// The former rule: w_obs·a_obs (full max_accel) first, the weighted sum of the
+  /// rest clamped to what is left (with w_obs ≥ 1 nothing is left while avoiding).
+  AvoidanceFirst = 1,
+};
+
 /// Parameters of boids in the steering form (Reynolds 1987, 1999; BASELINES.md C.2).
 /// Radii written 0 are derived from `scale` by resolve(): r_sep = 1·scale, r_ali = r_coh = 3·scale.
 struct ReynoldsParams {
@@ -32,6 +45,7 @@ struct ReynoldsParams {
   double v_mig_y = 0.0;       ///< migration velocity v_mig, y, m/s
   double v_mig_z = 0.0;       ///< migration velocity v_mig, z, m/s
   ReynoldsMigration migration = ReynoldsMigration::Velocity;  ///< what the migration term steers toward
+  ReynoldsAllocation allocation = ReynoldsAllocation::Prioritized;  ///< how the terms share max_accel (ours)
 
   /// Every key of the `reynolds:` section.
   void visit(ParamVisitor& v);
