@@ -116,8 +116,47 @@ TEST(ReynoldsAvoidance, CylinderAndLateralSteering) {
   expect_vec(*a, {0, -1.5, 0});
 }
 
+TEST(ReynoldsAvoidance, ThreatUrgency) {
+  // length = look_ahead·|p| + R = 2·1 + 0.7 = 2.7 m; echo 1 m along: urgency 1 − 1/2.7.
+  const std::vector<Vec3> echoes = {{1.0, 0.2, 0}};
+  auto t = avoidance_threat({1, 0, 0}, echoes, {}, 2.0, 0.7, 1.5);
+  ASSERT_TRUE(t);
+  expect_vec(t->steering, {0, -1.5, 0});
+  EXPECT_NEAR(t->urgency, 1.0 - 1.0 / 2.7, 1e-12);
+  const std::vector<Vec3> near = {{0.0, 0.2, 0}};
+  t = avoidance_threat({1, 0, 0}, near, {}, 2.0, 0.7, 1.5);
+  ASSERT_TRUE(t);
+  EXPECT_NEAR(t->urgency, 1.0, 1e-12);  // at the robot
+  const std::vector<Vec3> far = {{2.7, 0.2, 0}};
+  t = avoidance_threat({1, 0, 0}, far, {}, 2.0, 0.7, 1.5);
+  ASSERT_TRUE(t);
+  EXPECT_NEAR(t->urgency, 0.0, 1e-12);  // at the far end
+}
+
+TEST(ReynoldsAvoidance, SeparationUrgency) {
+  // r_sep 1 m, contact 0.4 m: 1 up to 0.7 m (midway), 0 at 1 m.
+  EXPECT_NEAR(separation_urgency(0.3, 1.0, 0.4), 1.0, 1e-12);
+  EXPECT_NEAR(separation_urgency(0.7, 1.0, 0.4), 1.0, 1e-12);
+  EXPECT_NEAR(separation_urgency(0.85, 1.0, 0.4), 0.5, 1e-12);
+  EXPECT_NEAR(separation_urgency(1.0, 1.0, 0.4), 0.0, 1e-12);
+  EXPECT_NEAR(separation_urgency(kInfinity, 1.0, 0.4), 0.0, 1e-12);  // no neighbour in r_sep
+}
+
 TEST(ReynoldsAvoidance, PrioritisedAllocation) {
-  // Avoidance over budget takes it all.
+  // Reynolds 1987: in priority order, each clamped to max_accel − Σ‖taken‖.
+  {
+    const Vec3 terms[] = {{0.6, 0, 0}, {0, 0.8, 0}, {3, 0, 0}};
+    expect_vec(prioritized_allocate(terms, 2.0), {1.2, 0.8, 0});  // 0.6 + 0.8 taken, 0.6 left for the third
+  }
+  {
+    const Vec3 terms[] = {{0, 3, 0}, {1, 0, 0}};
+    expect_vec(prioritized_allocate(terms, 2.0), {0, 2, 0});  // the first over budget takes it all
+  }
+  {
+    const Vec3 terms[] = {{0, 0, 0}, {3, 4, 0}};
+    expect_vec(prioritized_allocate(terms, 1.0), {0.6, 0.8, 0});  // a zero request leaves the budget whole
+  }
+  // allocation: avoidance_first (the former rule). Avoidance over budget takes it all.
   expect_vec(allocate(Vec3(2, 0, 0), {0, 5, 0}, 1.0), {1, 0, 0});
   // 0.6 taken first, the rest fills the remaining 0.4.
   expect_vec(allocate(Vec3(0.6, 0, 0), {0, 2, 0}, 1.0), {0.6, 0.4, 0});
@@ -146,8 +185,15 @@ TEST(ReynoldsContract, DecidesFromObservationOnly) {
   Boid a(p, boid_spec(), std::nullopt), b(p, boid_spec(), std::nullopt);
   const Vec3 ua = a.decide(obs).command.acceleration;
   EXPECT_EQ(ua, b.decide(obs).command.acceleration);
-  // w_obs·a_obs = 2 m/s² > max_accel: the avoidance fills the whole budget (lateral, away).
-  expect_vec(ua, {0, -1, 0});
+  // Cylinder length 2·1 + 0.7 = 2.7 m, echo 1.5 m along: urgency 1.2/2.7, so
+  // w_obs·urgency·a_obs = (0, −8/9, 0); separation (unit(0,−1) − (1,0), clamped to 1,
+  // × 1.5 × urgency 2·0.2/0.6 = 1 m/s² long) gets the 1/9 m/s² left, along (−1, −1)/√2; alignment and cohesion get nothing.
+  const double left = 1.0 / 9.0;
+  expect_vec(ua, {-left / std::sqrt(2.0), -8.0 / 9.0 - left / std::sqrt(2.0), 0});
+  // allocation: avoidance_first: w_obs·a_obs = 2 m/s² > max_accel fills the whole budget (lateral, away).
+  p.allocation = ReynoldsAllocation::AvoidanceFirst;
+  Boid old(p, boid_spec(), std::nullopt);
+  expect_vec(old.decide(obs).command.acceleration, {0, -1, 0});
   double status[2];
   a.status(status);
   EXPECT_EQ(status[0], 1.0);
@@ -254,6 +300,7 @@ struct Outcome {
   int robot_contacts = 0;
   int obstacle_contacts = 0;
   double min_gap = kInfinity;  // smallest robot-surface to obstacle-surface distance, m
+  double centroid_x = 0.0;     // final centroid x, m
 };
 
 Outcome run(Model model, std::uint64_t seed, double half, Vec3 centre, bool planar) {
@@ -276,11 +323,12 @@ Outcome run(Model model, std::uint64_t seed, double half, Vec3 centre, bool plan
   o.order_final = order(g, sim.velocities());
   o.robot_contacts = sim.metrics().robot_contacts;
   o.obstacle_contacts = sim.metrics().collisions;
+  for (const Vec3& q : sim.positions()) o.centroid_x += q.x() / static_cast<double>(sim.positions().size());
   return o;
 }
 
 struct Rates {
-  int runs = 0, obstacle_free = 0, robot_free = 0, united = 0;
+  int runs = 0, obstacle_free = 0, robot_free = 0, united = 0, past = 0;
   double order_sum = 0.0, order_min = 1.0, gap_min = kInfinity;
 };
 
@@ -293,13 +341,14 @@ Rates rates(const char* file, int seeds, double half, Vec3 centre, bool planar) 
     r.obstacle_free += o.obstacle_contacts == 0 && o.min_gap > 0.0;
     r.robot_free += o.safety_min == 1.0 && o.robot_contacts == 0;
     r.united += o.union_final == 1.0;
+    r.past += o.centroid_x > 36.0;  // beyond the last post / sphere (scripts/baselines/reynolds.py)
     r.order_sum += o.order_final;
     r.order_min = std::min(r.order_min, o.order_final);
     r.gap_min = std::min(r.gap_min, o.min_gap);
   }
-  std::printf("%s: %d runs, obstacle-contact-free %d, robot-contact-free %d, final union 1 %d, order mean %.3f min %.3f, "
-              "gap min %.3f m\n", file, r.runs, r.obstacle_free, r.robot_free, r.united, r.order_sum / r.runs, r.order_min,
-              r.gap_min);
+  std::printf("%s: %d runs, obstacle-contact-free %d, robot-contact-free %d, final union 1 %d, past x 36 m %d, order mean "
+              "%.3f min %.3f, gap min %.3f m\n", file, r.runs, r.obstacle_free, r.robot_free, r.united, r.past,
+              r.order_sum / r.runs, r.order_min, r.gap_min);
   return r;
 }
 
@@ -326,7 +375,7 @@ TEST(ReynoldsClaims, MigratesThroughPosts2D) {
 
 // (b) The same through a 3D field of spheres.
 TEST(ReynoldsClaims, MigratesThroughSpheres3D) {
-  const Rates r = rates("reynolds_obstacles3d.yaml", 5, 2.5, {-2, 0, 0}, false);
+  const Rates r = rates("reynolds_obstacles3d.yaml", 10, 2.5, {-2, 0, 0}, false);
   // Measured: 5/5 obstacle-contact-free, 3/5 one flock at the end.
   EXPECT_EQ(r.obstacle_free, r.runs);
   EXPECT_GE(r.united, 2);

@@ -50,6 +50,7 @@ FlockSteering flock_steering(const ReynoldsParams& p, const Vec3& velocity, std:
     if (d < p.r_sep && d > kTiny) {
       away -= nb.relative_position / (d * d);
       ++n_sep;
+      s.nearest_sep = std::min(s.nearest_sep, d);
     }
     if (d < p.r_ali) {
       heading_sum += nb.velocity;
@@ -114,6 +115,12 @@ std::optional<AvoidanceThreat> avoidance_threat(const Vec3& velocity, std::span<
   return t;
 }
 
+double separation_urgency(double nearest, double r_sep, double contact) {
+  if (!(nearest < r_sep)) return 0.0;
+  if (r_sep <= contact) return 1.0;
+  return std::clamp(2.0 * (r_sep - nearest) / (r_sep - contact), 0.0, 1.0);
+}
+
 Vec3 prioritized_allocate(std::span<const Vec3> weighted_in_priority_order, double max_accel) {
   Vec3 u = Vec3::Zero();
   double budget = max_accel;
@@ -138,6 +145,7 @@ Boid::Boid(const ReynoldsParams& params, const RobotSpec& self, std::optional<Ve
       max_speed_(self.max_speed),
       max_accel_(self.max_acceleration),
       radius_(self.body_radius + params.avoid_margin),
+      body_radius_(self.body_radius),
       goal_(goal),
       planar_(self.planar) {}
 
@@ -158,14 +166,15 @@ Vec3 Boid::acceleration(const Observation& obs) {
   avoiding_ = threat.has_value();
   Vec3 u;
   if (p_.allocation == ReynoldsAllocation::Prioritized) {
-    // Reynolds 1987's priority: collision avoidance first — obstacles (scaled
-    // by the threat's urgency, so a far echo leaves budget), then flockmates
-    // (separation) — then the rest: velocity matching, flock centring and
+    // Reynolds 1987's priority: collision avoidance first — obstacles, then
+    // flockmates (separation), each scaled by its urgency so that a far
+    // threat leaves budget — then the rest: velocity matching, flock centring and
     // migration summed as one last request. (The strict five-level order,
     // alignment before cohesion before migration, starved migration and
     // cohesion behind separation: the flock crawled and split in the posts.)
     const Vec3 avoid = threat ? Vec3(p_.w_obs * threat->urgency * threat->steering) : Vec3::Zero();
-    const Vec3 sep = p_.w_sep * f.separation, ali = p_.w_ali * f.alignment, coh = p_.w_coh * f.cohesion;
+    const Vec3 sep = separation_urgency(f.nearest_sep, p_.r_sep, 2.0 * body_radius_) * p_.w_sep * f.separation;
+    const Vec3 ali = p_.w_ali * f.alignment, coh = p_.w_coh * f.cohesion;
     const Vec3 terms[] = {avoid, sep, ali + coh + mig};
     u = prioritized_allocate(terms, max_accel_);
   } else {

@@ -29,6 +29,7 @@ struct FlockSteering {
   Vec3 alignment{0, 0, 0};
   Vec3 cohesion{0, 0, 0};
   int seen = 0;  ///< neighbours inside the field of view and the largest radius
+  double nearest_sep = kInfinity;  ///< distance of the nearest neighbour counted by separation, m
 };
 
 /// Separation, alignment and cohesion from the neighbours (relative positions
@@ -58,6 +59,13 @@ struct AvoidanceThreat {
 std::optional<AvoidanceThreat> avoidance_threat(const Vec3& velocity, std::span<const Vec3> echoes,
                                                 std::span<const Vec3> normals, double look_ahead, double radius,
                                                 double max_accel);
+
+/// The weight of the separation request in the prioritised allocation (ours):
+/// 2·(r_sep − nearest)/(r_sep − contact) clamped to [0, 1] — 1 from contact
+/// (`contact` = 2·body_radius) out to midway to r_sep, falling to 0 at r_sep,
+/// so a neighbour near the edge of r_sep leaves budget for alignment, cohesion
+/// and migration. 0 with no neighbour in r_sep; 1 if r_sep ≤ contact.
+double separation_urgency(double nearest, double r_sep, double contact);
 
 /// Reynolds' (1987) prioritised acceleration allocation: the weighted terms,
 /// given most important first, are accumulated in that order, each clamped to
@@ -89,6 +97,7 @@ class Boid final : public Controller {
   double max_speed_;
   double max_accel_;
   double radius_;  ///< avoidance cylinder radius, m
+  double body_radius_;  ///< m
   std::optional<Vec3> goal_;
   bool planar_ = false;
   bool avoiding_ = false;

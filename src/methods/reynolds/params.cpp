@@ -28,7 +28,7 @@ void ReynoldsParams::visit(ParamVisitor& v) {
                    .note = " (velocity: toward v_mig; goal: toward mission.goal, robots localise)"},
                migration, {"velocity", "goal"});
   visit_choice(v, {.key = "allocation", .unit = "",
-                   .doc = "prioritized: Reynolds 1987's prioritised allocation — w_obs·urgency·a_obs, then w_sep·a_sep, then the sum of alignment, cohesion and migration, each clamped to the budget left (ours, default); avoidance_first: the full-strength avoidance first, the weighted sum of the rest in what is left",
+                   .doc = "prioritized: Reynolds 1987's prioritised allocation — w_obs·urgency·a_obs, then w_sep·urgency·a_sep, then the sum of alignment, cohesion and migration, each clamped to the budget left (ours, default); avoidance_first: the full-strength avoidance first, the weighted sum of the rest in what is left",
                    .note = " (prioritized: avoidance, separation, the rest; avoidance_first: full avoidance, then the rest)"},
                allocation, {"prioritized", "avoidance_first"});
 }

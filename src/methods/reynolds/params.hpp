@@ -17,7 +17,8 @@ enum class ReynoldsMigration {
 enum class ReynoldsAllocation {
   /// Reynolds 1987's prioritised acceleration allocation (prioritized_allocate()):
   /// collision avoidance first — obstacles, w_obs·urgency·a_obs (urgency 1 − along/
-  /// length of the threat in the look-ahead cylinder), then flockmates, w_sep·a_sep —
+  /// length of the threat in the look-ahead cylinder), then flockmates,
+  /// w_sep·separation_urgency·a_sep —
   /// then the sum w_ali·a_ali + w_coh·a_coh + w_mig·a_mig, each clamped to the
   /// budget left, max_accel − Σ‖terms taken‖.
   Prioritized = 0,
