@@ -357,28 +357,37 @@ Rates rates(const char* file, int seeds, double half, Vec3 centre, bool planar) 
 // Rates over 10 fixed seeds (scripts/baselines/reynolds.py reports 20).
 TEST(ReynoldsClaims, FreeSpaceFlocks) {
   const Rates r = rates("reynolds_free.yaml", 10, 3.5, {0, 0, 0}, true);
-  // Measured: 10/10 contact-free, 6/10 one flock at the end, order 0.946 mean.
+  // Measured (allocation: prioritized): 10/10 contact-free, 6/10 one flock at the end, order 0.920 mean.
   // A robot that starts heading away with the others in its blind cone (fov 270°) can leave for good.
   EXPECT_GE(r.robot_free, 9);
   EXPECT_GE(r.united, 5);
-  EXPECT_GT(r.order_sum / r.runs, 0.9);
+  EXPECT_GT(r.order_sum / r.runs, 0.88);
 }
 
 // (b) Migration through a field of posts (2D): no robot-obstacle contact in any
-// run, and one flock after in most (the stated rates are measured, not the paper's).
+// run, no robot-robot contact, the flock past the field, and one flock after in
+// most (the stated rates are measured, not the paper's).
 TEST(ReynoldsClaims, MigratesThroughPosts2D) {
   const Rates r = rates("reynolds_obstacles.yaml", 10, 3.5, {-2, 0, 0}, true);
-  // Measured: 10/10 obstacle-contact-free, 7/10 one flock at the end.
+  // Measured (allocation: prioritized, 120 s): 10/10 obstacle- and robot-contact-free,
+  // 10/10 past the field, 6/10 one flock at the end (a group split off by a post
+  // more than r_coh away never rejoins). allocation: avoidance_first had
+  // robot-robot contacts in most runs and stalled in front of the posts.
   EXPECT_EQ(r.obstacle_free, r.runs);
-  EXPECT_GE(r.united, 6);
+  EXPECT_GE(r.robot_free, 9);
+  EXPECT_GE(r.past, 9);
+  EXPECT_GE(r.united, 5);
 }
 
 // (b) The same through a 3D field of spheres.
 TEST(ReynoldsClaims, MigratesThroughSpheres3D) {
   const Rates r = rates("reynolds_obstacles3d.yaml", 10, 2.5, {-2, 0, 0}, false);
-  // Measured: 5/5 obstacle-contact-free, 3/5 one flock at the end.
+  // Measured (allocation: prioritized, 120 s): 10/10 obstacle- and robot-contact-free,
+  // 10/10 past the field, 2/10 one flock at the end.
   EXPECT_EQ(r.obstacle_free, r.runs);
-  EXPECT_GE(r.united, 2);
+  EXPECT_GE(r.robot_free, 9);
+  EXPECT_GE(r.past, 9);
+  EXPECT_GE(r.united, 1);
 }
 
 }  // namespace

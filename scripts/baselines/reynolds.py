@@ -266,9 +266,10 @@ def main():
           "headings with the scenario's `swarm.deployment.initial_speed` (0.5 m/s free, 0.3 m/s migrating), written "
           "with --set. In 3D the initial velocities are horizontal (headings are in the x-y plane).")
     print("* **Scenario values** (not method defaults): `swarm.max_acceleration` 2 m/s² (with 1 m/s² robots touched "
-          "in most runs of every case: one seed gave 4 contacts free, 36 in the posts; with 4 m/s² order dropped); "
-          "reynolds_free.yaml sets `w_coh: 0.5` because BASELINES' w_coh = 1 gives robot-robot contacts in 7 of 20 "
-          "runs (row 2 above); the method's defaults stay BASELINES'.")
+          "in most runs of every case: one seed gave 4 contacts free, 36 in the posts; with 4 m/s² order dropped; "
+          "measured with the former allocation); reynolds_free.yaml sets `w_coh: 0.5`: with the former allocation "
+          "BASELINES' w_coh = 1 gave robot-robot contacts in 7 of 20 runs; with the prioritised allocation it is "
+          "contact-free but the order is low (row 2 above); the method's defaults stay BASELINES'.")
     print("* **Duration of the obstacle runs**: 120 s (`time.max_steps: 1200`; it was 70 s). A 20-robot flock "
           "migrates at ≈ 0.5–0.6 m/s, below v_mig = 0.7 m/s, because separation and cohesion keep steering the "
           "robots in a dense flock; the field ends 38 m from the start, out of reach in 70 s even without a stall. "
