@@ -493,6 +493,7 @@ bool Simulation::graph_connected() const {
   // the answer cannot depend on the thread count. With an unlimited radio range
   // the lists would be N² long, so that case keeps the search's own queries.
   const bool listed = std::isfinite(link);
+  auto linked = [&](int u, int v) { return !cut(u, v) && !model_.world.sight_blocked(positions_[u], positions_[v]); };
   if (listed) {
     links_of_.resize(static_cast<std::size_t>(n));
     parallel_for(n, bookkeeping_threads(n), [&](int u) {
@@ -501,8 +502,7 @@ bool Simulation::graph_connected() const {
       if (disabled_[static_cast<std::size_t>(u)]) return;
       grid_.query(positions_[u], link, links);
       std::erase_if(links, [&](int v) {
-        return v == u || disabled_[static_cast<std::size_t>(v)] || cut(u, v) ||
-               model_.world.sight_blocked(positions_[u], positions_[v]);
+        return v == u || disabled_[static_cast<std::size_t>(v)] || !linked(u, v);
       });
     });
   }
@@ -517,7 +517,7 @@ bool Simulation::graph_connected() const {
       grid_.query(positions_[u], link, scratch_);
     }
     for (int v : listed ? links_of_[static_cast<std::size_t>(u)] : scratch_) {
-      if (seen[v] || (!listed && (cut(u, v) || model_.world.sight_blocked(positions_[u], positions_[v])))) continue;
+      if (seen[v] || (!listed && !linked(u, v))) continue;
       seen[v] = 1;
       ++reached;
       queue.push_back(v);

@@ -134,10 +134,10 @@ Vec3 prioritized_allocate(std::span<const Vec3> weighted_in_priority_order, doub
 }
 
 Vec3 allocate(const std::optional<Vec3>& weighted_avoidance, const Vec3& weighted_rest, double max_accel) {
+  // Two priority levels: the avoidance (if any) first, the rest in what is left.
   if (!weighted_avoidance) return clamp_length(weighted_rest, max_accel);
-  const Vec3 first = clamp_length(*weighted_avoidance, max_accel);
-  const double budget = std::max(0.0, max_accel - first.norm());
-  return first + clamp_length(weighted_rest, budget);
+  const Vec3 terms[] = {*weighted_avoidance, weighted_rest};
+  return prioritized_allocate(terms, max_accel);
 }
 
 Boid::Boid(const ReynoldsParams& params, const RobotSpec& self, std::optional<Vec3> goal)
