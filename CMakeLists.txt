@@ -28,9 +28,6 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
-# Threads inside one simulation (Simulation::set_threads, `run --threads`):
-# OpenMP ships with both compilers; without it a step runs on one thread.
-find_package(OpenMP COMPONENTS CXX)
 # Header-only sparse eigen-solver for λ₂ of large swarms (src/metrics/connectivity.cpp).
 find_package(Spectra REQUIRED)
 # trajectory.h5 (src/io/trajectory_hdf5.cpp), through the HDF5 C API (Debian: libhdf5-dev).
@@ -84,6 +81,7 @@ add_library(flocksim
   src/core/rng.cpp
   src/core/data_paths.cpp
   src/world/world.cpp
+  src/world/worker_pool.cpp
   src/world/shapes/sphere.cpp
   src/world/shapes/box.cpp
   src/world/shapes/circle.cpp
@@ -164,11 +162,7 @@ target_include_directories(flocksim PUBLIC
   $<INSTALL_INTERFACE:include/flocksim>)
 target_link_libraries(flocksim
   PUBLIC Eigen3::Eigen
-  PRIVATE yaml-cpp nlohmann_json::nlohmann_json fmt::fmt Threads::Threads Spectra::Spectra HDF5::HDF5
-          $<$<BOOL:${OpenMP_CXX_FOUND}>:OpenMP::OpenMP_CXX>)
-if(OpenMP_CXX_FOUND)
-  target_compile_definitions(flocksim PRIVATE FLOCKSIM_HAVE_OPENMP)
-endif()
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json fmt::fmt Threads::Threads Spectra::Spectra HDF5::HDF5)
 # Designated initialisers that leave defaulted members out (ParamDoc, FigureInfo)
 # are the idiom here; GCC 12's -Wextra still reports them (fixed in GCC 13). GCC
 # 12's -Wrestrict reports std::string concatenation inside libstdc++ (GCC PR 105329).

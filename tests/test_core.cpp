@@ -3,9 +3,13 @@
 #include <cmath>
 #include <cstdint>
 #include <set>
+#include <stdexcept>
+#include <string>
+#include <thread>
 #include <vector>
 
 #include "flocksim/core.hpp"
+#include "world/parallel_for.hpp"
 
 namespace flocksim {
 namespace {
@@ -104,6 +108,69 @@ TEST(Core, SafeNormalizedNeverNaN) {
   EXPECT_TRUE(is_finite(Vec3(1, 2, 3)));
   EXPECT_FALSE(is_finite(Vec3(1, kInfinity, 3)));
   EXPECT_FALSE(is_finite(Vec3(std::nan(""), 0, 0)));
+}
+
+}  // namespace
+}  // namespace flocksim
+
+// The fork-join loop of a step (src/world/parallel_for.hpp on WorkerPool).
+namespace flocksim {
+namespace {
+
+TEST(ParallelFor, EveryIndexOnceForAnyThreadCount) {
+  for (int threads : {1, 2, 3, 8}) {
+    for (int n : {0, 1, 7, 31, 32, 1000, 4097}) {
+      std::vector<int> hits(static_cast<std::size_t>(n), 0);
+      parallel_for(n, threads, [&](int i) { ++hits[static_cast<std::size_t>(i)]; });
+      for (int i = 0; i < n; ++i) ASSERT_EQ(hits[static_cast<std::size_t>(i)], 1) << "n " << n << " threads " << threads;
+    }
+  }
+}
+
+TEST(ParallelFor, RunsOnSeveralThreadsAndReusesTheWorkers) {
+  std::vector<std::thread::id> who(4000);
+  for (int round = 0; round < 200; ++round)
+    parallel_for(4000, 2, [&](int i) { who[static_cast<std::size_t>(i)] = std::this_thread::get_id(); });
+  const std::set<std::thread::id> ids(who.begin(), who.end());
+  EXPECT_EQ(ids.size(), 2u);
+  EXPECT_EQ(who.front(), std::this_thread::get_id());  // part 0 runs on the caller
+  EXPECT_NE(who.back(), std::this_thread::get_id());
+}
+
+TEST(ParallelFor, RethrowsTheLowestFailingIndex) {
+  for (int threads : {1, 2, 4}) {
+    try {
+      parallel_for(1000, threads, [](int i) {
+        if (i == 900 || i == 300 || i == 600) throw std::runtime_error(std::to_string(i));
+      });
+      FAIL() << "no exception, threads " << threads;
+    } catch (const std::runtime_error& e) {
+      EXPECT_STREQ(e.what(), "300") << "threads " << threads;
+    }
+  }
+  // The pool survives a failing loop.
+  int sum = 0;
+  std::vector<int> v(100, 1);
+  parallel_for(100, 2, [&](int i) { v[static_cast<std::size_t>(i)] = 2; });
+  for (int x : v) sum += x;
+  EXPECT_EQ(sum, 200);
+}
+
+TEST(ParallelFor, NestedAndConcurrentCallersEachGetTheirOwnWorkers) {
+  std::vector<long long> sums(4, 0);
+  std::vector<std::thread> callers;
+  for (int c = 0; c < 4; ++c)
+    callers.emplace_back([&, c] {
+      std::vector<long long> part(64, 0);
+      parallel_for(64, 2, [&](int i) {
+        std::vector<int> inner(100, 0);
+        parallel_for(100, 2, [&](int j) { inner[static_cast<std::size_t>(j)] = j; });
+        for (int x : inner) part[static_cast<std::size_t>(i)] += x;
+      });
+      for (long long x : part) sums[static_cast<std::size_t>(c)] += x;
+    });
+  for (std::thread& t : callers) t.join();
+  for (long long s : sums) EXPECT_EQ(s, 64LL * 4950);
 }
 
 }  // namespace
