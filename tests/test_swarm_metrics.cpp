@@ -308,3 +308,28 @@ TEST(SwarmMetricsEdges, MismatchedSizesThrow) {
 
 }  // namespace
 }  // namespace flocksim
+
+namespace flocksim {
+namespace {
+
+// Agents 0.2 m apart across the x seam of a 10 m periodic box, and a third far away.
+TEST(SwarmMetricsPeriodic, LinksSafetyAndLengthsCrossTheSeam) {
+  const std::vector<Vec3> q{{0.1, 5.0, 0.0}, {9.9, 5.0, 0.0}, {5.0, 5.0, 0.0}};
+  const PeriodicBox box{Vec3(10.0, 10.0, 0.0)};
+  const LinkGraph open = build_link_graph(q, {.range = 0.5});
+  const LinkGraph wrapped = build_link_graph(q, {.range = 0.5, .box = box});
+  EXPECT_EQ(open.edge_count(), 0);
+  ASSERT_EQ(wrapped.edge_count(), 1);
+  EXPECT_EQ(wrapped.adjacency[0], 1);
+  EXPECT_EQ(connected_components(wrapped).count, 2);
+  EXPECT_DOUBLE_EQ(safety(q, 0.15), 1.0);
+  EXPECT_DOUBLE_EQ(safety(q, 0.15, box), 1.0 - 1.0 / 3.0);
+  EXPECT_NEAR(deviation_energy(wrapped, q, 0.0, box), 0.2 * 0.2 / 2.0, 1e-12);
+  // k nearest ranks by the minimum image too: agent 0's nearest is across the seam.
+  const LinkGraph nearest = build_link_graph(q, {.range = 3.0, .k_nearest = 1, .box = box});
+  EXPECT_EQ(nearest.degree(0), 1);
+  EXPECT_EQ(nearest.adjacency[static_cast<std::size_t>(nearest.offsets[0])], 1);
+}
+
+}  // namespace
+}  // namespace flocksim

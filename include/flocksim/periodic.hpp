@@ -37,4 +37,7 @@ struct PeriodicBox {
   }
 };
 
+/// True if any axis of `box` wraps.
+inline bool is_periodic(const PeriodicBox& box) { return box.periodic(0) || box.periodic(1) || box.periodic(2); }
+
 }  // namespace flocksim

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "flocksim/core.hpp"
+#include "flocksim/periodic.hpp"
 
 namespace flocksim {
 
@@ -22,6 +23,7 @@ namespace flocksim {
 struct LinkOptions {
   double range = 1.0;  ///< link range r_link, m; finite (≤ 0 gives no links)
   int k_nearest = 0;   ///< > 0: keep each agent's k nearest (ties by index), then i–j if either keeps the other
+  PeriodicBox box{};   ///< a periodic world's box: distances are minimum-image, links cross the seam (size 0: open)
 };
 
 /// Undirected neighbour graph in compressed rows: neighbours of i are
@@ -69,7 +71,8 @@ double polarisation(const std::vector<Vec3>& velocities);
 
 /// Agent–agent safety 1 − (#pairs with ‖q_i − q_j‖ < 2 r_body) / (N(N−1)/2),
 /// in [0, 1]. 1 for N < 2 or r_body ≤ 0. r_body: body radius, m. O(N·k).
-double safety(const std::vector<Vec3>& positions, double r_body);
+/// box: a periodic world's box (minimum-image distances; size 0: open).
+double safety(const std::vector<Vec3>& positions, double r_body, const PeriodicBox& box = {});
 
 /// What the obstacle metrics need from the world, engine-independently.
 struct ObstacleView {
@@ -140,10 +143,14 @@ double algebraic_connectivity(const LinkGraph& graph, const ConnectivityOptions&
 
 /// Deviation energy (Olfati-Saber 2006, BASELINES M)
 /// (1/(|E|+1)) Σ_{(i,j)∈E} (‖q_j − q_i‖ − d)², m², each undirected link of G once;
-/// ≥ 0, and 0 when G has no links. d: desired inter-agent distance, m. O(N + |E|).
-double deviation_energy(const LinkGraph& graph, const std::vector<Vec3>& positions, double d);
+/// ≥ 0, and 0 when G has no links. d: desired inter-agent distance, m; box: a
+/// periodic world's box (minimum-image lengths; size 0: open). O(N + |E|).
+double deviation_energy(const LinkGraph& graph, const std::vector<Vec3>& positions, double d,
+                        const PeriodicBox& box = {});
 
 /// Cohesion radius: max ‖q_i − q̄‖ over agents, q̄ the centroid, m, ≥ 0; 0 for N ≤ 1. O(N).
+/// In a periodic world it is taken in the wrapped coordinates (a centroid has no
+/// meaning on a torus), so it measures nothing there.
 double cohesion_radius(const std::vector<Vec3>& positions);
 
 // ---- Speed ----

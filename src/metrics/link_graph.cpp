@@ -13,11 +13,12 @@ namespace {
 
 // Keeps the k nearest of `found` to p (ties by index, so the result never
 // depends on the grid's bucket order), in ascending index order.
-void keep_nearest(const std::vector<Vec3>& positions, const Vec3& p, int k, std::vector<int>& found) {
+void keep_nearest(const std::vector<Vec3>& positions, const Vec3& p, int k, const PeriodicBox& box,
+                  std::vector<int>& found) {
   if (static_cast<int>(found.size()) <= k) return;
   std::vector<std::pair<double, int>> by_distance;
   by_distance.reserve(found.size());
-  for (int j : found) by_distance.emplace_back((positions[j] - p).squaredNorm(), j);
+  for (int j : found) by_distance.emplace_back(box.offset(p, positions[j]).squaredNorm(), j);
   std::nth_element(by_distance.begin(), by_distance.begin() + k, by_distance.end());
   found.clear();
   for (int m = 0; m < k; ++m) found.push_back(by_distance[m].second);
@@ -35,7 +36,7 @@ LinkGraph build_link_graph(const std::vector<Vec3>& positions, const LinkOptions
   if (n == 0 || !(options.range > 0.0)) return g;
 
   SpatialGrid grid;
-  grid.build(positions, options.range);
+  grid.build(positions, options.range, is_periodic(options.box) ? &options.box : nullptr);
   std::vector<int> found;
 
   if (options.k_nearest == 0) {
@@ -59,7 +60,7 @@ LinkGraph build_link_graph(const std::vector<Vec3>& positions, const LinkOptions
     found.clear();
     grid.query(positions[i], options.range, found);
     found.erase(std::remove(found.begin(), found.end(), i), found.end());
-    keep_nearest(positions, positions[i], options.k_nearest, found);
+    keep_nearest(positions, positions[i], options.k_nearest, options.box, found);
     for (int j : found) {
       links.emplace_back(i, j);
       links.emplace_back(j, i);

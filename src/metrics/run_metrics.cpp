@@ -35,6 +35,7 @@ class SwarmProbe final : public RunProbe {
  public:
   explicit SwarmProbe(const Model& model) {
     options_.link.range = metrics_link_range(model);
+    if (model.world.periodic() != nullptr) options_.link.box = *model.world.periodic();
     for (const RobotSpec& r : model.robots) options_.r_body = std::max(options_.r_body, r.body_radius);
     options_.desired_distance = metrics_deviation_distance(model);
     every_ = std::max(1, model.metrics.every);

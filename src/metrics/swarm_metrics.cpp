@@ -48,12 +48,12 @@ double polarisation(const std::vector<Vec3>& velocities) {
   return speeds < kTinySpeed ? 0.0 : std::min(1.0, sum.norm() / speeds);
 }
 
-double safety(const std::vector<Vec3>& positions, double r_body) {
+double safety(const std::vector<Vec3>& positions, double r_body, const PeriodicBox& box) {
   const long long n = static_cast<long long>(positions.size());
   if (n < 2 || !(r_body > 0.0) || !std::isfinite(r_body)) return 1.0;
   const double contact = 2.0 * r_body;
   SpatialGrid grid;
-  grid.build(positions, contact);
+  grid.build(positions, contact, is_periodic(box) ? &box : nullptr);
   std::vector<int> found;
   long long collisions = 0;
   for (int i = 0; i < static_cast<int>(n); ++i) {
@@ -101,7 +101,8 @@ ObstacleSafety obstacle_safety(const std::vector<Vec3>& positions, const Obstacl
   return out;
 }
 
-double deviation_energy(const LinkGraph& graph, const std::vector<Vec3>& positions, double d) {
+double deviation_energy(const LinkGraph& graph, const std::vector<Vec3>& positions, double d,
+                        const PeriodicBox& box) {
   const int n = graph.size();
   if (static_cast<int>(positions.size()) != n) throw std::invalid_argument("deviation_energy: one position per agent");
   double sum = 0.0;
@@ -109,7 +110,7 @@ double deviation_energy(const LinkGraph& graph, const std::vector<Vec3>& positio
     for (int e = graph.offsets[i]; e < graph.offsets[i + 1]; ++e) {
       const int j = graph.adjacency[e];
       if (j <= i) continue;  // each undirected link once
-      const double dev = (positions[j] - positions[i]).norm() - d;
+      const double dev = box.offset(positions[i], positions[j]).norm() - d;
       sum += dev * dev;
     }
   }
@@ -160,13 +161,13 @@ SwarmMetrics swarm_metrics(const std::vector<Vec3>& positions, const std::vector
   const Components components = connected_components(graph);
   m.order = order(graph, velocities);
   m.polarisation = polarisation(velocities);
-  m.safety = safety(positions, options.r_body);
+  m.safety = safety(positions, options.r_body, options.link.box);
   m.obstacles = obstacle_safety(positions, obstacles, options.r_body);
   m.union_fraction = union_fraction(components);
   m.components = components.count;
   m.largest_cluster_fraction = largest_cluster_fraction(components);
   if (options.connectivity) m.algebraic_connectivity = algebraic_connectivity(graph, options.eigen);
-  m.deviation_energy = deviation_energy(graph, positions, options.desired_distance);
+  m.deviation_energy = deviation_energy(graph, positions, options.desired_distance, options.link.box);
   m.cohesion_radius = cohesion_radius(positions);
   m.links = graph.edge_count();
   m.speed = speed_stats(velocities, options.v_flock);
