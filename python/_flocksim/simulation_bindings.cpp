@@ -47,16 +47,16 @@ py::dict run_metrics_dict(const Simulation& sim) {
 py::dict swarm_metrics_dict(const Simulation& sim, std::optional<double> link_range, int k_nearest,
                             std::optional<double> desired_distance, double v_flock, bool connectivity) {
   const Model& model = sim.model();
-  double range = kInfinity, body = 0.0;
-  for (const RobotSpec& r : model.robots) {
-    range = std::min(range, r.sensing_range);
-    body = std::max(body, r.body_radius);
-  }
+  double body = 0.0;
+  for (const RobotSpec& r : model.robots) body = std::max(body, r.body_radius);
+  // Unset, the link range and d are the run's own (metrics.csv, docs/metrics.md).
   SwarmMetricsOptions o;
-  o.link.range = link_range.value_or(std::isfinite(range) ? range : 1.0);
+  o.link.range = link_range.value_or(metrics_link_range(model));
   o.link.k_nearest = k_nearest;
+  if (model.world.periodic() != nullptr) o.link.box = *model.world.periodic();
   o.r_body = body;
-  o.desired_distance = desired_distance.value_or(o.link.range);
+  o.desired_distance = desired_distance.value_or(link_range ? *link_range / kMetricsRangeToSpacing
+                                                            : metrics_deviation_distance(model));
   o.v_flock = v_flock;
   o.connectivity = connectivity;
   const World& world = model.world;

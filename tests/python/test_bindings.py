@@ -108,6 +108,23 @@ def test_simulation_to_the_end_equals_run():
     assert without_wall(s.data) == without_wall(r.data)
 
 
+@pytest.mark.parametrize("name", ["kim2023/scenario1", "baselines/vicsek", "cheng2020/mobilesim"])
+def test_swarm_metrics_defaults_are_the_runs(name):
+    """Unset, swarm_metrics() links and measures as the run's metrics.csv does (a
+    periodic world's links cross the seam), so its values at the last step are
+    the summary's *_final figures."""
+    sc = flocksim.load(flocksim.shipped(name), overrides={"time.max_steps": 40})
+    sim = flocksim.Simulation(sc, seed=2)
+    while not sim.done:
+        sim.step(40)
+    sw = sim.swarm_metrics()
+    data = sim.summary().data
+    fig = data.get("figures", data)
+    assert sw["union_fraction"] == pytest.approx(fig["swarm_union_final"], abs=1e-12)
+    assert sw["largest_cluster_fraction"] == pytest.approx(fig["swarm_largest_cluster_final"], abs=1e-12)
+    assert sw["order"] == pytest.approx(fig["swarm_order_final"], abs=1e-12)
+
+
 def test_run_equals_cli_summary(cli, tmp_path, scenarios_dir):
     path = os.path.join(scenarios_dir, "kim2023", "scenario1.yaml")
     out = tmp_path / "cli"
