@@ -10,7 +10,14 @@
 namespace flocksim {
 
 /// Buckets points into cubic cells so a radius query touches only nearby cells;
-/// rebuilt every step in O(N log N), queried in O(neighbours).
+/// rebuilt every step in O(N + cells) (O(N log N) for a sparse cloud), queried
+/// in O(neighbours + visited cells).
+///
+/// A cell is found in O(1): a dense table over the occupied bounding box of
+/// cells when that box holds at most about 2N cells (a swarm), else an
+/// open-addressing hash table of the occupied cells (a few robots far apart).
+/// Each cell lists its points in ascending index, so the per-cell runs of a
+/// query merge into ascending output without a sort.
 ///
 /// With a periodic box the grid itself is periodic: along a periodic axis of
 /// length L there are n = max(1, ⌊L / cell_size⌋) cells of edge L / n (≥
@@ -30,22 +37,29 @@ class SpatialGrid {
   void query(const Vec3& p, double radius, std::vector<int>& out) const;
 
  private:
-  struct Entry {
-    std::uint64_t key;
-    int index;
+  struct Slot {  // a hash-table slot: the occupied cell `key` holds entries_[begin, end)
+    std::uint64_t key = 0;
+    int begin = 0;
+    int end = 0;  // 0: empty slot (an occupied cell has end > begin >= 0)
   };
   std::uint64_t key_of(long long cx, long long cy, long long cz) const;
-  long long cell_coord(double v) const;
   long long raw_coord(double v, int axis) const;
   long long wrap_coord(long long c, int axis) const;
+  const Slot* find_slot(std::uint64_t key) const;
 
-  double cell_size_ = 1.0;
   const std::vector<Vec3>* points_ = nullptr;
-  std::vector<Entry> entries_;  // sorted by (key, index)
+  std::vector<int> entries_;  // point indices grouped by cell, ascending within a cell
   bool periodic_ = false;
   PeriodicBox box_;
-  Vec3 edge_{1, 1, 1};          // cell edge per axis, m (cell_size_ on open axes)
+  Vec3 edge_{1, 1, 1};              // cell edge per axis, m (cell_size on open axes)
   long long cells_[3] = {0, 0, 0};  // cells along each periodic axis (0: open)
+  long long lo_[3] = {0, 0, 0};     // occupied bounding box of cell coordinates (wrapped), inclusive
+  long long hi_[3] = {-1, -1, -1};
+  bool dense_ = true;
+  std::vector<int> cell_start_;  // dense: entries_ of cell c are [cell_start_[c], cell_start_[c + 1])
+  std::vector<Slot> slots_;      // hashed: power-of-two open-addressing table
+  std::vector<long long> point_cells_;     // build scratch: 3 cell coordinates per point
+  std::vector<std::uint64_t> point_keys_;  // build scratch (hashed): cell key per point
 };
 
 }  // namespace flocksim
