@@ -65,6 +65,15 @@ bool hidden_by(const Body& b, const std::vector<Body>& bodies, const int* cands,
   return false;
 }
 
+// A bearing as a number in [0, 4) that grows with atan2(y, x) counter-clockwise
+// from the +x axis: y / (|x| + |y|) per quadrant (the "diamond angle"). Only
+// its order matters to the bins below, and it costs a division where atan2
+// cost a tenth of a step. (x, y) must not both be zero.
+double pseudo_angle(double x, double y) {
+  if (y >= 0.0) return x >= 0.0 ? y / (x + y) : 1.0 - x / (y - x);
+  return x < 0.0 ? 2.0 - y / (-x - y) : 3.0 + x / (x - y);
+}
+
 }  // namespace
 
 void sense_neighbours_occluded(int i, double range, const std::vector<Vec3>& positions, const World& world,
@@ -115,15 +124,19 @@ void sense_neighbours_occluded(int i, double range, const std::vector<Vec3>& pos
   // also hits its projected disc (same radius, centre at planar distance dxy
   // from the camera). If dxy > r the camera is outside that disc, the hit point
   // is not the camera, and it lies on the target's bearing inside the disc's
-  // cone of half-angle asin(r / dxy). The radius is inflated by a slack far
-  // above the rounding of segment_hits_ball (relative 1e-9 of the reach vs
-  // ~1e-16) and the bearing range padded by a bin each side (floor of rounded
-  // angles near a bin edge, or across the ±π seam), so the filter is
-  // conservative; bodies whose disc comes near the camera (dxy <= r', e.g. one
-  // straight above in 3D) go on a list every target checks.
+  // cone of half-angle asin(r / dxy), bounded by the two tangent directions.
+  // The bins are over pseudo_angle, which keeps bearings in order, so the cone
+  // maps to the pseudo-angles between its tangents' (no trigonometry: the
+  // tangents are the centre's direction turned by ±asin(r / dxy), whose sine
+  // and cosine are r / dxy and its square-root complement). The radius is
+  // inflated by a slack far above the rounding of segment_hits_ball (relative
+  // 1e-9 of the reach vs ~1e-16) and the range padded by a bin each side (floor
+  // of rounded pseudo-angles near a bin edge, or across the seam at +x), so the
+  // filter is conservative; bodies whose disc comes near the camera (dxy <= r',
+  // e.g. one straight above in 3D) go on a list every target checks.
   constexpr int kBins = 64;
-  constexpr double kPi = std::numbers::pi;
-  const double per_rad = kBins / (2.0 * kPi);
+  constexpr double kTurn = 4.0;  // pseudo_angle's full circle
+  const double per_unit = kBins / kTurn;
   const double slack = 1e-9 * (range + max_radius);
   thread_local std::vector<int> bin_start, bin_fill, binned, everywhere;
   bin_start.assign(kBins + 1, 0);
@@ -143,10 +156,13 @@ void sense_neighbours_occluded(int i, double range, const std::vector<Vec3>& pos
       everywhere.push_back(order[static_cast<std::size_t>(a)]);
       continue;
     }
-    const double theta = std::atan2(o.offset.y(), o.offset.x());
-    const double half = std::asin(r_in / dxy) + 1e-9;
-    const int lo = static_cast<int>(std::floor((theta - half + kPi) * per_rad)) - 1;
-    const int hi = static_cast<int>(std::floor((theta + half + kPi) * per_rad)) + 1;
+    const double sin_half = r_in / dxy, cos_half = std::sqrt(1.0 - sin_half * sin_half);
+    const double x = o.offset.x(), y = o.offset.y();
+    const double from = pseudo_angle(x * cos_half + y * sin_half, y * cos_half - x * sin_half);
+    double to = pseudo_angle(x * cos_half - y * sin_half, y * cos_half + x * sin_half);
+    if (to < from) to += kTurn;  // the cone (under a half turn) straddles the seam
+    const int lo = static_cast<int>(std::floor(from * per_unit)) - 1;
+    const int hi = static_cast<int>(std::floor(to * per_unit)) + 1;
     if (hi - lo + 1 >= kBins) {
       everywhere.push_back(order[static_cast<std::size_t>(a)]);
       continue;
@@ -174,8 +190,7 @@ void sense_neighbours_occluded(int i, double range, const std::vector<Vec3>& pos
       // No bearing (a target straight above or below, or coincident): test all.
       hidden = hidden_by(b, bodies, order.data(), order.size(), radii, max_radius);
     } else {
-      const double theta = std::atan2(b.offset.y(), b.offset.x());
-      const int bin = ((static_cast<int>(std::floor((theta + kPi) * per_rad)) % kBins) + kBins) % kBins;
+      const int bin = std::min(kBins - 1, static_cast<int>(pseudo_angle(b.offset.x(), b.offset.y()) * per_unit));
       const int first = bin_start[static_cast<std::size_t>(bin)];
       hidden = hidden_by(b, bodies, binned.data() + first,
                          static_cast<std::size_t>(bin_start[static_cast<std::size_t>(bin + 1)] - first), radii,
