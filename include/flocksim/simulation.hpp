@@ -96,7 +96,7 @@ class Simulation {
   void apply_initial_velocity(const VelocityBox& box);
   void sense(int i, Observation& obs) const;
   void update_metrics();
-  bool graph_connected() const;
+  bool graph_connected(bool links_listed = false) const;
   void apply_faults();
   void add_sensor_noise(int i, Observation& obs);
   void resolve_contacts();

@@ -36,6 +36,14 @@ class SpatialGrid {
   /// radius may exceed the cell size (more cells are visited).
   void query(const Vec3& p, double radius, std::vector<int>& out) const;
 
+  /// True if points[j] passes query's test at p for `radius` (m): ‖points[j] − p‖
+  /// < radius, minimum-image in a periodic grid. Filtering query(p, R) by it
+  /// with radius ≤ R gives query(p, radius) exactly, so one query serves both.
+  bool within(const Vec3& p, int j, double radius) const {
+    const Vec3& q = (*points_)[static_cast<std::size_t>(j)];
+    return periodic_ ? box_.offset(p, q).norm() < radius : (q - p).norm() < radius;
+  }
+
  private:
   struct Slot {  // a hash-table slot: the occupied cell `key` holds entries_[begin, end)
     std::uint64_t key = 0;

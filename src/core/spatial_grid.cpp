@@ -186,8 +186,7 @@ void SpatialGrid::query(const Vec3& p, double radius, std::vector<int>& out) con
   // and the distance test is on where they are now.
   const std::vector<Vec3>& points = *points_;
   auto accept = [&](int j) {
-    const Vec3& q = points[static_cast<std::size_t>(j)];
-    if (periodic_ ? box_.offset(p, q).norm() < radius : (q - p).norm() < radius) out.push_back(j);
+    if (within(p, j, radius)) out.push_back(j);
   };
 
   // The padding covers rounding in p ± radius, so a point whose computed

@@ -478,11 +478,18 @@ int Simulation::bookkeeping_threads(int n) const {
   return n >= 2048 ? threads_ : 1;
 }
 
-bool Simulation::graph_connected() const {
-  const int n = static_cast<int>(positions_.size());
-  // G's links: the shortest radio range (Method B's F_R, SPEC B.2).
+namespace {
+// G's links: the shortest radio range (Method B's F_R, SPEC B.2).
+double link_range(const Model& model) {
   double link = kInfinity;
-  for (const RobotSpec& r : model_.robots) link = std::min(link, r.comm_range);
+  for (const RobotSpec& r : model.robots) link = std::min(link, r.comm_range);
+  return link;
+}
+}  // namespace
+
+bool Simulation::graph_connected(bool links_listed) const {
+  const int n = static_cast<int>(positions_.size());
+  const double link = link_range(model_);
   // Disabled robots are not part of G: they relay nothing.
   std::vector<char> seen(disabled_.begin(), disabled_.end());
   const int active = n - static_cast<int>(std::count(seen.begin(), seen.end(), 1));
@@ -494,7 +501,7 @@ bool Simulation::graph_connected() const {
   // the lists would be N² long, so that case keeps the search's own queries.
   const bool listed = std::isfinite(link);
   auto linked = [&](int u, int v) { return !cut(u, v) && !model_.world.sight_blocked(positions_[u], positions_[v]); };
-  if (listed) {
+  if (listed && !links_listed) {
     links_of_.resize(static_cast<std::size_t>(n));
     parallel_for(n, bookkeeping_threads(n), [&](int u) {
       std::vector<int>& links = links_of_[static_cast<std::size_t>(u)];
@@ -538,6 +545,14 @@ void Simulation::update_metrics() {
   clearance_.resize(static_cast<std::size_t>(n));
   nearest_higher_.resize(static_cast<std::size_t>(n));
   contacts_of_.resize(static_cast<std::size_t>(n));
+  // graph_connected's links come from the same grid query when the radio range
+  // is finite and not much longer than a cell (a query to the longer of the two
+  // radii, filtered by each with the grid's own test, is exact for both): one
+  // query per robot instead of two. A longer radio range keeps its own queries.
+  const double link = link_range(model_);
+  const bool share_links = step_ > 0 && std::isfinite(link) && link <= 2.0 * grid_cell_;
+  const double reach = share_links ? std::max(grid_cell_, link) : grid_cell_;
+  if (share_links) links_of_.resize(static_cast<std::size_t>(n));
   parallel_for(n, bookkeeping_threads(n), [&](int i) {
     const std::size_t si = static_cast<std::size_t>(i);
     if (!disabled_[si]) clearance_[si] = model_.world.clearance(positions_[i]) - model_.robots[i].body_radius;
@@ -545,12 +560,22 @@ void Simulation::update_metrics() {
     // are never the minimum of interest, nor in contact).
     thread_local std::vector<int> near;
     near.clear();
-    grid_.query(positions_[i], grid_cell_, near);
+    grid_.query(positions_[i], reach, near);
+    if (share_links) {
+      // graph_connected's list: linked robots in range, as its own query would find them.
+      std::vector<int>& links = links_of_[si];
+      links.clear();
+      if (!disabled_[si])
+        for (int v : near)
+          if (v != i && !disabled_[static_cast<std::size_t>(v)] && (reach == link || grid_.within(positions_[i], v, link)) &&
+              !cut(i, v) && !model_.world.sight_blocked(positions_[i], positions_[v]))
+            links.push_back(v);
+    }
     double nearest = kInfinity;
     std::vector<int>& touching = contacts_of_[si];
     touching.clear();
     for (int j : near) {
-      if (j <= i) continue;
+      if (j <= i || (reach != grid_cell_ && !grid_.within(positions_[i], j, grid_cell_))) continue;
       const double d = model_.world.offset(positions_[j], positions_[i]).norm();
       nearest = std::min(nearest, d);
       if (d < model_.robots[i].body_radius + model_.robots[j].body_radius + kContactSlop) touching.push_back(j);
@@ -597,7 +622,7 @@ void Simulation::update_metrics() {
   pair_contacts_ = std::move(contacts);
 
   if (step_ > 0) {
-    if (!graph_connected()) ++m.disconnected_steps;
+    if (!graph_connected(share_links)) ++m.disconnected_steps;
   }
 
   // End conditions, in order of precedence: a collision ends the run as a
