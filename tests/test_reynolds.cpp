@@ -77,6 +77,7 @@ TEST(ReynoldsSteering, FlockSteeringByHand) {
                                             reading(3, {0, 3.5, 0}, {-1, 0, 0})};
   const FlockSteering s = flock_steering(p, {0, 1, 0}, nb, 1.0, 10.0);
   EXPECT_EQ(s.seen, 2);
+  EXPECT_EQ(s.n_coh, 2);
   expect_vec(s.separation, {-1, -1, 0});
   expect_vec(s.alignment, {std::sqrt(0.5), std::sqrt(0.5) - 1.0, 0});
   expect_vec(s.cohesion, {0.5 / std::sqrt(4.25), 2.0 / std::sqrt(4.25) - 1.0, 0});
@@ -220,6 +221,28 @@ TEST(ReynoldsContract, MigrationTerms) {
   expect_vec(g.decide(obs).command.acceleration, {0, 1, 0});
 }
 
+// Straggler cohesion (ours, off by default): fewer than straggler_neighbours
+// neighbours in r_coh and the field of view weight cohesion by straggler_gain.
+TEST(ReynoldsContract, StragglerCohesionGain) {
+  ReynoldsParams p = resolved_defaults();
+  p.w_ali = 0.0;
+  p.w_coh = 0.4;
+  Observation one, two;
+  one.velocity = two.velocity = Vec3(0, 0, 0);
+  one.neighbours = {reading(0, {2, 0, 0}, {0, 0, 0})};
+  two.neighbours = {reading(0, {2, 1, 0}, {0, 0, 0}), reading(1, {2, -1, 0}, {0, 0, 0})};
+  Boid off(p, boid_spec(), std::nullopt);
+  expect_vec(off.decide(one).command.acceleration, {0.4, 0, 0});
+  p.straggler_neighbours = 2;
+  p.straggler_gain = 1.5;
+  Boid on(p, boid_spec(), std::nullopt);
+  expect_vec(on.decide(one).command.acceleration, {0.6, 0, 0});  // 1 < 2: a straggler
+  expect_vec(on.decide(two).command.acceleration, {0.4, 0, 0});  // 2 neighbours: not one
+  p.allocation = ReynoldsAllocation::AvoidanceFirst;
+  Boid former(p, boid_spec(), std::nullopt);
+  expect_vec(former.decide(one).command.acceleration, {0.6, 0, 0});
+}
+
 TEST(ReynoldsScenario, ResolvesRadiiRangesAndLocalisation) {
   const Scenario s = load_scenario_file(source_path("scenarios/baselines/reynolds_free.yaml"));
   const auto& p = s.model.params<ReynoldsParams>();
@@ -227,6 +250,7 @@ TEST(ReynoldsScenario, ResolvesRadiiRangesAndLocalisation) {
   EXPECT_DOUBLE_EQ(p.r_ali, 3.0);
   EXPECT_DOUBLE_EQ(p.r_coh, 3.0);
   EXPECT_NEAR(p.fov, 1.5 * std::numbers::pi, 1e-12);
+  EXPECT_EQ(p.straggler_neighbours, 0);  // off
   for (const RobotSpec& r : s.model.robots) {
     EXPECT_FALSE(r.localised);
     EXPECT_DOUBLE_EQ(r.sensing_range, 3.0);

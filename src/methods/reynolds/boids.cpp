@@ -66,6 +66,7 @@ FlockSteering flock_steering(const ReynoldsParams& p, const Vec3& velocity, std:
   if (n_sep > 0 && away.norm() > kTiny) s.separation = steer(max_speed * unit_or_zero(away), velocity, max_accel);
   if (n_ali > 0 && heading_sum.norm() > kTiny)
     s.alignment = steer(max_speed * unit_or_zero(heading_sum), velocity, max_accel);
+  s.n_coh = n_coh;
   if (n_coh > 0 && offset_sum.norm() > kTiny)
     s.cohesion = steer(max_speed * unit_or_zero(offset_sum), velocity, max_accel);
   return s;
@@ -153,6 +154,8 @@ Vec3 Boid::acceleration(const Observation& obs) {
   const Vec3 v = obs.velocity.value_or(Vec3::Zero());
   const FlockSteering f = flock_steering(p_, v, obs.neighbours, max_speed_, max_accel_);
   seen_ = f.seen;
+  // Straggler cohesion (ours): few flockmates in view, a stronger pull toward them.
+  const double w_coh = f.n_coh < p_.straggler_neighbours ? p_.straggler_gain * p_.w_coh : p_.w_coh;
   Vec3 mig = Vec3::Zero();
   if (p_.w_mig > 0.0) {
     if (p_.migration == ReynoldsMigration::Velocity) {
@@ -174,11 +177,11 @@ Vec3 Boid::acceleration(const Observation& obs) {
     // cohesion behind separation: the flock crawled and split in the posts.)
     const Vec3 avoid = threat ? Vec3(p_.w_obs * threat->urgency * threat->steering) : Vec3::Zero();
     const Vec3 sep = separation_urgency(f.nearest_sep, p_.r_sep, 2.0 * body_radius_) * p_.w_sep * f.separation;
-    const Vec3 ali = p_.w_ali * f.alignment, coh = p_.w_coh * f.cohesion;
+    const Vec3 ali = p_.w_ali * f.alignment, coh = w_coh * f.cohesion;
     const Vec3 terms[] = {avoid, sep, ali + coh + mig};
     u = prioritized_allocate(terms, max_accel_);
   } else {
-    const Vec3 rest = p_.w_sep * f.separation + p_.w_ali * f.alignment + p_.w_coh * f.cohesion + mig;
+    const Vec3 rest = p_.w_sep * f.separation + p_.w_ali * f.alignment + w_coh * f.cohesion + mig;
     u = allocate(threat ? std::optional<Vec3>(p_.w_obs * threat->steering) : std::nullopt, rest, max_accel_);
   }
   if (planar_) u.z() = 0.0;

@@ -29,6 +29,7 @@ struct FlockSteering {
   Vec3 alignment{0, 0, 0};
   Vec3 cohesion{0, 0, 0};
   int seen = 0;  ///< neighbours inside the field of view and the largest radius
+  int n_coh = 0;  ///< neighbours counted by cohesion (field of view, closer than r_coh)
   double nearest_sep = kInfinity;  ///< distance of the nearest neighbour counted by separation, m
 };
 

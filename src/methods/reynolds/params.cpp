@@ -31,6 +31,11 @@ void ReynoldsParams::visit(ParamVisitor& v) {
                    .doc = "prioritized: Reynolds 1987's prioritised allocation — w_obs·urgency·a_obs, then w_sep·urgency·a_sep, then the sum of alignment, cohesion and migration, each clamped to the budget left (ours, default); avoidance_first: the full-strength avoidance first, the weighted sum of the rest in what is left",
                    .note = " (prioritized: avoidance, separation, the rest; avoidance_first: full avoidance, then the rest)"},
                allocation, {"prioritized", "avoidance_first"});
+  v.integer(non_negative({.key = "straggler_neighbours", .unit = "",
+                          .doc = "straggler cohesion (ours, not Reynolds 1987): a boid whose cohesion sees fewer than this many neighbours (at least one) weights cohesion by straggler_gain; 0 = off"}),
+            straggler_neighbours);
+  v.number({.key = "straggler_gain", .unit = "", .doc = "the straggler's cohesion weight, straggler_gain·w_coh (ours: 1.5)", .min = 1.0},
+           straggler_gain);
 }
 
 }  // namespace flocksim

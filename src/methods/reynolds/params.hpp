@@ -47,6 +47,11 @@ struct ReynoldsParams {
   double v_mig_z = 0.0;       ///< migration velocity v_mig, z, m/s
   ReynoldsMigration migration = ReynoldsMigration::Velocity;  ///< what the migration term steers toward
   ReynoldsAllocation allocation = ReynoldsAllocation::Prioritized;  ///< how the terms share max_accel (ours)
+  /// Straggler cohesion (ours, a departure from Reynolds 1987): a boid whose
+  /// cohesion counts fewer than this many neighbours (in r_coh and the field of
+  /// view, at least one) weights cohesion by straggler_gain·w_coh; 0 = off.
+  int straggler_neighbours = 0;
+  double straggler_gain = 1.5;  ///< the straggler's cohesion gain, ≥ 1 (ours)
 
   /// Every key of the `reynolds:` section.
   void visit(ParamVisitor& v);
