@@ -248,12 +248,12 @@ TEST(ReynoldsScenario, ResolvesRadiiRangesAndLocalisation) {
   const auto& p = s.model.params<ReynoldsParams>();
   EXPECT_DOUBLE_EQ(p.r_sep, 1.0);
   EXPECT_DOUBLE_EQ(p.r_ali, 3.0);
-  EXPECT_DOUBLE_EQ(p.r_coh, 3.0);
+  EXPECT_DOUBLE_EQ(p.r_coh, 4.5);  // the scenario widens cohesion (ours); the default is 3·scale (below)
   EXPECT_NEAR(p.fov, 1.5 * std::numbers::pi, 1e-12);
   EXPECT_EQ(p.straggler_neighbours, 0);  // off
   for (const RobotSpec& r : s.model.robots) {
     EXPECT_FALSE(r.localised);
-    EXPECT_DOUBLE_EQ(r.sensing_range, 3.0);
+    EXPECT_DOUBLE_EQ(r.sensing_range, 4.5);  // the widest rule radius
     EXPECT_EQ(r.kinematics, Kinematics::DoubleIntegrator);
   }
   const std::string text =
@@ -267,6 +267,8 @@ TEST(ReynoldsScenario, ResolvesRadiiRangesAndLocalisation) {
   const Scenario goal = load_scenario_text(
       text + "mission: {goal: [20, 0, 0]}\nreynolds: {w_mig: 1, migration: goal}\n", "x.yaml");
   EXPECT_TRUE(goal.model.robots[0].localised);
+  const Scenario plain = load_scenario_text(text, "x.yaml");
+  EXPECT_DOUBLE_EQ(plain.model.params<ReynoldsParams>().r_coh, 3.0);
 }
 
 TEST(ReynoldsScenario, RejectsMissingAccelerationLimitAndGoal) {
@@ -342,7 +344,8 @@ Outcome run(Model model, std::uint64_t seed, double half, Vec3 centre, bool plan
     sim.step();
     measure();
   }
-  const LinkGraph g = build_link_graph(sim.positions(), {.range = model.params<ReynoldsParams>().r_coh});
+  // Linked at 3·scale = 3 m, C.2's default r_coh (the scenarios widen r_coh to 4.5 m).
+  const LinkGraph g = build_link_graph(sim.positions(), {.range = 3.0 * model.params<ReynoldsParams>().scale});
   o.union_final = union_fraction(g);
   o.order_final = order(g, sim.velocities());
   o.robot_contacts = sim.metrics().robot_contacts;
@@ -377,14 +380,18 @@ Rates rates(const char* file, int seeds, double half, Vec3 centre, bool planar) 
 }
 
 // (a) Free space: from random starts with random headings, a cohesive (union 1
-// at r_coh), collision-free (safety 1 throughout) flock with high order.
-// Rates over 10 fixed seeds (scripts/baselines/reynolds.py reports 20).
+// at 3 m, C.2's default r_coh), collision-free (safety 1 throughout) flock with
+// high order. Rates over 10 fixed seeds (scripts/baselines/reynolds.py reports 20).
+// The scenarios widen cohesion to r_coh = 4.5 m (ours, docs/baselines.md); with
+// BASELINES' r_coh = 3 m these seeds gave final union 1 in 6/10 free, 6/10 posts,
+// 2/10 spheres, so each `united` bound below fails on the faithful setting.
 TEST(ReynoldsClaims, FreeSpaceFlocks) {
   const Rates r = rates("reynolds_free.yaml", 10, 3.5, {0, 0, 0}, true);
-  // Measured (allocation: prioritized): 10/10 contact-free, 6/10 one flock at the end, order 0.920 mean.
-  // A robot that starts heading away with the others in its blind cone (fov 270°) can leave for good.
+  // Measured (allocation: prioritized, r_coh 4.5 m): 10/10 contact-free, 10/10 one flock at the end,
+  // order 0.941 mean. (A robot that starts heading away with the others in its blind cone, fov 270°,
+  // can still leave for good.)
   EXPECT_GE(r.robot_free, 9);
-  EXPECT_GE(r.united, 5);
+  EXPECT_GE(r.united, 9);
   EXPECT_GT(r.order_sum / r.runs, 0.88);
 }
 
@@ -393,25 +400,25 @@ TEST(ReynoldsClaims, FreeSpaceFlocks) {
 // most (the stated rates are measured, not the paper's).
 TEST(ReynoldsClaims, MigratesThroughPosts2D) {
   const Rates r = rates("reynolds_obstacles.yaml", 10, 3.5, {-2, 0, 0}, true);
-  // Measured (allocation: prioritized, 120 s): 10/10 obstacle- and robot-contact-free,
-  // 10/10 past the field, 6/10 one flock at the end (a group split off by a post
-  // more than r_coh away never rejoins). allocation: avoidance_first had
+  // Measured (allocation: prioritized, r_coh 4.5 m, 120 s): 10/10 obstacle- and robot-contact-free,
+  // 10/10 past the field, 8/10 one flock at the end (6/10 with r_coh 3 m: a group split off by a
+  // post more than r_coh away never rejoins). allocation: avoidance_first had
   // robot-robot contacts in most runs and stalled in front of the posts.
   EXPECT_EQ(r.obstacle_free, r.runs);
   EXPECT_GE(r.robot_free, 9);
   EXPECT_GE(r.past, 9);
-  EXPECT_GE(r.united, 5);
+  EXPECT_GE(r.united, 7);
 }
 
 // (b) The same through a 3D field of spheres.
 TEST(ReynoldsClaims, MigratesThroughSpheres3D) {
   const Rates r = rates("reynolds_obstacles3d.yaml", 10, 2.5, {-2, 0, 0}, false);
-  // Measured (allocation: prioritized, 120 s): 10/10 obstacle- and robot-contact-free,
-  // 10/10 past the field, 2/10 one flock at the end.
+  // Measured (allocation: prioritized, r_coh 4.5 m, 120 s): 10/10 obstacle- and robot-contact-free,
+  // 10/10 past the field, 9/10 one flock at the end (2/10 with r_coh 3 m).
   EXPECT_EQ(r.obstacle_free, r.runs);
   EXPECT_GE(r.robot_free, 9);
   EXPECT_GE(r.past, 9);
-  EXPECT_GE(r.united, 1);
+  EXPECT_GE(r.united, 8);
 }
 
 }  // namespace

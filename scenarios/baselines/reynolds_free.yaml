@@ -36,5 +36,10 @@ swarm:
       - [-1.58, -3.45, 0.00]
     headings_deg: [79, 121, -79, -103, 50, 110, 167, -126, -6, 142, -28, 32, -171, 62, 151, 118, 139, 58, -92, 97]
 reynolds:
+  # ours (departure from BASELINES C.2's r_coh = r_ali = 3 m): cohesion over a wider
+  # neighbourhood than alignment, so a robot or group that drifts beyond 3 m still
+  # sees the flock and rejoins (final union at 3 m over 20 seeds, docs/baselines.md);
+  # r_coh: 3 is the faithful setting
+  r_coh: 4.5
   # ours: BASELINES' w_coh = 1 gives robot-robot contacts in about half the runs (docs section)
   w_coh: 0.5

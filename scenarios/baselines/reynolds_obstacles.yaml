@@ -65,5 +65,10 @@ swarm:
       - [-0.25, 0.52, 0.00]
     headings_deg: [2, 167, -98, 68, 20, -165, -73, 154, 102, -175, -73, -176, 118, -140, -159, 173, -19, -65, -162, -40]
 reynolds:
+  # ours (departure from BASELINES C.2's r_coh = r_ali = 3 m): cohesion over a wider
+  # neighbourhood than alignment, so a group split off by an obstacle still sees the
+  # flock and rejoins (final union at 3 m over 20 seeds, docs/baselines.md);
+  # r_coh: 3 is the faithful setting
+  r_coh: 4.5
   w_mig: 1.0
   v_mig_x: 0.7

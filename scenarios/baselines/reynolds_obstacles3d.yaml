@@ -109,5 +109,10 @@ swarm:
       - [-3.60, 1.23, 1.26]
     headings_deg: [24, 152, -106, 126, -119, 167, 45, 38, 169, 103, 104, -161, -47, -149, -110, -103, 129, -134, -73, -3]
 reynolds:
+  # ours (departure from BASELINES C.2's r_coh = r_ali = 3 m): cohesion over a wider
+  # neighbourhood than alignment, so a group split off by an obstacle still sees the
+  # flock and rejoins (final union at 3 m over 20 seeds, docs/baselines.md);
+  # r_coh: 3 is the faithful setting
+  r_coh: 4.5
   w_mig: 1.0
   v_mig_x: 0.7

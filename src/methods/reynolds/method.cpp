@@ -62,11 +62,12 @@ void check(const Model& model, const IssueSink& issue) {
 }
 
 // The flocking figures of BASELINES M on the true state: G links robots
-// closer than r_coh; safety uses the body radius.
+// closer than 3·scale (C.2's default r_coh; fixed, so that a scenario that
+// widens r_coh is still judged at the same link range); safety uses the body radius.
 class FlockProbe final : public RunProbe {
  public:
   explicit FlockProbe(const Model& model)
-      : link_(model.params<ReynoldsParams>().r_coh),
+      : link_(3.0 * model.params<ReynoldsParams>().scale),
         r_body_(model.robots.empty() ? 0.0 : model.robots.front().body_radius) {}
   void start(const Simulation& sim) override { measure(sim); }
   void step(const Simulation& sim) override { measure(sim); }
@@ -117,9 +118,9 @@ MethodInfo reynolds_method() {
   m.create = create;
   m.probe = [](const Model& model) { return std::make_unique<FlockProbe>(model); };
   m.figures = {
-      {.name = "order_final", .unit = "", .doc = "order (BASELINES M) at the end, G linked within r_coh",
+      {.name = "order_final", .unit = "", .doc = "order (BASELINES M) at the end, G linked within 3·scale (the default r_coh)",
        .batch = "order_final_mean", .label = "order"},
-      {.name = "union_final", .unit = "fraction", .doc = "union (N − #components)/(N − 1) at the end, G linked within r_coh",
+      {.name = "union_final", .unit = "fraction", .doc = "union (N − #components)/(N − 1) at the end, G linked within 3·scale (the default r_coh)",
        .batch = "union_final_mean", .label = "union"},
       {.name = "polarisation_final", .unit = "", .doc = "polarisation ‖Σv‖/Σ‖v‖ at the end"},
       {.name = "safety_min", .unit = "", .doc = "smallest robot-robot safety (BASELINES M, body radius) over the run, start included",
