@@ -4,7 +4,7 @@
 Usage: reynolds.py --bin build/release/flocksim --out docs/figures/baselines [--quick]
 
 (a) free space: from a random start with random headings, a cohesive
-    (union 1 at r_coh), collision-free (safety 1 throughout) flock, order ~ 1;
+    (union 1 at 3 m, C.2's default r_coh), collision-free (safety 1 throughout) flock, order ~ 1;
 (b) migration through a field of posts (2D) and of spheres (3D): no
     robot-obstacle or robot-robot contact, one flock after, past the field.
 Every run is `flocksim run SCENARIO --seed S` with the start written through
@@ -26,7 +26,7 @@ import numpy as np  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent.parent
 SCEN = ROOT / "scenarios" / "baselines"
-R_COH = 3.0      # m, the default cohesion radius (3 x scale 1): the link range of union/order
+R_COH = 3.0      # m, BASELINES' default cohesion radius (3 x scale 1): the link range of union/order
 R_BODY = 0.2     # m, swarm.body_radius of the three scenarios
 MIN_SEP = 0.6    # m, smallest start distance of two robots
 
@@ -35,6 +35,14 @@ CASES = [  # name, file, start half-width (m), start centre x (m), planar, extra
     ("free (2D), w_coh 1", "reynolds_free.yaml", 3.5, 0.0, True, ["reynolds.w_coh=1"]),
     ("posts (2D)", "reynolds_obstacles.yaml", 3.5, -2.0, True, []),
     ("spheres (3D)", "reynolds_obstacles3d.yaml", 2.5, -2.0, False, []),
+    # The faithful cohesion radius (BASELINES C.2: r_coh = r_ali = 3 m) and, on it, the straggler gain.
+    ("free (2D), w_coh 0.5, r_coh 3 m", "reynolds_free.yaml", 3.5, 0.0, True, ["reynolds.r_coh=3"]),
+    ("posts (2D), r_coh 3 m", "reynolds_obstacles.yaml", 3.5, -2.0, True, ["reynolds.r_coh=3"]),
+    ("spheres (3D), r_coh 3 m", "reynolds_obstacles3d.yaml", 2.5, -2.0, False, ["reynolds.r_coh=3"]),
+    ("posts (2D), r_coh 3 m, straggler k = 3", "reynolds_obstacles.yaml", 3.5, -2.0, True,
+     ["reynolds.r_coh=3", "reynolds.straggler_neighbours=3"]),
+    ("spheres (3D), r_coh 3 m, straggler k = 3", "reynolds_obstacles3d.yaml", 2.5, -2.0, False,
+     ["reynolds.r_coh=3", "reynolds.straggler_neighbours=3"]),
 ]
 FIGURE_CASES = [0, 2, 3]
 
@@ -204,10 +212,12 @@ def main():
           "cohesion (max_speed·unit(mean r_j)), each `desired − p_i` clamped to max_accel; obstacle avoidance "
           "(1999) and an optional migration term. Parameters: `flocksim list --params reynolds` / "
           "docs/scenario-format.md; defaults r_sep = 1·scale, r_ali = r_coh = 3·scale (scale 1 m), fov 270°, "
-          "w = 1.5, 1, 1, 2 (sep, ali, coh, obs), look_ahead 2 s, all *(ours)* per BASELINES.\n")
+          "w = 1.5, 1, 1, 2 (sep, ali, coh, obs), look_ahead 2 s, all *(ours)* per BASELINES. The three claim "
+          "scenarios widen cohesion to `r_coh: 4.5` m (a departure, below; the rows marked r_coh 3 m are "
+          "BASELINES' value).\n")
     print(f"Claims, {n_seeds} seeds per row (`scripts/baselines/reynolds.py --bin build/release/flocksim`; "
           "20 robots, body radius 0.2 m, max_speed 1 m/s, max_acceleration 2 m/s², dt 0.1 s; union and order "
-          "link robots closer than r_coh = 3 m; safety counts pairs closer than 2·body radius):\n")
+          f"link robots closer than {R_COH:.0f} m (BASELINES' r_coh, whatever the run's r_coh); safety counts pairs closer than 2·body radius):\n")
     print("| case | duration | robot–obstacle contact-free runs | robot–robot contact-free runs (safety = 1 throughout) "
           "| final union = 1 | final union, mean | final order, mean (min) | smallest obstacle gap, min over runs "
           f"| centroid past the field (x > {FIELD_END_X:.0f} m) at the end |")
@@ -247,6 +257,25 @@ def main():
           "`allocation: avoidance_first` (w_obs·a_obs at full max_accel first, the weighted sum of the rest in what "
           "is left, i.e. nothing while avoiding with w_obs ≥ 1): it gave robot–robot contacts in 17 of 20 posts runs "
           "and 16 of 20 sphere runs, and the flock got past the field in 2/20 and 0/20 (70 s runs).")
+    print("* **Cohesion radius, a departure** (`r_coh: 4.5` m in reynolds_free.yaml, reynolds_obstacles.yaml "
+          "and reynolds_obstacles3d.yaml; BASELINES C.2 and the method default: r_coh = r_ali = 3·scale; Reynolds "
+          "1987 gives each behaviour its own neighbourhood but no numbers): flock centring over a wider "
+          "neighbourhood than velocity matching, 1.5·r_ali. With r_coh = 3 m a group cut off by an obstacle "
+          "ends more than 3 m from the rest, sees none of it and never rejoins; with 4.5 m it still sees the flock "
+          "and closes the gap. Union is still measured at 3 m. Effect on the 20 seeds of the table (rows r_coh "
+          "3 m against the plain rows): final union 1 free 16 → 18/20, posts 11 → 19/20, spheres 6 → 19/20, "
+          "no contact either way; on seeds 21–40 16 → 20, 14 → 14, 6 → 18, no contact. The robots then sense "
+          "neighbours to 4.5 m. Measured and not chosen: r_coh 4 m (seeds 1–40: 37, 34, 36/40, contacts in "
+          "2 runs), 5 m (39, 38, 37/40, contacts in 2 posts runs), 6 m (20, 20, 20/20 on seeds 1–20 but a "
+          "contact in 1 posts run); fov 360° on r_coh 3 m (18, 16, 20/20 united but robot contacts in 16/20 posts and 13/20 sphere "
+          "runs).")
+    print("* **Straggler cohesion** (`straggler_neighbours`, `straggler_gain`; ours, off by default and in the "
+          "scenarios): a boid whose cohesion counts fewer than k neighbours weights cohesion by the gain. Rows "
+          "\"straggler k = 3\" (gain 1.5, on r_coh 3 m): it helps lone stragglers but not a cut-off group that "
+          "sees only itself, and it brings robot–robot contacts (1 run in 20 of the posts); on seeds 21–40 the "
+          "posts flock got past the field in 16/20 runs (20/20 off). Gains 2 and 3 were worse in the posts (9/20 "
+          "and 14/20 united, 1 and 6 runs with contact); k = 4 gave 6/20 united in the posts; on top of r_coh "
+          "4.5 m (k = 3) 19, 15, 19/20 with 2 contact runs, worse than r_coh 4.5 m alone.")
     print("* **Avoidance cylinder**: axis unit(p_i) from the robot's centre, radius body_radius + `avoid_margin` "
           "(0.5 m, ours), length look_ahead·‖p_i‖ + that radius (the extension lets a slow robot still see a "
           "surface it is about to touch). Echoes are the ideal sensor's closest obstacle points "
@@ -274,11 +303,12 @@ def main():
           "migrates at ≈ 0.5–0.6 m/s, below v_mig = 0.7 m/s, because separation and cohesion keep steering the "
           "robots in a dense flock; the field ends 38 m from the start, out of reach in 70 s even without a stall. "
           f"The last column counts the runs whose centroid is past the field (x > {FIELD_END_X:.0f} m) at the end.")
-    print("* **Final union in the posts field**: the flock can split around a post into groups whose nearest "
-          "members end up more than r_coh = 3 m apart; they then migrate in parallel at the same speed and, "
-          "seeing nothing of each other, never rejoin (usually one or two robots left behind).")
+    print("* **Final union in the obstacle fields**: the flock can split around an obstacle into groups whose "
+          "nearest members end up more than r_coh apart; they then migrate in parallel at the same speed and, "
+          "seeing nothing of each other, never rejoin (with r_coh = 3 m usually one or two robots, or a small "
+          "group, left behind; the wider r_coh above makes it rare).")
     print("* **Figures** on every run (summary.json): order_final, union_final, polarisation_final, safety_min, "
-          "union_min, measured on the true state with links closer than r_coh.")
+          "union_min, measured on the true state with links closer than 3·scale (BASELINES' r_coh, fixed).")
 
 
 if __name__ == "__main__":
