@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # The ARGoS workload (BASELINES.md C.5) at 10^2..10^4 robots on 1 and 2 threads,
-# and 10^5 for a few steps with --full: robot-steps/s from summary.json's wall
+# and 10^5 with --full: robot-steps/s from summary.json's wall
 # time (set-up included), peak RSS from /usr/bin/time -v. The markdown table
 # replaces the one between <!-- scaling:begin --> and <!-- scaling:end --> in
 # docs/performance.md.
 #
 # Usage: scripts/scaling.sh [--quick] [--full] [--bin PATH] [--no-write]
 #   --quick     smoke run: few steps, 10^2 and 10^3 only; prints, never writes docs
-#   --full      also 10^5 robots for 3 steps (2 threads; ~350 MB)
+#   --full      also 10^5 robots, 5 and 25 steps (2 threads; ~380 MB): the per-step
+#               rate from their difference, set-up and teardown from the rest
 #   --bin PATH  the flocksim binary (default build/ci/flocksim, a Release build)
 #   --no-write  print the table only
 # Timings are only comparable on a quiet machine: the load average is recorded
@@ -71,9 +72,13 @@ for c in $cases; do
   rows+="| $(commas "$n") | $(commas "$steps") | $(fmt_rate "$r1") | $(fmt_rate "$r2") | ${argos[$n]} | $us | $rss |"$'\n'
 done
 if [[ $full == 1 ]]; then
-  echo "argos_100000: 3 steps, 2 threads" >&2
-  read -r _ rss2 wall < <(measure 100000 3 2)
-  rows+="| 100,000 | 3 | — | $(printf '%.1f' "$wall") s for set-up, 3 steps and teardown | — | — | $("$py" -c "import sys; k=int(sys.argv[1]); print(f'{k/1024:.0f} MB ({k*1.024/1e5:.1f} kB/robot)')" "$rss2") |"$'\n'
+  # Two runs, 5 and 25 steps: their difference is 20 steps without set-up and
+  # teardown, the per-step rate; the rest of the short run is set-up + teardown.
+  echo "argos_100000: 5 and 25 steps, 2 threads" >&2
+  read -r _ _ wall5 < <(measure 100000 5 2)
+  read -r _ rss2 wall25 < <(measure 100000 25 2)
+  read -r r2 us setup < <("$py" -c "import sys; a, b = float(sys.argv[1]), float(sys.argv[2]); step = (b - a) / 20; print(1e5 / step, f'{step * 1e6 / 1e5:.1f}', f'{a - 5 * step:.1f}')" "$wall5" "$wall25")
+  rows+="| 100,000 | 25 − 5 | — | $(fmt_rate "$r2") (set-up and teardown $setup s) | — | $us | $("$py" -c "import sys; k=int(sys.argv[1]); print(f'{k/1024:.0f} MB ({k*1.024/1e5:.1f} kB/robot)')" "$rss2") |"$'\n'
 fi
 load_after=$(cut -d' ' -f1-3 /proc/loadavg)
 
@@ -85,16 +90,6 @@ ${rows%$'\n'}"
 echo "$table"
 
 if [[ $write == 1 ]]; then
-  "$py" - docs/performance.md "$table" <<'EOF'
-import sys
-path, table = sys.argv[1], sys.argv[2]
-text = open(path).read()
-begin, end = "<!-- scaling:begin -->", "<!-- scaling:end -->"
-if begin not in text or end not in text:
-    sys.exit(f"scaling.sh: {path} has no {begin} / {end} markers")
-head, rest = text.split(begin, 1)
-_, tail = rest.split(end, 1)
-open(path, "w").write(head + begin + "\n" + table + "\n" + end + tail)
-EOF
+  printf '%s\n' "$table" | "$py" scripts/docs_block.py docs/performance.md scaling
   echo "wrote docs/performance.md" >&2
 fi
