@@ -457,5 +457,38 @@ TEST(PeriodicWorld, LineOfSightFollowsTheShortSegmentAcrossTheSeam) {
   EXPECT_FALSE(none.sight_blocked(Vec3(9.5, 9.5, 0), Vec3(0.5, 1.5, 0)));
 }
 
+TEST(PeriodicWorld, ObstaclesAreSensedAndTouchedAcrossTheSeam) {
+  // A disc centred at x = 9.9 (radius 0.3) of a 10 × 10 box reaches across the
+  // seam to x = 0.2; a sphere at z = 9.8 of a 3D box reaches up through z = 10.
+  World w(std::vector<Obstacle>{Circle{Eigen::Vector2d(9.9, 5), 0.3}});
+  World open = w;
+  w.set_periodic(PeriodicBox{Vec3(10, 10, 0)});
+  const Vec3 p(0.1, 5, 0);
+  EXPECT_FALSE(open.inside(p));
+  EXPECT_TRUE(w.inside(p));                     // inside the image at x = −0.1
+  const Vec3 q(0.5, 5, 0);
+  EXPECT_NEAR(open.clearance(q), 9.4 - 0.3, 1e-12);
+  const BoundaryPoint bp = w.closest(q);
+  EXPECT_NEAR(bp.distance, 0.3, 1e-12);          // 0.6 to the image's centre, minus the radius
+  EXPECT_EQ(bp.obstacle, 0);                     // the obstacle's own index
+  expect_vec_near(bp.point, Vec3(0.2, 5, 0));    // the point nearest q, on the image
+  EXPECT_EQ(w.closest_points_within(q, 0.5).size(), 1u);
+  EXPECT_TRUE(open.closest_points_within(q, 0.5).empty());
+  const RayHit hit = w.ray_hit(q, Vec3(-1, 0, 0), 5.0);  // a sonar ray toward the seam
+  EXPECT_NEAR(hit.distance, 0.3, 1e-12);
+  EXPECT_EQ(hit.obstacle, 0);
+  EXPECT_EQ(open.ray_hit(q, Vec3(-1, 0, 0), 5.0).obstacle, -1);
+  EXPECT_TRUE(w.segment_blocked(Vec3(0.5, 5, 0), Vec3(0.15, 5, 0)));
+  EXPECT_FALSE(w.inside(Vec3(5, 5, 0)));          // images are one period away, not everywhere
+  w.set_periodic(std::nullopt);
+  EXPECT_FALSE(w.inside(p));                      // open again: no images
+
+  World sphere(std::vector<Obstacle>{Sphere{Vec3(5, 5, 9.8), 0.5}});
+  sphere.set_periodic(PeriodicBox{Vec3(10, 10, 10)});
+  EXPECT_TRUE(sphere.inside(Vec3(5, 5, 0.2)));
+  EXPECT_NEAR(sphere.clearance(Vec3(5, 5, 1.0)), 0.7, 1e-12);
+  EXPECT_NEAR(sphere.ray_cast(Vec3(5, 5, 1.0), Vec3(0, 0, -1), 5.0), 0.7, 1e-12);
+}
+
 }  // namespace
 }  // namespace flocksim

@@ -81,8 +81,11 @@ class World {
   //
   // Robots live in the box and wrap; what robots sense of each other (relative
   // positions, distances, line of sight, radio range) uses the minimum image.
-  // Obstacles are not replicated across the seam: an obstacle is sensed and
-  // touched where it is, so obstacles in a periodic world belong inside the box.
+  // Every obstacle also has its images one period away along each periodic
+  // axis (3^p − 1 of them for p periodic axes), so every obstacle query —
+  // clearance, containment, segments, rays — sees an obstacle across the seam.
+  // That is exact for obstacles inside the box and queries shorter than a
+  // period; results name the obstacle itself (its index), not an image.
 
   /// Makes the world periodic (or open again with nullopt); throws
   /// std::invalid_argument unless every size is finite and >= 0 and one is > 0.
@@ -93,14 +96,17 @@ class World {
   Vec3 offset(const Vec3& a, const Vec3& b) const { return periodic_ ? periodic_->offset(a, b) : Vec3(b - a); }
   /// p wrapped into the periodic box (p itself in an open world).
   Vec3 wrap(const Vec3& p) const { return periodic_ ? periodic_->wrap(p) : p; }
-  /// Line of sight between robots at a and b (both in the box): segment_blocked(a, b)
-  /// in an open world; in a periodic one the short segment a → a + offset(a, b),
-  /// each piece between seam crossings tested where it lies in the box.
+  /// Line of sight between robots at a and b (both in the box): segment_blocked
+  /// of the short segment a → a + offset(a, b) (a → b in an open world).
   bool sight_blocked(const Vec3& a, const Vec3& b) const;
 
  private:
   std::vector<Obstacle> obstacles_;
   std::optional<PeriodicBox> periodic_;
+  // Translations of every obstacle's images, m: {0} in an open world, else
+  // every combination of {0, −L, +L} over the periodic axes, 0 first (so the
+  // obstacle itself wins a tie with its image).
+  std::vector<Vec3> image_shifts_{Vec3::Zero()};
 };
 
 }  // namespace flocksim

@@ -1,6 +1,7 @@
 // World: one list of obstacles; every query visits each obstacle in index
-// order and calls that shape's overload (src/world/shapes/), so there is no
-// per-kind bookkeeping here and a new shape needs no edit in this file.
+// order (and, in a periodic world, each of its images) and calls that shape's
+// overload (src/world/shapes/), so there is no per-kind bookkeeping here and a
+// new shape needs no edit in this file.
 #include "flocksim/world.hpp"
 
 #include <algorithm>
@@ -53,10 +54,19 @@ BoundaryPoint World::closest_on(int index, const Vec3& p) const {
   if (index < 0 || index >= obstacle_count()) {
     throw std::out_of_range("World::closest_on: obstacle index " + std::to_string(index) + " out of range");
   }
-  BoundaryPoint bp = std::visit([&p](const auto& shape) { return closest_boundary(shape, p); },
-                                obstacles_[static_cast<std::size_t>(index)]);
-  bp.obstacle = index;
-  return bp;
+  const Obstacle& o = obstacles_[static_cast<std::size_t>(index)];
+  BoundaryPoint best = std::visit([&p](const auto& shape) { return closest_boundary(shape, p); }, o);
+  for (std::size_t i = 1; i < image_shifts_.size(); ++i) {
+    // The image at +s seen from p is the obstacle seen from p − s.
+    const Vec3& s = image_shifts_[i];
+    BoundaryPoint bp = std::visit([q = Vec3(p - s)](const auto& shape) { return closest_boundary(shape, q); }, o);
+    if (bp.distance < best.distance) {
+      bp.point += s;
+      best = bp;
+    }
+  }
+  best.obstacle = index;
+  return best;
 }
 
 BoundaryPoint World::closest(const Vec3& p) const {
@@ -69,14 +79,19 @@ BoundaryPoint World::closest(const Vec3& p) const {
 }
 
 bool World::inside(const Vec3& p) const {
-  return std::any_of(obstacles_.begin(), obstacles_.end(), [&p](const Obstacle& o) {
-    return std::visit([&p](const auto& shape) { return contains(shape, p); }, o);
+  return std::any_of(obstacles_.begin(), obstacles_.end(), [&](const Obstacle& o) {
+    return std::any_of(image_shifts_.begin(), image_shifts_.end(), [&](const Vec3& s) {
+      return std::visit([q = Vec3(p - s)](const auto& shape) { return contains(shape, q); }, o);
+    });
   });
 }
 
 bool World::segment_blocked(const Vec3& a, const Vec3& b) const {
-  return std::any_of(obstacles_.begin(), obstacles_.end(), [&a, &b](const Obstacle& o) {
-    return std::visit([&a, &b](const auto& shape) { return segment_hits(shape, a, b); }, o);
+  return std::any_of(obstacles_.begin(), obstacles_.end(), [&](const Obstacle& o) {
+    return std::any_of(image_shifts_.begin(), image_shifts_.end(), [&](const Vec3& s) {
+      return std::visit([qa = Vec3(a - s), qb = Vec3(b - s)](const auto& shape) { return segment_hits(shape, qa, qb); },
+                        o);
+    });
   });
 }
 
@@ -100,11 +115,14 @@ RayHit World::ray_hit(const Vec3& origin, const Vec3& direction_unit, double max
   // (origin inside) cannot be beaten.
   RayHit best;
   for (int k = 0, n = obstacle_count(); k < n; ++k) {
-    const double limit = std::min(best.distance, max_range);
-    const double t = std::visit([&](const auto& shape) { return ray_enter(shape, origin, d, limit); },
-                                obstacles_[static_cast<std::size_t>(k)]);
-    if (t < best.distance) best = RayHit{t, k};
-    if (best.distance == 0.0) return best;
+    for (const Vec3& s : image_shifts_) {
+      const double limit = std::min(best.distance, max_range);
+      const Vec3 from = origin - s;
+      const double t = std::visit([&](const auto& shape) { return ray_enter(shape, from, d, limit); },
+                                  obstacles_[static_cast<std::size_t>(k)]);
+      if (t < best.distance) best = RayHit{t, k};
+      if (best.distance == 0.0) return best;
+    }
   }
   return best;
 }
@@ -117,36 +135,24 @@ void World::set_periodic(std::optional<PeriodicBox> box) {
     }
   }
   periodic_ = box;
+  image_shifts_.assign(1, Vec3::Zero());
+  if (!box) return;
+  for (int k = 0; k < 3; ++k) {
+    if (!box->periodic(k)) continue;
+    const std::size_t n = image_shifts_.size();
+    for (const double sign : {-1.0, 1.0}) {
+      for (std::size_t i = 0; i < n; ++i) {
+        Vec3 s = image_shifts_[i];
+        s[k] += sign * box->size[k];
+        image_shifts_.push_back(s);
+      }
+    }
+  }
 }
 
 bool World::sight_blocked(const Vec3& a, const Vec3& b) const {
-  if (!periodic_ || obstacles_.empty()) return segment_blocked(a, b);
-  const Vec3 d = periodic_->offset(a, b);
-  // Where the short segment leaves the box: with a in the box and |d_k| <= L_k/2
-  // it crosses each periodic axis's seam at most once.
-  double cuts[5] = {0.0};
-  int n = 1;
-  for (int k = 0; k < 3; ++k) {
-    if (!periodic_->periodic(k) || d[k] == 0.0) continue;
-    const double L = periodic_->size[k];
-    const double end = a[k] + d[k];
-    const double seam = end < 0.0 ? 0.0 : end >= L ? L : -1.0;
-    if (seam < 0.0) continue;
-    const double t = (seam - a[k]) / d[k];
-    if (t > 0.0 && t < 1.0) cuts[n++] = t;
-  }
-  if (n == 1) return segment_blocked(a, a + d);
-  for (int i = 2; i < n; ++i)  // at most three cuts: insertion sort
-    for (int j = i; j > 1 && cuts[j] < cuts[j - 1]; --j) std::swap(cuts[j], cuts[j - 1]);
-  cuts[n++] = 1.0;
-  for (int p = 0; p + 1 < n; ++p) {
-    const Vec3 p0 = a + cuts[p] * d, p1 = a + cuts[p + 1] * d;
-    // Each piece is moved back into the box by the image shift of its midpoint.
-    const Vec3 mid = 0.5 * (p0 + p1);
-    const Vec3 shift = periodic_->wrap(mid) - mid;
-    if (segment_blocked(p0 + shift, p1 + shift)) return true;
-  }
-  return false;
+  // The short segment may leave the box; the images one period away cover it.
+  return segment_blocked(a, periodic_ ? Vec3(a + periodic_->offset(a, b)) : b);
 }
 
 double point_segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
