@@ -79,20 +79,24 @@ BoundaryPoint World::closest(const Vec3& p) const {
 }
 
 bool World::inside(const Vec3& p) const {
-  return std::any_of(obstacles_.begin(), obstacles_.end(), [&](const Obstacle& o) {
-    return std::any_of(image_shifts_.begin(), image_shifts_.end(), [&](const Vec3& s) {
-      return std::visit([q = Vec3(p - s)](const auto& shape) { return contains(shape, q); }, o);
-    });
-  });
+  for (const Obstacle& o : obstacles_) {
+    if (std::visit([&p](const auto& shape) { return contains(shape, p); }, o)) return true;
+    for (std::size_t i = 1; i < image_shifts_.size(); ++i)  // images: periodic worlds only
+      if (std::visit([q = Vec3(p - image_shifts_[i])](const auto& shape) { return contains(shape, q); }, o)) return true;
+  }
+  return false;
 }
 
 bool World::segment_blocked(const Vec3& a, const Vec3& b) const {
-  return std::any_of(obstacles_.begin(), obstacles_.end(), [&](const Obstacle& o) {
-    return std::any_of(image_shifts_.begin(), image_shifts_.end(), [&](const Vec3& s) {
-      return std::visit([qa = Vec3(a - s), qb = Vec3(b - s)](const auto& shape) { return segment_hits(shape, qa, qb); },
-                        o);
-    });
-  });
+  for (const Obstacle& o : obstacles_) {
+    if (std::visit([&a, &b](const auto& shape) { return segment_hits(shape, a, b); }, o)) return true;
+    for (std::size_t i = 1; i < image_shifts_.size(); ++i) {  // images: periodic worlds only
+      const Vec3& s = image_shifts_[i];
+      if (std::visit([qa = Vec3(a - s), qb = Vec3(b - s)](const auto& shape) { return segment_hits(shape, qa, qb); }, o))
+        return true;
+    }
+  }
+  return false;
 }
 
 std::vector<BoundaryPoint> World::closest_points_within(const Vec3& p, double range) const {
@@ -115,9 +119,10 @@ RayHit World::ray_hit(const Vec3& origin, const Vec3& direction_unit, double max
   // (origin inside) cannot be beaten.
   RayHit best;
   for (int k = 0, n = obstacle_count(); k < n; ++k) {
-    for (const Vec3& s : image_shifts_) {
+    // The obstacle itself from the origin, then its images (periodic worlds only).
+    for (std::size_t i = 0; i < image_shifts_.size(); ++i) {
       const double limit = std::min(best.distance, max_range);
-      const Vec3 from = origin - s;
+      const Vec3 from = i == 0 ? origin : Vec3(origin - image_shifts_[i]);
       const double t = std::visit([&](const auto& shape) { return ray_enter(shape, from, d, limit); },
                                   obstacles_[static_cast<std::size_t>(k)]);
       if (t < best.distance) best = RayHit{t, k};
