@@ -117,6 +117,7 @@ add_library(flocksim
   src/batch/compare.cpp
   src/batch/run_codec.cpp
   src/io/output.cpp
+  src/io/dir_lock.cpp
   src/io/trajectory_hdf5.cpp
   src/io/model_json.cpp
   src/io/param_tables.cpp

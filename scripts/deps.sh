@@ -2,7 +2,8 @@
 # Installs the Debian packages flocksim needs, only those that are missing.
 # `deps.sh --test` adds what the test suite needs on top (Chromium for the
 # viewer's browser tests; clang 14 and its libFuzzer/sanitizer runtimes for
-# scripts/fuzz.sh; Open MPI for flocksim-mpi and its tests, docs/cluster.md;
+# scripts/fuzz.sh; Open MPI for flocksim-mpi and its tests, and Slurm with munge
+# for the one-host cluster of tests/cluster/slurm_test.py, docs/cluster.md;
 # dpkg-dev, whose dpkg-shlibdeps lists the Debian package's library Depends;
 # pytest for the tests of the Python module flocksim, docs/python.md, which
 # pybind11-dev and python3-dev of the main list build). pandas is in the main
@@ -20,7 +21,7 @@ packages=(
 # The viewer bundle is built with Node.js and npm; machines of this kind ship
 # them outside Debian's packages, so Debian's are installed only when absent.
 command -v node >/dev/null 2>&1 && command -v npm >/dev/null 2>&1 || packages+=(nodejs npm)
-[ "${1:-}" = "--test" ] && packages+=(chromium clang-14 libclang-rt-14-dev libopenmpi-dev openmpi-bin dpkg-dev
+[ "${1:-}" = "--test" ] && packages+=(chromium clang-14 libclang-rt-14-dev libopenmpi-dev openmpi-bin slurm-wlm munge dpkg-dev
   python3-pytest)
 
 missing=()

@@ -136,6 +136,18 @@ elseif(TARGET flocksim_mpi)
   add_dependencies(test_mpi flocksim_cli flocksim_mpi)
   gtest_discover_tests(test_mpi DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS mpi)
 endif()
+# docs/cluster.md's batch script on a real one-host Slurm cluster (munge,
+# slurmctld, two slurmd, all in a temporary directory; tests/cluster/slurm_test.py):
+# a sweep, a lost node and resume, two jobs on one DIR. Needs root, slurm-wlm and
+# munge (scripts/deps.sh --test); reports itself skipped otherwise, except in CI
+# mode (CI=true), where it fails. Label `slurm`: `ctest -LE slurm` leaves it out.
+if(TARGET flocksim_mpi AND MPIEXEC_EXECUTABLE)
+  add_test(NAME slurm_cluster
+    COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_test.py
+            --build $<TARGET_FILE_DIR:flocksim_mpi> --source ${PROJECT_SOURCE_DIR} --timeout 540)
+  set_tests_properties(slurm_cluster PROPERTIES TIMEOUT 600 LABELS slurm SKIP_RETURN_CODE 77
+    RESOURCE_LOCK slurm_cluster ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+endif()
 
 # The figures package (python/flocksim_plot) has its own unittest suite; it runs
 # under the system Python, which has Debian's matplotlib, numpy and PyYAML.
@@ -231,7 +243,7 @@ endif()
 # are named so the check says so instead of failing.
 set(FLOCKSIM_ABSENT_LABELS "")
 if(NOT TARGET test_mpi)
-  list(APPEND FLOCKSIM_ABSENT_LABELS mpi)
+  list(APPEND FLOCKSIM_ABSENT_LABELS mpi slurm)
 endif()
 if(NOT TARGET flocksim_python)
   # readme_commands needs the Python module too (it is registered with it).

@@ -18,6 +18,7 @@
 #include <thread>
 
 #include "flocksim/build.hpp"
+#include "flocksim/dir_lock.hpp"
 #include "flocksim/output.hpp"
 #include "flocksim/run_codec.hpp"
 #include "flocksim/sweep.hpp"
@@ -650,6 +651,77 @@ TEST(CliSweep, KilledSweepResumesToTheSameTable) {
     EXPECT_THAT(resumed.output, HasSubstr("(read from its cell file)"));
     EXPECT_EQ(without_last_column(read_file((out / "sweep.csv").string())), expected);
   }
+}
+
+// --- one sweep per DIR ---------------------------------------------------------
+
+TEST(SweepLock, ASecondHolderIsRefusedUntilTheFirstLetsGo) {
+  const fs::path dir = test_util::fresh_dir("sweep_lock_lib");
+  const std::string path = (dir / kSweepLockFile).string();
+  {
+    DirLock first(path);
+    ASSERT_TRUE(first.supported()) << first.unsupported_reason();
+    // flock(2) is per open file description: a second open in this process conflicts too.
+    try {
+      DirLock second(path);
+      FAIL() << "a second lock was granted";
+    } catch (const DirLockBusy& e) {
+      EXPECT_THAT(e.holder, HasSubstr("pid " + std::to_string(::getpid()) + " on host "));
+    }
+    // plan_sweep refuses before it reads or removes anything in DIR.
+    fs::create_directories(dir / "cells");
+    std::ofstream(dir / "cells" / "0000-00000000.json.tmp") << "half a cell";
+    SweepOptions options;
+    options.out_dir = dir.string();
+    EXPECT_THROW(plan_sweep(small_spec(), options), SweepDirBusy);
+    EXPECT_TRUE(fs::exists(dir / "cells" / "0000-00000000.json.tmp"));
+  }
+  DirLock again(path);  // released with its holder
+  EXPECT_TRUE(again.supported());
+}
+
+TEST(SweepLock, CliRefusesADirAnotherProcessHoldsAndTakesItWhenThatProcessIsKilled) {
+  const fs::path out = test_util::fresh_dir("cli_sweep_lock");
+  const std::string args = kSmallArgs + " --threads 1 --out " + out.string();
+  fs::create_directories(out);
+  // The holder: a child that takes the lock as a sweep does, then waits to be killed.
+  int ready[2];
+  ASSERT_EQ(::pipe(ready), 0);
+  const pid_t holder = ::fork();
+  ASSERT_GE(holder, 0);
+  if (holder == 0) {
+    ::close(ready[0]);
+    try {
+      DirLock lock((out / kSweepLockFile).string());
+      const char ok = 'y';
+      if (::write(ready[1], &ok, 1) != 1) ::_exit(3);
+      while (true) ::pause();
+    } catch (...) {
+      ::_exit(4);
+    }
+  }
+  ::close(ready[1]);
+  char ok = 0;
+  ASSERT_EQ(::read(ready[0], &ok, 1), 1) << "the holder could not take the lock";
+  ::close(ready[0]);
+
+  const auto refused = run_cli(args);
+  EXPECT_EQ(refused.exit_code, 2) << refused.output;
+  EXPECT_THAT(refused.output, HasSubstr(out.string() + " is in use by another sweep (pid " +
+                                        std::to_string(holder) + " on host "));
+  EXPECT_THAT(refused.output, HasSubstr("flock(2)"));
+  EXPECT_EQ(cell_files(out), 0u);
+  EXPECT_FALSE(fs::exists(out / "sweep.csv"));
+
+  // A holder killed outright leaves no stale lock: the next sweep just runs.
+  ::kill(holder, SIGKILL);
+  int status = 0;
+  ASSERT_EQ(::waitpid(holder, &status, 0), holder);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  const auto done = run_cli(args);
+  ASSERT_EQ(done.exit_code, 0) << done.output;
+  EXPECT_EQ(lines_of(read_file((out / "sweep.csv").string())).size(), 5u);
+  EXPECT_THAT(read_file((out / kSweepLockFile).string()), HasSubstr("pid "));
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "flocksim/batch.hpp"
+#include "flocksim/dir_lock.hpp"
 #include "flocksim/scenario.hpp"
 
 namespace flocksim {
@@ -88,6 +90,15 @@ class SweepError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// DIR is being written by another sweep (its DIR/sweep.lock is held): a SweepError.
+class SweepDirBusy : public SweepError {
+ public:
+  using SweepError::SweepError;
+};
+
+/// The lock file of a sweep's DIR, held by plan_sweep's SweepPlan (docs/sweep.md, Resuming).
+inline constexpr const char* kSweepLockFile = "sweep.lock";
+
 /// Where and how run_sweep works.
 struct SweepOptions {
   std::string out_dir;  ///< DIR: cells in DIR/cells/, results DIR/sweep.csv and DIR/sweep.json
@@ -108,10 +119,12 @@ struct SweepPlan {
   std::string scenario_name;                   ///< the base scenario's `name`, for sweep.json
   std::vector<std::optional<SweepCell>> done;  ///< by index: the cells read from DIR/cells, then those completed
   std::vector<std::size_t> pending;            ///< the cells to compute, ascending
+  std::shared_ptr<DirLock> lock;               ///< DIR/sweep.lock, held as long as the plan (or a copy) lives
 };
 
 /// Checks the spec and every cell's scenario (as run_sweep, throwing before
-/// anything is written), then reads DIR/cells: the cells of this sweep are done,
+/// anything is written), locks DIR (throws SweepDirBusy if another process
+/// holds DIR/sweep.lock), then reads DIR/cells: the cells of this sweep are done,
 /// those of another are refused (or removed with force).
 SweepPlan plan_sweep(const SweepSpec& spec, const SweepOptions& options);
 /// Cell `index` computed: `mc` is its batch (run i seeded batch_run_seed(spec.seed, i)).

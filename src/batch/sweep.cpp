@@ -389,8 +389,25 @@ SweepPlan plan_sweep(const SweepSpec& spec, const SweepOptions& options) {
   const fs::path dir = options.out_dir;
   const fs::path cells_dir = dir / "cells";
   fs::create_directories(cells_dir);
+  // Before DIR is read or anything in it removed: another sweep may be writing it.
+  std::shared_ptr<DirLock> lock;
+  try {
+    lock = std::make_shared<DirLock>((dir / kSweepLockFile).string());
+  } catch (const DirLockBusy& e) {
+    throw SweepDirBusy(fmt::format(
+        "{} is in use by another sweep ({}): two sweeps must not write one DIR at once. Wait for it to end, or "
+        "give another --out DIR. (The lock is {} held with flock(2), which the system releases when that process "
+        "ends, however it ends: nothing needs cleaning up after a crash.)",
+        dir.string(), e.holder.empty() ? "its process did not say which" : e.holder,
+        (dir / kSweepLockFile).string()));
+  }
+  if (!lock->supported())
+    notice(fmt::format("cannot lock {} ({}): this file system has no flock(2), so another sweep writing the same "
+                       "DIR would not be refused",
+                       (dir / kSweepLockFile).string(), lock->unsupported_reason()));
   const ordered_json fingerprint = fingerprint_json(spec);
   SweepPlan plan;
+  plan.lock = std::move(lock);
   plan.total = total;
   plan.scenario_name = base.model.name;
   std::vector<std::optional<SweepCell>>& done = plan.done;
