@@ -463,23 +463,27 @@ def job_lock(ctx):
 
 
 def job_scaling(ctx):
-    """The same sweep on 1 node and on 2 (one thread each): wall times, for docs/cluster.md."""
-    rows = []
+    """The same sweep on 1 node and on 2 (one thread each): wall and CPU times, for docs/cluster.md."""
+    import json
+    rows = {}
     for rep in range(ctx.args.reps):
         for nodes in (1, 2):
             out = ctx.tmp / f"runs-scaling-{rep}-{nodes}"
+            load = Path("/proc/loadavg").read_text().split()[0]
             job = ctx.submit_job(SCALING_SWEEP, out, nodes=nodes)
             state, code = ctx.wait_job(job, timeout=3600)
             expect(state == "COMPLETED", f"job {job} ended {state} ({code})", ctx, job)
             ctx.expect_same_as_reference(SCALING_SWEEP, out)
-            ranks = (out / "mpi_ranks.json").read_text()
-            wall = float(re.search(r'"wall_time_s": ([0-9.e+-]+)', ranks).group(1))
-            rows.append((rep + 1, nodes, wall))
-            log(f"scaling rep {rep + 1}: {nodes} node(s): {wall:.2f} s (mpi_ranks.json wall_time_s)")
+            ranks = json.loads((out / "mpi_ranks.json").read_text())
+            rows[rep, nodes] = (ranks["wall_time_s"], sum(r["cpu_s"] for r in ranks["per_rank"]),
+                                [r["runs"] for r in ranks["per_rank"]], load)
+            log(f"scaling rep {rep + 1}: {nodes} node(s): {rows[rep, nodes]}")
+    print("| rep | 1 node wall | 2 nodes wall | speed-up | CPU 1 → 2 nodes | runs n1 / n2 | load before |")
+    print("|---|---|---|---|---|---|---|")
     for rep in range(ctx.args.reps):
-        one = next(w for r, n, w in rows if r == rep + 1 and n == 1)
-        two = next(w for r, n, w in rows if r == rep + 1 and n == 2)
-        print(f"| {rep + 1} | {one:.2f} s | {two:.2f} s | {one / two:.2f} |")
+        (w1, c1, _, l1), (w2, c2, runs, l2) = rows[rep, 1], rows[rep, 2]
+        print(f"| {rep + 1} | {w1:.2f} s | {w2:.2f} s | {w1 / w2:.2f} | {c1:.2f} s → {c2:.2f} s | "
+              f"{' / '.join(map(str, runs))} | {l1}, {l2} |")
 
 
 JOBS = {"sweep": job_sweep, "lost-node": job_lost_node, "lock": job_lock, "scaling": job_scaling}
