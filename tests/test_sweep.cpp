@@ -381,7 +381,9 @@ TEST(SweepPieces, PlanCompleteAndFinishAreRunSweep) {
   finish_sweep(spec, options, plan);
   EXPECT_EQ(without_last_column(read_file((dir / "b" / "sweep.csv").string())),
             without_last_column(read_file((dir / "a" / "sweep.csv").string())));
-  // A second plan finds them all done.
+  // The plan holds DIR's lock as long as it lives; a later plan finds every cell done.
+  EXPECT_THROW(plan_sweep(spec, options), SweepDirBusy);
+  plan = SweepPlan{};
   EXPECT_TRUE(plan_sweep(spec, options).pending.empty());
 }
 
