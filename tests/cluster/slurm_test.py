@@ -297,7 +297,10 @@ class Context:
         self.references = {}
 
     def job_env(self, sweep, out):
-        env = dict(self.cluster.env, SWEEP=sweep, OUT=str(out), PATH=f"{self.build}:{os.environ['PATH']}")
+        env = dict(self.cluster.env, SWEEP=sweep, OUT=str(out), PATH=f"{self.build}:{os.environ['PATH']}",
+                   # mpirun's daemons and the ranks talk over loopback only (by default
+                   # Open MPI prefers any other interface the host has).
+                   OMPI_MCA_oob_tcp_if_include="lo", OMPI_MCA_btl_tcp_if_include="lo")
         if os.geteuid() == 0:
             env.update(OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
         return env
@@ -507,18 +510,22 @@ def main():
             ap.error(f"unknown job '{j}' (jobs: {', '.join(JOBS)})")
 
     # CI must run it (scripts/test.sh's CI mode): there a reason to skip is a failure.
-    skip = 1 if os.environ.get("CI") == "true" else SKIP
+    ci = os.environ.get("CI") == "true"
+
+    def cannot_run(why):
+        if ci:
+            print(f"slurm_test: FAILED: CI=true, and CI must run this test, but it cannot: {why}", file=sys.stderr)
+            return 1
+        log(f"skipped: {why}")
+        return SKIP
     if os.geteuid() != 0:
-        log("skipped: needs root (slurmd starts jobs as their user)")
-        return skip
+        return cannot_run("it needs root (slurmd starts jobs as their user)")
     missing = [c for c in ("munged", "slurmctld", "slurmd", "sbatch", "mpirun", "flock") if not shutil.which(c)]
     if missing:
-        log(f"skipped: not installed: {', '.join(missing)} (scripts/deps.sh --test installs them)")
-        return skip
+        return cannot_run(f"not installed: {', '.join(missing)} (scripts/deps.sh --test installs them)")
     for b in ("flocksim", "flocksim-mpi"):
         if not (args.build / b).exists():
-            log(f"skipped: {args.build / b} is not built")
-            return skip
+            return cannot_run(f"{args.build / b} is not built")
 
     libc().prctl(PR_SET_CHILD_SUBREAPER, 1)
     tmp = Path(tempfile.mkdtemp(prefix="flocksim-slurm-"))
