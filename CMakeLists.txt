@@ -115,6 +115,8 @@ add_library(flocksim
   src/batch/statistics.cpp
   src/batch/sweep.cpp
   src/batch/compare.cpp
+  src/batch/objective.cpp
+  src/batch/tune_spec.cpp
   src/batch/run_codec.cpp
   src/io/output.cpp
   src/io/trajectory_hdf5.cpp
@@ -127,6 +129,16 @@ add_library(flocksim
   ${CMAKE_CURRENT_BINARY_DIR}/generated/build_fingerprint.cpp
 )
 add_library(flocksim::flocksim ALIAS flocksim)
+
+# `flocksim tune` (docs/tune.md): pagmo2's CMA-ES (Debian: libpagmo-dev). Without
+# it the command says how to get it; everything else is built as before.
+find_package(Pagmo QUIET)
+set(FLOCKSIM_WITH_TUNE ${Pagmo_FOUND})
+if(FLOCKSIM_WITH_TUNE)
+  target_sources(flocksim PRIVATE src/batch/tune.cpp)
+  target_link_libraries(flocksim PRIVATE Pagmo::pagmo)
+  target_compile_definitions(flocksim PUBLIC FLOCKSIM_WITH_TUNE)
+endif()
 
 # One line per method: its folder src/methods/<name>/ holds all of it, and
 # src/methods/<name>/method.cpp defines `MethodInfo <name>_method()`. The list

@@ -41,6 +41,7 @@ set(FLOCKSIM_TEST_SUITES
   test_compare
   test_run_metrics
   test_swarmlab_peer
+  test_tune
 )
 # Suites whose paper-claim tests (gtest suites named *Claims) are discovered
 # apart, labelled `claims`: Release-only, test.sh's ASan pass skips them. Each
@@ -84,6 +85,7 @@ if(TARGET test_swarmlab_peer)
   find_package(ZLIB REQUIRED)
   target_link_libraries(test_swarmlab_peer PRIVATE ZLIB::ZLIB nlohmann_json::nlohmann_json)
 endif()
+target_link_libraries(test_tune PRIVATE nlohmann_json::nlohmann_json)
 # Reads trajectory.h5 back through the HDF5 C API.
 target_link_libraries(test_trajectory PRIVATE HDF5::HDF5)
 target_link_libraries(test_run_metrics PRIVATE HDF5::HDF5 nlohmann_json::nlohmann_json)
@@ -112,7 +114,7 @@ endif()
 if(TARGET test_fuzz_regressions)
   target_include_directories(test_fuzz_regressions PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
 endif()
-foreach(cli_suite IN ITEMS test_cli test_cli_runs test_plot test_sweep)
+foreach(cli_suite IN ITEMS test_cli test_cli_runs test_plot test_sweep test_tune)
   if(TARGET ${cli_suite})
     add_dependencies(${cli_suite} flocksim_cli)
   endif()

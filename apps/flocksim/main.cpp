@@ -1,4 +1,4 @@
-// flocksim command-line interface: run, mc, sweep, plot, view, validate, list.
+// flocksim command-line interface: run, mc, sweep, tune, compare, plot, view, validate, list.
 #include <fmt/format.h>
 #include <signal.h>
 #include <spawn.h>
@@ -30,6 +30,8 @@
 #include "flocksim/scenario.hpp"
 #include "flocksim/suggest.hpp"
 #include "flocksim/sweep.hpp"
+#include "flocksim/objective.hpp"
+#include "flocksim/tune.hpp"
 #ifdef FLOCKSIM_MPI
 #include "mpi_driver.hpp"  // flocksim-mpi: sweep and mc over the ranks of an MPI job (docs/cluster.md)
 #endif
@@ -623,6 +625,88 @@ int cmd_sweep(const std::string& path, const std::vector<ScenarioOverride>& over
   return 0;
 }
 
+// `tune`: CMA-ES over --param keys, each trial an MC batch (docs/tune.md).
+int cmd_tune(const std::string& path, const std::vector<ScenarioOverride>& overrides,
+             const std::vector<std::string>& param_texts, const std::string& method, const std::string& objective,
+             int budget, int runs, int holdout, int population, std::optional<std::uint64_t> seed_opt, int threads,
+             std::string out, bool force, const std::string& command) {
+  if (!tune_available())
+    throw BadArgument("this flocksim was built without pagmo2, which `tune` needs (Debian: apt-get install "
+                      "libpagmo-dev, then configure again)");
+  TuneSpec spec;
+  spec.scenario_path = path;
+  spec.scenario_text = read_scenario_file(path);
+  spec.method = method;
+  spec.overrides = overrides;
+  for (const auto& t : param_texts) spec.params.push_back(parse_tune_param(t));
+  spec.objective = objective;
+  spec.budget = budget;
+  spec.runs = runs;
+  spec.holdout = holdout;
+  spec.population = population;
+  const Scenario base = tune_scenario(spec.scenario_text, path, method, overrides);
+  spec.seed = seed_opt.value_or(base.seed);
+  if (out.empty()) out = default_out(base, "_tune", overrides);
+  require_directory_path(out, "--out");
+
+  const std::string message = fmt::format(
+      "\nflocksim tune: interrupted. Finished trials are kept in {}/evals; run the same command again to resume.\n", out);
+  g_interrupt_length = std::min(message.size(), sizeof g_interrupt_message);
+  std::memcpy(g_interrupt_message, message.data(), g_interrupt_length);
+  ::signal(SIGINT, on_sweep_signal);
+  ::signal(SIGTERM, on_sweep_signal);
+
+  TuneOptions options;
+  options.out_dir = out;
+  options.force = force;
+  options.command = command;
+  options.notice = [](const std::string& m) { std::cerr << "note: " << printable(m) << '\n'; };
+#ifdef FLOCKSIM_MPI
+  options.evaluate = [&](const std::vector<std::vector<ScenarioOverride>>& cells, int r, std::uint64_t s,
+                         const std::function<void(std::size_t, McSummary&&)>& done) {
+    mpi::run_cells(spec.scenario_text, path, method, cells, r, s, threads, out, done);
+  };
+#else
+  options.evaluate = local_tune_evaluator(spec, threads);
+#endif
+  const auto objective_text = [](const std::optional<double>& v) { return v ? fmt::format("{:.4f}", *v) : std::string("undefined"); };
+  const auto assignment = [&](const std::vector<std::string>& values) {
+    std::string a;
+    for (std::size_t i = 0; i < values.size(); ++i) a += fmt::format("{}{}={}", i ? " " : "", spec.params[i].key_path, values[i]);
+    return a;
+  };
+  options.progress = [&](const TuneTrial& t, const TuneTrial& best, bool stored) {
+    std::cerr << fmt::format("trial {} ({}/{}) gen {}  {}  objective {}  best {} (trial {}){}\n", t.index, t.index + 1,
+                             spec.budget, t.generation, printable(assignment(t.values)), objective_text(t.objective),
+                             objective_text(best.objective), best.index, stored ? "  (read from DIR/evals)" : "");
+  };
+  const TuneResult r = run_tune(spec, options);
+  const TuneTrial& best = r.trials[r.best];
+  const TuneTrial& start = r.trials.front();
+  const auto figure = [](const SweepCell& c, const char* name) { return c.figure(name).value; };
+  const auto line = [&](const char* what, const SweepCell& c, const std::optional<double>& obj, int n) {
+    std::cout << fmt::format("{:<14} objective {:>9}  success {:.0f}/{}  contacts/run {:.2f}  order {}  ttg {}\n", what,
+                             objective_text(obj), figure(c, "successes").value_or(0), n,
+                             figure(c, "robot_contacts_mean").value_or(0),
+                             figure(c, "swarm_order_mean_mean") ? fmt::format("{:.2f}", *figure(c, "swarm_order_mean_mean")) : "none",
+                             fmt_opt(figure(c, "ttg_mean"), "s"));
+  };
+  std::cout << fmt::format("{} on {}: {} trials x {} runs ({} computed now), objective {}\n", r.method, r.scenario_name,
+                           r.trials.size(), spec.runs, r.evaluated,
+                           spec.objective == "default" ? "default (docs/tune.md)" : r.objective);
+  std::cout << fmt::format("start  (trial 0)  {}\nbest   (trial {})  {}\n", assignment(start.values), best.index,
+                           assignment(best.values));
+  line("start, tuning", start.cell, start.objective, spec.runs);
+  line("best, tuning", best.cell, best.objective, spec.runs);
+  if (r.holdout) {
+    line("start, held out", r.holdout->start, r.holdout->start_objective, r.holdout->runs);
+    line("best, held out", r.holdout->best, r.holdout->best_objective, r.holdout->runs);
+  }
+  std::cout << "set: " << read_scenario_file((fs::path(out) / "best_set.txt").string());
+  std::cout << fmt::format("wrote {0}/best.yaml, {0}/best_set.txt, {0}/trials.csv and {0}/tune.json\n", out);
+  return 0;
+}
+
 // What an installed flocksim uses, and why: the install test checks that a
 // relocated prefix resolves every path inside itself.
 int cmd_list_paths() {
@@ -791,6 +875,44 @@ int main(int argc, char** argv) {
       "--set, --param, --runs, --seed); re-running the same command resumes, computing only the missing cells.\n"
       "Exit codes: 0 done, 1 an internal or I/O error, 2 bad input or a DIR holding another sweep.");
 
+  std::vector<std::string> tune_params;
+  std::string tune_method, tune_objective = "default";
+  int tune_budget = 50, tune_holdout = 0, tune_population = 0;
+  auto* tune = app.add_subcommand(
+      "tune", "Optimise scenario keys with CMA-ES (pagmo2), each trial a Monte-Carlo batch; writes DIR/best.yaml "
+              "(a compare: entry), DIR/best_set.txt, DIR/trials.csv and DIR/tune.json");
+  tune->add_option("scenario", scenario_path, scenario_help + ": the world")->required();
+  tune->add_option("--method", tune_method,
+                   "Put this method on the world as `compare` does (its compare: entry applies); default: the "
+                   "scenario's controller as written");
+  tune->add_option("--param", tune_params,
+                   "KEY=LO:HI[:log|:int]: a numeric scenario key (method keys such as vasarhelyi.p_rep, engine keys "
+                   "such as swarm.max_speed) and its search range; repeatable")
+      ->required()
+      ->allow_extra_args(false)
+      ->take_all();
+  tune->add_option("--objective", tune_objective,
+                   "Expression to maximise over the batch figures (the columns of sweep.csv), or default")
+      ->capture_default_str();
+  tune->add_option("--budget", tune_budget, "Trials (optimiser evaluations), the start point included")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  tune->add_option("--runs", runs, "Runs per trial")->required()->check(CLI::Range(1, 10000000));
+  tune->add_option("--holdout", tune_holdout,
+                   "Then re-run the start and the best on this many runs of seeds the tune never used")
+      ->check(CLI::Range(0, 10000000));
+  tune->add_option("--population", tune_population, "CMA-ES population (default: 4 + 3 ln(keys), at least 5)")
+      ->check(CLI::Range(5, 100000));
+  tune->add_option("--seed", seed, "Batch seed of every trial, and the optimiser's (default: the scenario's `seed:`)");
+  tune->add_option("--threads", threads, "Worker threads (results do not depend on it)")->check(CLI::Range(1, 1024));
+  tune->add_option("--out", out_dir, "Output directory (default: runs/<name>_tune, then -<overrides> with --set)");
+  tune->add_option("--set", sets, set_help)->allow_extra_args(false)->take_all();
+  tune->add_flag("--force", force, "Discard the evaluations of a different tune found in DIR instead of refusing");
+  tune->footer(
+      "Each finished batch is kept in DIR/evals/<hash>.json; re-running the same command replays the seeded\n"
+      "optimiser and computes only the batches that are missing, so an interrupted tune resumes to the same result.\n"
+      "Exit codes: 0 done, 1 an internal or I/O error, 2 bad input or a DIR holding another tune.");
+
   auto* plot = app.add_subcommand(
       "plot", "Write the figures of a run, Monte-Carlo, sweep or comparison directory into RUN_DIR/figures/ (PNG and SVG)");
   plot->add_option("run_dir", plot_dir, "Directory written by `flocksim run`, `mc`, `sweep` or `compare`")->required();
@@ -864,10 +986,11 @@ int main(int argc, char** argv) {
 
 #ifdef FLOCKSIM_MPI
   // Without --threads each rank takes its share of its node's cores (mpi::default_threads).
-  if (!mc->count("--threads") && !sweep->count("--threads") && !run->count("--threads")) threads = 0;
+  if (!mc->count("--threads") && !sweep->count("--threads") && !run->count("--threads") && !tune->count("--threads"))
+    threads = 0;
 #endif
   try {
-    if (*run || *mc || *compare || *sweep || *validate) scenario_path = resolve_scenario(scenario_path);
+    if (*run || *mc || *compare || *sweep || *tune || *validate) scenario_path = resolve_scenario(scenario_path);
     if (*run)
       return cmd_run(scenario_path, parse_overrides(sets), seed, out_dir, plot_after, view_after, run_format,
                      log_every, run_gzip, std::max(1, threads));
@@ -877,6 +1000,12 @@ int main(int argc, char** argv) {
                          !compare_no_plot);
     if (*sweep)
       return cmd_sweep(scenario_path, parse_overrides(sets), sweep_params, runs, seed, threads, out_dir, force);
+    if (*tune) {
+      std::string command = "flocksim";
+      for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
+      return cmd_tune(scenario_path, parse_overrides(sets), tune_params, tune_method, tune_objective, tune_budget, runs,
+                      tune_holdout, tune_population, seed, threads, out_dir, force, command);
+    }
     if (*plot) return cmd_plot(plot_dir);
     if (*view) return cmd_view(view_dir, view_out, view_max);
     if (*validate) return cmd_validate(scenario_path, parse_overrides(sets));
@@ -887,12 +1016,18 @@ int main(int argc, char** argv) {
     if (*docs_tables) return cmd_docs_tables(docs_files);
   } catch (const ScenarioError& e) {
     print_issues(e);
-    if (*run || *mc || *compare || *sweep || *validate) print_scenario_hint(scenario_path);
+    if (*run || *mc || *compare || *sweep || *tune || *validate) print_scenario_hint(scenario_path);
     return kExitBadInput;
   } catch (const BadArgument& e) {
     print_error(e.what());
     return kExitBadInput;
   } catch (const SweepError& e) {
+    print_error(e.what());
+    return kExitBadInput;
+  } catch (const TuneError& e) {
+    print_error(e.what());
+    return kExitBadInput;
+  } catch (const ObjectiveError& e) {
     print_error(e.what());
     return kExitBadInput;
   } catch (const fs::filesystem_error& e) {

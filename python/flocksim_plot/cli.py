@@ -20,6 +20,7 @@ TRAJECTORY_H5 = "trajectory.h5"  # `flocksim run --format hdf5`; read in place o
 MODEL = "model.json"
 COMPARISON = "comparison.json"  # `flocksim compare`: DIR/comparison.png beside it
 SWEEP_CSV, SWEEP_JSON = "sweep.csv", "sweep.json"  # `flocksim sweep`
+TUNE_JSON, TRIALS_CSV = "tune.json", "trials.csv"  # `flocksim tune`
 FIGURE_DIR = "figures"
 
 DESCRIPTION = """\
@@ -37,6 +38,8 @@ into RUN_DIR/figures/.
   sweep dir (sweep.csv and sweep.json of `flocksim sweep`): sweep_success and
            sweep_metrics: lines with the Wilson band for one --param, heat maps
            for two (a point per cell for more)
+  tune dir (tune.json and trials.csv of `flocksim tune`): tune_convergence
+           (objective and best so far per trial, held-out marks) and tune_params
 
 A run of more than 50 robots is drawn through the tracks of 50 of them
 (evenly spaced ids, the same at every seed) over a density image of every
@@ -50,7 +53,7 @@ error, 2 a missing or malformed RUN_DIR."""
 
 
 def detect(run_dir: str) -> list[str]:
-    """What ``run_dir`` holds: ["run"], ["mc"] or both, ["comparison"] or ["sweep"]; raises RunDirError otherwise."""
+    """What ``run_dir`` holds: ["run"], ["mc"] or both, ["comparison"], ["sweep"] or ["tune"]; raises RunDirError otherwise."""
     if not os.path.exists(run_dir):
         raise RunDirError(f"{run_dir}: no such directory")
     if not os.path.isdir(run_dir):
@@ -59,6 +62,8 @@ def detect(run_dir: str) -> list[str]:
         return ["comparison"]
     if os.path.isfile(os.path.join(run_dir, SWEEP_CSV)) and os.path.isfile(os.path.join(run_dir, SWEEP_JSON)):
         return ["sweep"]
+    if os.path.isfile(os.path.join(run_dir, TUNE_JSON)) and os.path.isfile(os.path.join(run_dir, TRIALS_CSV)):
+        return ["tune"]
     has = {name: os.path.isfile(os.path.join(run_dir, name)) for name in (TRAJECTORY, SUMMARY, MC_SUMMARY)}
     h5 = os.path.isfile(os.path.join(run_dir, TRAJECTORY_H5))
     has[TRAJECTORY] = has[TRAJECTORY] or h5
@@ -171,6 +176,10 @@ def main(argv: list[str] | None = None) -> int:
             from flocksim_plot import sweep
 
             written += sweep.plot(run_dir, out_dir)
+        if "tune" in kinds:
+            from flocksim_plot import tune
+
+            written += tune.plot(run_dir, out_dir)
     except RunDirError as e:
         _error(str(e))
         return EXIT_BAD_INPUT

@@ -34,6 +34,7 @@
 
 #include "flocksim/output.hpp"
 #include "flocksim/run_codec.hpp"
+#include "flocksim/tune.hpp"
 
 namespace flocksim::mpi {
 
@@ -107,6 +108,7 @@ void send(const std::string& bytes, int dest, int tag) {
 
 struct Job {
   std::string scenario_text, scenario_path;
+  std::string method;  ///< `tune --method`: put on the world as compare does (tune_scenario); empty: as written
   std::vector<std::vector<ScenarioOverride>> cells;  ///< the overrides of each cell
   std::uint64_t runs = 1;                            ///< per cell
   std::uint64_t seed = 1;
@@ -118,6 +120,7 @@ struct Job {
     std::string out;
     put_string(out, scenario_text);
     put_string(out, scenario_path);
+    put_string(out, method);
     put(out, runs);
     put(out, seed);
     put(out, threads);
@@ -136,6 +139,7 @@ struct Job {
     Job job;
     job.scenario_text = rd.get_string();
     job.scenario_path = rd.get_string();
+    job.method = rd.get_string();
     job.runs = rd.get<std::uint64_t>();
     job.seed = rd.get<std::uint64_t>();
     job.threads = rd.get<int>();
@@ -184,7 +188,7 @@ class ChunkRunner {
     scenarios_.erase(scenarios_.begin(), scenarios_.lower_bound(first));
     for (std::size_t c = first; c <= last; ++c)
       if (!scenarios_.count(c))
-        scenarios_.emplace(c, load_scenario_text(job_.scenario_text, job_.scenario_path, job_.cells.at(c)));
+        scenarios_.emplace(c, tune_scenario(job_.scenario_text, job_.scenario_path, job_.method, job_.cells.at(c)));
 
     std::vector<RunSummary> out(end - begin);
     std::atomic<std::uint64_t> next{begin};
@@ -576,6 +580,28 @@ McSummary run_batch(const std::string& scenario_text, const std::string& scenari
       });
   report(stats, out_dir);
   return mc;
+}
+
+void run_cells(const std::string& scenario_text, const std::string& scenario_path, const std::string& method,
+               const std::vector<std::vector<ScenarioOverride>>& cells, int runs, std::uint64_t seed, int threads,
+               const std::string& out_dir, const std::function<void(std::size_t, McSummary&&)>& done) {
+  if (cells.empty()) return;
+  Job job;
+  job.scenario_text = scenario_text;
+  job.scenario_path = scenario_path;
+  job.method = method;
+  job.runs = static_cast<std::uint64_t>(std::max(1, runs));
+  job.seed = seed;
+  job.threads = threads;
+  job.cells = cells;
+  const JobStats stats = execute(
+      job,
+      [&](std::size_t cell, std::vector<RunSummary>&& per_run, double wall_s) {
+        std::string name = per_run.front().scenario;
+        done(cell, summarise_batch(std::move(name), seed, resolve_threads(threads), std::move(per_run), wall_s));
+      },
+      {});
+  report(stats, out_dir);
 }
 
 }  // namespace flocksim::mpi

@@ -1,4 +1,4 @@
-// flocksim-mpi: `flocksim sweep` and `flocksim mc` over the ranks of an MPI job
+// flocksim-mpi: `flocksim sweep`, `mc` and `tune` over the ranks of an MPI job
 // (docs/cluster.md). Rank 0 plans the work exactly as the local commands do
 // (plan_sweep), hands out chunks of runs on request, computes chunks itself
 // on its own threads meanwhile, and assembles and writes every file
@@ -50,5 +50,12 @@ std::vector<SweepCell> run_sweep(const SweepSpec& spec, const SweepOptions& opti
 McSummary run_batch(const std::string& scenario_text, const std::string& scenario_path,
                     const std::vector<ScenarioOverride>& overrides, int runs, std::uint64_t seed, int threads,
                     const std::string& out_dir, const std::function<void(int, int)>& progress = {});
+
+/// `flocksim tune`'s batches over the MPI job (rank 0 only): the Monte-Carlo
+/// batch of each cell (tune_scenario of `method` with the cell's overrides),
+/// as local_tune_evaluator computes it; `done(cell, batch)` as each is in.
+void run_cells(const std::string& scenario_text, const std::string& scenario_path, const std::string& method,
+               const std::vector<std::vector<ScenarioOverride>>& cells, int runs, std::uint64_t seed, int threads,
+               const std::string& out_dir, const std::function<void(std::size_t, McSummary&&)>& done);
 
 }  // namespace flocksim::mpi
