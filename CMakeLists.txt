@@ -133,11 +133,12 @@ add_library(flocksim::flocksim ALIAS flocksim)
 # `flocksim tune` (docs/tune.md): pagmo2's CMA-ES (Debian: libpagmo-dev). Without
 # it the command says how to get it; everything else is built as before.
 find_package(Pagmo QUIET)
-set(FLOCKSIM_WITH_TUNE ${Pagmo_FOUND})
-if(FLOCKSIM_WITH_TUNE)
+set(FLOCKSIM_WITH_TUNE OFF)
+if(Pagmo_FOUND)
+  set(FLOCKSIM_WITH_TUNE ON)
   target_sources(flocksim PRIVATE src/batch/tune.cpp)
   target_link_libraries(flocksim PRIVATE Pagmo::pagmo)
-  target_compile_definitions(flocksim PUBLIC FLOCKSIM_WITH_TUNE)
+  set_source_files_properties(src/batch/tune_spec.cpp PROPERTIES COMPILE_DEFINITIONS FLOCKSIM_WITH_TUNE)
 endif()
 
 # One line per method: its folder src/methods/<name>/ holds all of it, and

@@ -42,6 +42,13 @@ else()
   _part(python FALSE "no pybind11 found (Debian: apt-get install pybind11-dev), so no module, pytest suite or examples")
 endif()
 
+# `flocksim tune` (pagmo2's CMA-ES) and test_tune's end-to-end tests.
+if(FLOCKSIM_WITH_TUNE)
+  _part(tune TRUE "flocksim tune with pagmo2 ${Pagmo_VERSION} (CMA-ES, docs/tune.md)")
+else()
+  _part(tune FALSE "no pagmo2 found (Debian: apt-get install libpagmo-dev), so `flocksim tune` only says so and test_tune skips")
+endif()
+
 # HDF5 is not optional (trajectory.h5): find_package(HDF5 REQUIRED) above.
 _part(hdf5 TRUE "required: trajectory.h5 through the HDF5 C API (HDF5 ${HDF5_VERSION})")
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Fails when a build leaves out a part CI must test (scripts/test.sh runs it in
 # CI mode, CI=true): MPI (test_mpi), the Python module (pytest, examples, the
-# install test's Python part), the browser tests, and the viewer bundle.
+# install test's Python part), the browser tests, tune (pagmo2) and the viewer bundle.
 # Reads BUILD_DIR/flocksim_parts.txt, the configure summary
 # (cmake/configure_summary.cmake). Usage: check_parts.sh BUILD_DIR
 set -euo pipefail
@@ -15,7 +15,7 @@ if [ ! -f "$root/viewer/dist/viewer.js" ]; then
   echo "check_parts.sh: CI must test the viewer, but viewer/dist/viewer.js was not built" >&2
   missing=1
 fi
-for part in mpi python browser; do
+for part in mpi python browser tune; do
   line=$(grep "^$part " "$parts" || true)
   if [ "$(echo "$line" | cut -d' ' -f2)" != yes ]; then
     echo "check_parts.sh: CI must test '$part', which $build leaves out: ${line#"$part no "}" >&2

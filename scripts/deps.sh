@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs the Debian packages flocksim needs, only those that are missing.
+# Installs the Debian packages flocksim needs, only those that are missing
+# (libpagmo-dev: pagmo2's CMA-ES for `flocksim tune`, docs/tune.md).
 # `deps.sh --test` adds what the test suite needs on top (Chromium for the
 # viewer's browser tests; clang 14 and its libFuzzer/sanitizer runtimes for
 # scripts/fuzz.sh; Open MPI for flocksim-mpi and its tests, docs/cluster.md;
@@ -14,6 +15,7 @@ packages=(
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libspectra-dev libhdf5-dev
+  libpagmo-dev
   python3-matplotlib python3-numpy python3-scipy python3-yaml python3-h5py python3-pandas
   pybind11-dev python3-dev
 )

@@ -1,7 +1,7 @@
 // flocksim-mpi under mpirun (label `mpi`; registered only when MPI was found):
 // sweep and mc over 1, 2 and 3 ranks give the threaded command's files exactly
 // (timing fields aside), and a sweep whose rank is killed fails without a table
-// and resumes to the same table.
+// and resumes to the same table; tune over 2 ranks gives the threaded trials, and resumes likewise.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -176,6 +176,44 @@ TEST(MpiSweep, BadInputIsExitTwoBeforeAnyRankWorks) {
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("--param swarm.count: expected an integer, got 'abc'"));
   EXPECT_FALSE(fs::exists(out));
+}
+
+// `flocksim-mpi tune`: each generation's batches spread over the ranks; the
+// trials are the threaded tune's, and a tune whose rank dies resumes to them.
+std::string tune_args(const fs::path& out, int threads) {
+  return "tune " + test_util::source_path("scenarios/baselines/compare/open_migration.yaml") +
+         " --method vasarhelyi --set mission.goal=[60,0,0] --param vasarhelyi.p_rep=0.005:2:log"
+         " --param vasarhelyi.r0_rep=0.5:6 --budget 12 --runs 3 --seed 5 --holdout 2 --threads " +
+         std::to_string(threads) + " --out " + out.string();
+}
+
+TEST(MpiTune, TwoRanksGiveTheThreadedTuneAndALostRankResumesToIt) {
+  const fs::path ref = test_util::fresh_dir("mpi_tune_ref");
+  const auto local = run_cli(tune_args(ref, 2));
+  if (local.exit_code == 2 && local.output.find("without pagmo2") != std::string::npos)
+    GTEST_SKIP() << "built without pagmo2 (libpagmo-dev)";
+  ASSERT_EQ(local.exit_code, 0) << local.output;
+  const std::string trials = read_file((ref / "trials.csv").string());
+  const auto best = [](const fs::path& dir) {
+    const std::string text = read_file((dir / "best.yaml").string());
+    return text.substr(text.find("compare:"));  // the comment lines above name the command
+  };
+
+  const fs::path out = test_util::fresh_dir("mpi_tune_2");
+  const auto r = run_mpi(2, tune_args(out, 1));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(read_file((out / "trials.csv").string()), trials);
+  EXPECT_EQ(best(out), best(ref));
+  EXPECT_TRUE(fs::exists(out / "mpi_ranks.json"));
+
+  const fs::path lost = test_util::fresh_dir("mpi_tune_lost");
+  const auto killed = run_mpi(2, tune_args(lost, 1), "FLOCKSIM_MPI_TEST_DIE_AFTER=2");
+  EXPECT_NE(killed.exit_code, 0) << killed.output;
+  EXPECT_FALSE(fs::exists(lost / "best.yaml"));
+  const auto resumed = run_mpi(2, tune_args(lost, 1));
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_EQ(read_file((lost / "trials.csv").string()), trials);
+  EXPECT_EQ(best(lost), best(ref));
 }
 
 }  // namespace
