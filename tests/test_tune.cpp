@@ -116,6 +116,11 @@ TEST(TuneCli, TheSameCommandGivesTheSameTrialsAtAnyThreadCount) {
   const auto j = nlohmann::json::parse(read_file((a / "tune.json").string()));
   EXPECT_EQ(j["trials"], 12);
   EXPECT_EQ(j["optimiser"]["algorithm"], "cmaes");
+  // The convergence figure (flocksim plot dispatches on tune.json + trials.csv).
+  const auto plot = run_cli("plot " + a.string());
+  ASSERT_EQ(plot.exit_code, 0) << plot.output;
+  EXPECT_TRUE(fs::exists(a / "figures" / "tune_convergence.png"));
+  EXPECT_TRUE(fs::exists(a / "figures" / "tune_params.svg"));
   // A second run of the same command in the same DIR computes nothing and writes the same.
   const auto again = run_cli(tune_args(kParams, a, 2));
   ASSERT_EQ(again.exit_code, 0) << again.output;

@@ -914,8 +914,8 @@ int main(int argc, char** argv) {
       "Exit codes: 0 done, 1 an internal or I/O error, 2 bad input or a DIR holding another tune.");
 
   auto* plot = app.add_subcommand(
-      "plot", "Write the figures of a run, Monte-Carlo, sweep or comparison directory into RUN_DIR/figures/ (PNG and SVG)");
-  plot->add_option("run_dir", plot_dir, "Directory written by `flocksim run`, `mc`, `sweep` or `compare`")->required();
+      "plot", "Write the figures of a run, Monte-Carlo, sweep, comparison or tune directory into RUN_DIR/figures/ (PNG and SVG)");
+  plot->add_option("run_dir", plot_dir, "Directory written by `flocksim run`, `mc`, `sweep`, `compare` or `tune`")->required();
   std::string plot_kinds;  // each method's plot kinds, from the registry (model.json carries them per run)
   for (const auto& m : method_registry()) {
     std::string kinds;
@@ -930,6 +930,7 @@ int main(int argc, char** argv) {
       "  Monte-Carlo dir (mc_summary.json): mc_time_to_goal, mc_success, mc_clearance, mc_distributions\n"
       "  sweep dir (sweep.csv, sweep.json): sweep_success, sweep_metrics (heat maps for two --param)\n"
       "  comparison dir (comparison.json): comparison, as RUN_DIR/comparison.png and .svg\n"
+      "  tune dir (tune.json, trials.csv): tune_convergence, tune_params\n"
       "Obstacles and the goal come from RUN_DIR/model.json (written by `run`).\n"
       "Runs {} -m flocksim_plot RUN_DIR (env FLOCKSIM_PYTHON overrides the interpreter); needs\n"
       "matplotlib, numpy and PyYAML: apt-get install {}\n"
