@@ -43,7 +43,7 @@ EXCLUDED = {
         "needs the Debian package installed; tests/install/deb_test.sh runs it (root, CI only)",
 }
 
-SUBCOMMANDS_NEEDING_ARGS = {"run", "mc", "compare", "sweep", "plot", "view", "validate"}
+SUBCOMMANDS_NEEDING_ARGS = {"run", "mc", "compare", "sweep", "tune", "plot", "view", "validate"}
 
 
 def norm(cmd):

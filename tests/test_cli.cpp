@@ -45,7 +45,7 @@ TEST(Cli, HelpOnEverySubcommand) {
   std::vector<std::string> subs;
   for (auto it = std::sregex_iterator(main_cpp.begin(), main_cpp.end(), defined); it != std::sregex_iterator(); ++it)
     subs.push_back((*it)[1]);
-  for (const char* known : {"run", "mc", "compare", "sweep", "plot", "view", "validate", "list", "docs-tables"})
+  for (const char* known : {"run", "mc", "compare", "sweep", "tune", "plot", "view", "validate", "list", "docs-tables"})
     EXPECT_NE(std::find(subs.begin(), subs.end(), known), subs.end()) << known << " not found in main.cpp";
   subs.insert(subs.begin(), "");
   for (const std::string& sub : subs) {

@@ -67,11 +67,11 @@ std::string default_objective(bool has_goal);
 
 /// Computes the Monte-Carlo batches of `cells` (the overrides of each: spec
 /// overrides then the trial's), `runs` runs seeded batch_run_seed(seed, i), and
-/// calls `done(i, batch)` as each finishes (in any order, on the caller's thread).
+/// calls `done(i, batch)` as each finishes (in any order, one call at a time).
 using TuneEvaluator = std::function<void(const std::vector<std::vector<ScenarioOverride>>& cells, int runs,
                                          std::uint64_t seed, const std::function<void(std::size_t, McSummary&&)>& done)>;
 
-/// The evaluator of one machine: the cells in order, each batch on `threads` threads.
+/// The evaluator of one machine: the runs of all the cells on one pool of `threads` threads.
 TuneEvaluator local_tune_evaluator(const TuneSpec& spec, int threads);
 
 /// One trial: a point the optimiser asked for and its batch's figures.

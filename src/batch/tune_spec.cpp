@@ -2,8 +2,14 @@
 // scenario a trial runs (also what flocksim-mpi's ranks load) and the local evaluator.
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <exception>
+#include <mutex>
+#include <thread>
 
 #include "flocksim/compare.hpp"
 #include "flocksim/tune.hpp"
@@ -87,13 +93,53 @@ std::string default_objective(bool has_goal) {
 }
 
 TuneEvaluator local_tune_evaluator(const TuneSpec& spec, int threads) {
+  // The runs of every cell of a generation share one pool (a generation is λ
+  // cells of few runs each, fewer than the threads a batch alone could use);
+  // each batch is summarised from its runs in order, as run_batch does, so the
+  // figures do not depend on the thread count.
   return [text = spec.scenario_text, path = spec.scenario_path, method = spec.method, threads](
              const std::vector<std::vector<ScenarioOverride>>& cells, int runs, std::uint64_t seed,
              const std::function<void(std::size_t, McSummary&&)>& done) {
-    for (std::size_t i = 0; i < cells.size(); ++i) {
-      const Scenario s = tune_scenario(text, path, method, cells[i]);
-      done(i, run_batch(s, runs, seed, std::max(1, threads)));
-    }
+    std::vector<Scenario> scenarios;
+    for (const auto& overrides : cells) scenarios.push_back(tune_scenario(text, path, method, overrides));
+    const std::size_t n = std::max(1, runs), total = cells.size() * n;
+    std::vector<std::vector<RunSummary>> per_run(cells.size(), std::vector<RunSummary>(n));
+    std::vector<std::size_t> missing(cells.size(), n);
+    std::vector<std::chrono::steady_clock::time_point> started(cells.size());
+    std::atomic<std::size_t> next{0};
+    std::mutex mutex;
+    std::exception_ptr failure;
+    const auto worker = [&] {
+      for (std::size_t g = next++; g < total; g = next++) {
+        const std::size_t cell = g / n, run = g % n;
+        try {
+          if (run == 0) {
+            std::lock_guard lock(mutex);
+            started[cell] = std::chrono::steady_clock::now();
+          }
+          RunSummary r = run_once(scenarios[cell], batch_run_seed(seed, static_cast<int>(run)));
+          std::lock_guard lock(mutex);
+          per_run[cell][run] = std::move(r);
+          // A finished batch is handed over at once (under the lock: one at a
+          // time), so an interrupted generation keeps the batches it finished.
+          if (--missing[cell] == 0) {
+            const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - started[cell]).count();
+            std::string name = per_run[cell].front().scenario;
+            done(cell, summarise_batch(std::move(name), seed, std::clamp(threads, 1, runs), std::move(per_run[cell]), wall));
+          }
+        } catch (...) {
+          std::lock_guard lock(mutex);
+          if (!failure) failure = std::current_exception();
+          next = total;
+        }
+      }
+    };
+    const int pool_size = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(std::max(1, threads)), total));
+    std::vector<std::thread> pool;
+    for (int t = 1; t < pool_size; ++t) pool.emplace_back(worker);
+    worker();
+    for (auto& t : pool) t.join();
+    if (failure) std::rethrow_exception(failure);
   };
 }
 
