@@ -164,6 +164,16 @@ TEST(TuneCli, ATinyBudgetImprovesADeliberatelyBadStartOnHeldOutSeedsToo) {
   EXPECT_LT(j["best"]["figures"]["robot_contacts_mean"].get<double>(),
             j["start"]["figures"]["robot_contacts_mean"].get<double>());
   EXPECT_THAT(r.output, HasSubstr("best, held out"));
+  // best_set.txt is the best trial: `compare --methods vasarhelyi` with it, on the same seeds, gives its batch.
+  const fs::path cmp = test_util::fresh_dir("tune_improve_compare");
+  const auto c = run_cli("compare " + kWorld + " --methods vasarhelyi --runs 3 --seed 5 --no-plot --threads 2 " +
+                         read_file((out / "best_set.txt").string()).substr(0, read_file((out / "best_set.txt").string()).size() - 1) +
+                         " --out " + cmp.string());
+  ASSERT_EQ(c.exit_code, 0) << c.output;
+  const auto row = nlohmann::json::parse(read_file((cmp / "comparison.json").string()))["rows"][0];
+  EXPECT_EQ(row["robot_contacts_mean"], j["best"]["figures"]["robot_contacts_mean"]);
+  EXPECT_EQ(row["success_rate"], j["best"]["figures"]["success_rate"]);
+  EXPECT_NEAR(row["time_to_goal_mean_s"].get<double>(), j["best"]["figures"]["ttg_mean"].get<double>(), 1e-9);
 }
 
 TEST(TuneCli, BadInputExitsTwoAndWritesNothing) {
