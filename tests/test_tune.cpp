@@ -176,6 +176,18 @@ TEST(TuneCli, ATinyBudgetImprovesADeliberatelyBadStartOnHeldOutSeedsToo) {
   EXPECT_NEAR(row["time_to_goal_mean_s"].get<double>(), j["best"]["figures"]["ttg_mean"].get<double>(), 1e-9);
 }
 
+TEST(TuneCli, TheStartPointIsTheScenariosValueOfAMethodOrEngineKey) {
+  REQUIRE_TUNE();
+  const fs::path out = test_util::fresh_dir("tune_start");
+  // The world's compare entry gives Vásárhelyi swarm.max_speed 3.5; --set gives p_rep 0.2.
+  const auto r = run_cli(tune_args("--set vasarhelyi.p_rep=0.2 --param swarm.max_speed=1:5 --param vasarhelyi.p_rep=0.01:1:log "
+                                   "--budget 1", out, 1));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("start  (trial 0)  swarm.max_speed=3.5 vasarhelyi.p_rep=0.2"));
+  const std::string trials = read_file((out / "trials.csv").string());
+  EXPECT_THAT(trials, HasSubstr("\n0,0,3.5,0.2,"));
+}
+
 TEST(TuneCli, BadInputExitsTwoAndWritesNothing) {
   REQUIRE_TUNE();
   struct Case {

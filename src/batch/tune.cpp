@@ -127,6 +127,19 @@ std::optional<double> check_key(const TuneParam& p, const Scenario& base) {
       throw TuneError(fmt::format("--param {}: a {}, not a number (only numeric keys can be tuned)", p.key_path, e->type));
     doc = e->doc;
     integer = e->type == "integer";
+    // The engine keys whose value the resolved model holds once for every
+    // follower (the leader may have its own); others start mid-range.
+    const Model& m = base.model;
+    const auto follower = std::find_if(m.robots.begin(), m.robots.end(), [](const RobotSpec& r) { return !r.leader; });
+    if (p.key_path == "time.dt") start = m.dt;
+    else if (p.key_path == "swarm.process_noise_sigma") start = m.process_noise_sigma;
+    else if (follower != m.robots.end()) {
+      if (p.key_path == "swarm.max_speed") start = follower->max_speed;
+      else if (p.key_path == "swarm.body_radius") start = follower->body_radius;
+      else if (p.key_path == "swarm.comm_range") start = follower->comm_range;
+      else if (p.key_path == "swarm.max_acceleration" && std::isfinite(follower->max_acceleration))
+        start = follower->max_acceleration;
+    }
   } else {
     throw TuneError(fmt::format("--param {}: not a declared numeric key of the scenario (flocksim list --params "
                                 "shows a method's keys and the engine sections')",
