@@ -90,6 +90,7 @@ add_library(flocksim
   src/world/shapes/cylinder.cpp
   src/core/spatial_grid.cpp
   src/sensing/sensing.cpp
+  src/sensing/light.cpp
   src/sensing/medium.cpp
   src/world/simulation.cpp
   src/world/point_kinematics.cpp

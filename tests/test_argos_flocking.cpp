@@ -1,6 +1,7 @@
 // ARGoS foot-bot flocking (docs/baseline-models.md §C.5): the Lennard-Jones magnitude, the
 // hysteretic turning rule, the controller's frames, and the engine options the
-// workload needs (occluding camera, solid-disc robots, square deployment).
+// workload needs (a light sensor that bodies block, solid-disc robots, a square
+// deployment without overlaps).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -109,24 +110,74 @@ TEST(ArgosController, BlobsAreReadInTheRobotFrame) {
   obs.neighbours[0].distance = 1.4;
   d = c.decide(obs);
   EXPECT_DOUBLE_EQ(d.command.forward_speed, 0.0);
-  std::vector<double> status(2);
+  std::vector<double> status(3);
   c.status(status);
   EXPECT_EQ(status[1], 0.0);
+  EXPECT_EQ(status[2], 0.0);  // no light reading
 }
 
 TEST(ArgosController, LightBehindTurnsHardOnTheSpot) {
   ArgosFlockingParams p;
-  p.light_position = {-5.0, 0.0};
   ArgosFlockingController c(p, footbot());
   Observation obs;
-  obs.position = Vec3(0, 0.001, 0);  // the light slightly to the right of straight behind: turn right
   obs.heading = 0.0;
+  obs.light = Vec3(-5.0, -0.001, 0.5);  // the light slightly to the right of straight behind: turn right
   const Decision d = c.decide(obs);
   EXPECT_EQ(c.turning(), TurningMechanism::HardTurn);
   EXPECT_NEAR(d.command.forward_speed, 0.0, 1e-12);
   EXPECT_NEAR(d.command.turn_rate, -2.0 * 0.1 / 0.14, 1e-12);  // ω = (r − l)/L with wheels ±max_speed
-  // The light vector has length 0.25·max_speed.
+  // The light vector has length 0.25·max_speed, whatever the distance.
   EXPECT_NEAR(c.light_vector(obs).norm(), 0.025, 1e-12);
+  std::vector<double> status(3);
+  c.status(status);
+  EXPECT_EQ(status[2], 1.0);
+}
+
+TEST(ArgosController, NoLightReadingMeansNoLightVector) {
+  // ARGoS's VectorToLight: all ring readings zero leave the vector zero, so a robot
+  // that does not see the light only flocks; alone, it stands still.
+  ArgosFlockingController c(ArgosFlockingParams{}, footbot());
+  Observation obs;
+  obs.heading = 0.3;
+  EXPECT_EQ(c.light_vector(obs), Eigen::Vector2d::Zero());
+  const Decision d = c.decide(obs);
+  EXPECT_EQ(d.command.forward_speed, 0.0);
+  EXPECT_EQ(d.command.turn_rate, 0.0);
+}
+
+TEST(ArgosLightSensor, RangeAndBodiesOnTheRay) {
+  // The light 0.5 m up, 6 m along +x from robot 0; the foot-bot is 0.1469 m tall, so the
+  // ray is below a body's top for the first 0.1469/0.5 = 29.4 % of the way (1.76 m).
+  const Vec3 light(6.0, 0.0, 0.5);
+  const double h = 0.146899733, r = 0.085;
+  std::vector<Vec3> pos{{0, 0, 0}, {1.0, 0.05, 0}, {3.0, 0, 0}, {0, 3, 0}, {-2.0, 0, 0}};
+  std::vector<double> radii(pos.size(), r);
+  SpatialGrid grid;
+  std::vector<int> scratch;
+  grid.build(pos, 1.35);
+  // Robot 1 stands on the low part of robot 0's ray (0.05 m off the axis < r): hidden.
+  EXPECT_FALSE(sense_light(0, light, 7.5, pos, grid, scratch, &radii, r, h));
+  // Without occlusion, or with robot 1 moved 0.1 m off the axis (> r), it is read:
+  // the light's position relative to the ground point.
+  const auto seen = sense_light(0, light, 7.5, pos, grid, scratch, nullptr, r, h);
+  ASSERT_TRUE(seen);
+  EXPECT_EQ(*seen, Vec3(6.0, 0.0, 0.5));
+  pos[1] = Vec3(1.0, 0.1, 0);
+  grid.build(pos, 1.35);
+  EXPECT_TRUE(sense_light(0, light, 7.5, pos, grid, scratch, &radii, r, h));
+  // Robot 2 stands on the ray where it is already 0.25 m up, above its top: not hidden;
+  // robot 4 stands behind robot 0: not on the ray.
+  EXPECT_TRUE(sense_light(0, light, 7.5, pos, grid, scratch, &radii, r, h));
+  // Robot 3 sees the light at √(36 + 9 + 0.25) = 6.73 m; robot 4 at √(64 + 0.25) = 8.02 m > 7.5: nothing.
+  EXPECT_TRUE(sense_light(3, light, 7.5, pos, grid, scratch, &radii, r, h));
+  EXPECT_FALSE(sense_light(4, light, 7.5, pos, grid, scratch, &radii, r, h));
+  EXPECT_TRUE(sense_light(4, light, 8.1, pos, grid, scratch, &radii, r, h));
+  // The geometry itself: the entry point's height decides; a ray from inside a disc
+  // (overlapping bodies) does not enter it, as ARGoS's 2D segment query.
+  EXPECT_TRUE(light_ray_blocked(Vec3(0, 0, 0), light, Vec3(1.76, 0, 0), r, h));   // enters at 1.675 m: z 0.140
+  EXPECT_FALSE(light_ray_blocked(Vec3(0, 0, 0), light, Vec3(1.85, 0, 0), r, h));  // enters at 1.765 m: z 0.147
+  EXPECT_FALSE(light_ray_blocked(Vec3(0, 0, 0), light, Vec3(0.05, 0, 0), r, h));
+  EXPECT_FALSE(light_ray_blocked(Vec3(0, 0, 0), light, Vec3(7.0, 0, 0), r, h));   // beyond the light
 }
 
 TEST(ArgosOcclusion, ARobotBehindAnotherIsNotSeen) {
@@ -157,7 +208,7 @@ std::string head_on(const char* collisions) {
 name: head-on
 controller: argos_flocking
 time: {dt: 0.1, max_steps: 100}
-world: {robot_collisions: )") + collisions + R"(}
+world: {robot_collisions: )") + collisions + R"(, light: [0, 0, 0.5]}
 swarm:
   count: 2
   deployment:
@@ -166,7 +217,6 @@ swarm:
 argos_flocking:
   gain: 1.0e-12
   light_factor: 1.0
-  light_position: [0, 0]
 )";
 }
 
@@ -194,19 +244,33 @@ TEST(ArgosScenario, DefaultsAndOptions) {
   EXPECT_TRUE(m.resolve_robot_collisions);
   EXPECT_DOUBLE_EQ(m.dt, 0.1);
   ASSERT_EQ(m.robots.size(), 100u);
-  EXPECT_TRUE(m.robots[0].occluded_by_robots);
+  // ARGoS's workload: the camera sees through bodies, the light sensor does not.
+  EXPECT_FALSE(m.robots[0].occluded_by_robots);
+  EXPECT_TRUE(m.robots[0].light_occluded_by_robots);
+  EXPECT_DOUBLE_EQ(m.robots[0].light_range, 7.5);
+  EXPECT_DOUBLE_EQ(m.robots[0].body_height, 0.146899733);
+  EXPECT_FALSE(m.robots[0].localised);
+  const double side = std::sqrt(10.0);
+  ASSERT_TRUE(m.light);
+  EXPECT_NEAR((*m.light - Vec3(side + 3.9, -1.3, 0.5)).norm(), 0.0, 1e-12);
+  EXPECT_TRUE(m.deployment.no_overlap);
   EXPECT_DOUBLE_EQ(m.robots[0].wheel_base, 0.14);
   EXPECT_DOUBLE_EQ(m.robots[0].body_radius, 0.085);
   EXPECT_DOUBLE_EQ(m.robots[0].max_speed, 0.1);
   EXPECT_GE(m.robots[0].sensing_range, 1.35);
-  // The square deployment: inside the square, in the plane, reproducible; headings random in [−π, π).
+  // The square deployment [0, L]²: inside it, in the plane, no two bodies overlapping,
+  // reproducible; headings random in [−π, π).
   Simulation a(m, 7), b(m, 7), c(m, 8);
-  const double h = 0.5 * m.deployment.square_side;
-  for (const Vec3& p : a.positions()) {
-    EXPECT_LE(std::abs(p.x()), h + 0.2);  // the first contact resolution may push a robot out a little
-    EXPECT_LE(std::abs(p.y()), h + 0.2);
+  for (std::size_t i = 0; i < a.positions().size(); ++i) {
+    const Vec3& p = a.positions()[i];
+    EXPECT_GE(p.x(), 0.0);
+    EXPECT_LE(p.x(), side);
+    EXPECT_GE(p.y(), 0.0);
+    EXPECT_LE(p.y(), side);
     EXPECT_EQ(p.z(), 0.0);
+    for (std::size_t j = 0; j < i; ++j) EXPECT_GE((p - a.positions()[j]).norm(), 0.17) << i << " " << j;
   }
+  EXPECT_EQ(a.metrics().robot_contacts, 0);
   EXPECT_EQ(a.positions(), b.positions());
   EXPECT_EQ(a.headings(), b.headings());
   EXPECT_NE(a.headings(), c.headings());
@@ -217,12 +281,48 @@ TEST(ArgosScenario, DefaultsAndOptions) {
     spread = std::max(spread, std::abs(t));
   }
   EXPECT_GT(spread, 2.5);
-  // Defaults of the new engine options leave other scenarios as they were.
+  // Defaults of the engine options leave other scenarios as they were.
   const Scenario plain = load_scenario_text(head_on("off"));
   EXPECT_FALSE(plain.model.resolve_robot_collisions);
   EXPECT_FALSE(plain.model.robots[0].occluded_by_robots);
   EXPECT_FALSE(plain.model.deployment.random_headings);
+  EXPECT_FALSE(plain.model.deployment.no_overlap);
   EXPECT_EQ(plain.model.deployment.square_side, 0.0);
+}
+
+TEST(ArgosScenario, TheLightSensorInARun) {
+  // Three foot-bots in a row towards the light, 6 m away and 0.5 m up: the first and
+  // the last see it, the middle one's ray is blocked by the first (0.3 m ahead of it,
+  // where its ray is 0.025 m up); a fourth 8 m away is out of range.
+  const std::string yaml = R"(
+name: light-row
+controller: argos_flocking
+time: {dt: 0.1, max_steps: 1}
+world: {light: [6, 0, 0.5]}
+swarm:
+  count: 4
+  deployment:
+    positions: [[0, 0], [-0.3, 0], [0, 2], [-2, 0]]
+)";
+  const Scenario s = load_scenario_text(yaml);
+  Simulation sim(s.model, 1);
+  sim.begin_step();
+  ASSERT_TRUE(sim.observation(0)->light);
+  EXPECT_EQ(*sim.observation(0)->light, Vec3(6, 0, 0.5));
+  EXPECT_FALSE(sim.observation(1)->light);
+  EXPECT_TRUE(sim.observation(2)->light);
+  EXPECT_FALSE(sim.observation(3)->light);
+  // The controller's status column `light` says which robots read it.
+  sim.end_step();
+  EXPECT_EQ(sim.status(0)[2], 1.0);
+  EXPECT_EQ(sim.status(1)[2], 0.0);
+  // swarm.light_sensor.occlusion: none lets the middle one see through.
+  const std::string open = std::string(yaml).replace(yaml.find("  count: 4"), 10,
+                                                     "  count: 4\n  light_sensor: {occlusion: none}");
+  Simulation see_through(load_scenario_text(open).model, 1);
+  see_through.begin_step();
+  EXPECT_TRUE(see_through.observation(1)->light);
+  EXPECT_FALSE(see_through.observation(3)->light);
 }
 
 TEST(ArgosScenario, BadOptionsAreRejected) {
@@ -230,6 +330,16 @@ TEST(ArgosScenario, BadOptionsAreRejected) {
   std::string bad = head_on("resolve");
   bad.replace(bad.find("count: 2"), 8, "count: 2\n  occlusion: walls");
   EXPECT_THROW(load_scenario_text(bad), ScenarioError);
+  for (const char* option : {"light_sensor: {range: 0}", "light_sensor: {occlusion: walls}", "body_height: -1",
+                             "light_sensor: {radius: 3}"}) {
+    std::string b = head_on("resolve");
+    b.replace(b.find("count: 2"), 8, std::string("count: 2\n  ") + option);
+    EXPECT_THROW(load_scenario_text(b), ScenarioError) << option;
+  }
+  // The old method key is gone: the light is the world's.
+  std::string old = head_on("resolve");
+  old += "  light_position: [0, 0]\n";
+  EXPECT_THROW(load_scenario_text(old), ScenarioError);
 }
 
 }  // namespace

@@ -43,6 +43,10 @@ struct Observation {
   /// docs/baseline-models.md §C.1, §C.4)
   std::vector<Vec3> obstacle_normals;
   std::span<const Message> inbox;            ///< messages delivered this step
+  /// The light sensor's reading: the light's position relative to the robot's ground
+  /// point (light − own position, world-aligned axes), m, when it reads the light
+  /// (Model::light within RobotSpec::light_range, not hidden by a body); else nullopt
+  std::optional<Vec3> light;
 };
 
 /// Motion command for one control period.

@@ -15,6 +15,9 @@ namespace flocksim {
 /// start, the other robots uniform in the cube around it, redrawn until the
 /// neighbour graph (the shortest radio range, line of sight) is connected and no
 /// robot overlaps an obstacle; explicit positions are returned as they are.
+/// With deployment.no_overlap every drawn robot is drawn again, in id order, while its
+/// body overlaps one placed before it (the leader first), up to max_redraws draws each,
+/// and written positions must not overlap.
 /// Throws ScenarioError (errors.hpp) at `swarm.deployment` when max_redraws draws all fail.
 std::vector<Vec3> draw_deployment(const Model& model, std::uint64_t seed);
 

@@ -56,6 +56,16 @@ struct RobotSpec {
   bool occluded_by_robots = false;
   /// Obstacles hide neighbours from neighbour sensing (swarm.line_of_sight; false: SwarmLab's sensing)
   bool line_of_sight = true;
+  /// Height of the body above the ground, m, > 0: a ray to the light passes over a
+  /// body where it is higher than this (swarm.body_height; the foot-bot's 0.1469 m)
+  double body_height = kInfinity;
+  /// The light sensor reads nothing when the light (Model::light) is farther than this
+  /// from the robot's ground point (3D distance), m, > 0 (swarm.light_sensor.range)
+  double light_range = kInfinity;
+  /// The light sensor reads nothing when the ray from the robot's ground point to the
+  /// light enters another robot's body (a disc of body_radius up to body_height) on the
+  /// way (swarm.light_sensor.occlusion: robots; ARGoS's foot-bot light sensor)
+  bool light_occluded_by_robots = false;
 };
 
 /// Loss and delay of one class of radio links.
@@ -137,11 +147,15 @@ struct Deployment {
   double follower_half_width = 5.0;   ///< followers uniform in leader ± this cube, m, > 0
   int max_redraws = 1000;             ///< attempts to find a connected, collision-free draw, >= 1
   std::vector<Vec3> positions;        ///< explicit positions for every robot (overrides drawing) if non-empty
+  /// Drawn positions (square_side, the follower cube, the periodic box) are redrawn robot
+  /// by robot while they overlap an earlier robot's body (swarm.deployment.no_overlap; ARGoS's
+  /// distribute placement), up to max_redraws draws per robot
+  bool no_overlap = false;
   /// Explicit positions each moved by uniform [−j, j) per axis, drawn per run from its own
   /// stream (so every method of a comparison starts alike for a seed), m, >= 0; 0 = as written
   Vec3 position_jitter{0, 0, 0};
-  /// > 0: robots uniform in the square [c ± side/2]² at z = c.z (c = square_center), no
-  /// redraws, bodies may overlap (docs/baseline-models.md §C.5's deployment); 0: the follower cube, m, >= 0
+  /// > 0: robots uniform in the square [c ± side/2]² at z = c.z (c = square_center),
+  /// bodies may overlap unless no_overlap (docs/baseline-models.md §C.5's deployment); 0: the follower cube, m, >= 0
   double square_side = 0.0;
   Vec3 square_center{0, 0, 0};        ///< centre of the deployment square, m
   std::vector<double> headings;       ///< initial headings θ, rad (unicycle, constant-speed and double-integrator robots), empty = all 0
@@ -197,6 +211,9 @@ struct Model {
   AnyParams method_params;             ///< the method's parameter struct (its `<controller>:` section)
   Faults faults;
   MetricsConfig metrics;               ///< the swarm metrics of every run (`metrics:`)
+  /// The one point light (world.light), m; robots' light sensors read its direction
+  /// (Observation::light); none: every light sensor reads nothing
+  std::optional<Vec3> light;
 
   /// Index of the leader robot, or -1.
   int leader_id() const;

@@ -41,6 +41,9 @@ struct MethodNeeds {
   double comm_range = 10.0;     ///< default swarm.comm_range (and sensing range), m
   double wheel_base = 0.28;     ///< default swarm.wheel_base, m (the AmigoBot's)
   double wheel_max_speed = 0.75;  ///< default swarm.wheel_max_speed, m/s (the AmigoBot's)
+  double body_height = kInfinity;  ///< default swarm.body_height, m
+  double light_range = kInfinity;  ///< default swarm.light_sensor.range, m
+  bool light_occlusion = false;    ///< default swarm.light_sensor.occlusion (true: robots)
   std::string information;      ///< one line: who localises, who knows the goal, what is communicated
 };
 

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <numbers>
+#include <optional>
 #include <span>
 #include <utility>
 #include <vector>
@@ -36,6 +37,23 @@ void sense_neighbours_occluded(int i, double range, const std::vector<Vec3>& pos
                                const SpatialGrid& grid, std::vector<int>& scratch, std::vector<NeighbourReading>& out,
                                const std::vector<Vec3>* velocities, const std::vector<double>& radii,
                                double max_radius, bool line_of_sight = true);
+
+/// True if the segment from `from` to `light` (m) enters the vertical cylinder of `radius`
+/// about `centre` (m) that stands from centre.z up to centre.z + `height` (m): the point
+/// where its xy-projection enters the disc lies within the segment and at a z inside
+/// the body. A segment that starts inside the disc does not enter it (ARGoS's 2D ray query).
+bool light_ray_blocked(const Vec3& from, const Vec3& light, const Vec3& centre, double radius, double height);
+
+/// The light sensor of robot i: light − positions[i] (m, world axes) when that is no
+/// farther than `range` (3D, m) and, with `radii` (m, indexed like positions), no
+/// other robot's body (a cylinder of radii[j] and `body_height`, m, on its position)
+/// is entered by the ray from positions[i] to `light` (light_ray_blocked); else
+/// nullopt. `grid` must index `positions`; robots are taken to stand in one
+/// horizontal plane; max_radius is the largest of radii. O(k) for the k robots near
+/// the low part of the ray.
+std::optional<Vec3> sense_light(int i, const Vec3& light, double range, const std::vector<Vec3>& positions,
+                                const SpatialGrid& grid, std::vector<int>& scratch, const std::vector<double>* radii,
+                                double max_radius, double body_height);
 
 /// True if the segment from the origin to `target` passes strictly within `radius` of `centre` (m).
 bool segment_hits_ball(const Vec3& target, const Vec3& centre, double radius);

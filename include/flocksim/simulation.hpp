@@ -140,6 +140,7 @@ class Simulation {
   double grid_cell_ = 1.0;
   std::vector<double> body_radii_;  // per robot, for robots as sonar targets
   double max_body_radius_ = 0.0;
+  double max_body_height_ = 0.0;  // the tallest body, m: the light ray passes over it above this
   std::vector<std::string> status_columns_;
   std::vector<double> status_;  // N × columns
   std::vector<bool> in_contact_;

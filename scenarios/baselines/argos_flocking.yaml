@@ -1,15 +1,17 @@
 name: argos-flocking-100
-description: ARGoS's foot-bot flocking example (docs/baseline-models.md §C.5) with 100 foot-bots at 10 robots/m², light 4.5 m beyond the swarm's edge
+description: ARGoS's foot-bot flocking example (docs/baseline-models.md §C.5) with 100 foot-bots at 10 robots/m² in [0, L]², L = √10 m, the light at (L + 3.9, −1.3, 0.5) m
 controller: argos_flocking
 time: {dt: 0.1, max_steps: 600}
 world:
-  robot_collisions: resolve
+  robot_collisions: resolve  # the physics: solid discs
+  light: [7.062277660168379, -1.3, 0.5]
 swarm:
   count: 100
-  occlusion: robots
+  occlusion: none  # ARGoS's camera rays pass above the bodies
+  body_height: 0.146899733
+  light_sensor: {range: 7.5, occlusion: robots}
   deployment:
     square_side: 3.1622776601683795
-    square_center: [0, 0]
+    square_center: [1.5811388300841898, 1.5811388300841898]
     random_headings: true
-argos_flocking:
-  light_position: [6.08, 0]
+    no_overlap: true

@@ -467,6 +467,8 @@ class Loader {
   SonarRingSpec ring_;
   bool occlusion_ = false;  // swarm.occlusion: robots
   bool line_of_sight_ = true;  // swarm.line_of_sight
+  double body_height_ = kInfinity, light_range_ = kInfinity;  // swarm.body_height, swarm.light_sensor.range, m
+  bool light_occlusion_ = false;  // swarm.light_sensor.occlusion: robots
   double max_acceleration_ = kInfinity;      ///< swarm.max_acceleration, m/s²
   bool planar_motion_ = false;               ///< swarm.planar
 };

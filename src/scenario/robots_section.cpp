@@ -54,6 +54,15 @@ void Loader::load_hardware(const Section& swarm, int count, bool count_ok, const
   line_of_sight_ = choice(swarm, "line_of_sight", "true", {"true", "false"},
                           " (false: obstacles hide no neighbour from neighbour sensing, as in SwarmLab)")
                        .value == "true";
+  Field<double> body_height = number(swarm, "body_height", needs.body_height);
+  check(body_height, body_height.value > 0.0, "must be > 0 (m)");
+  const Section light = open(swarm, "light_sensor", keys_of("swarm.light_sensor"));
+  Field<double> light_range = number(light, "range", needs.light_range);
+  check(light_range, light_range.value > 0.0, "must be > 0 (m)");
+  light_occlusion_ = choice(light, "occlusion", needs.light_occlusion ? "robots" : "none", {"none", "robots"},
+                            " (robots: another robot's body on the ray to world.light, below swarm.body_height, "
+                            "hides the light)")
+                         .value == "robots";
   Field<double> comm_range = number(swarm, "comm_range", needs.comm_range);
   check(comm_range, comm_range.value > 0.0, "must be > 0");
 
@@ -142,6 +151,8 @@ void Loader::load_hardware(const Section& swarm, int count, bool count_ok, const
   wheel_base_ = wheel_base.value;
   wheel_max_speed_ = wheel_max.value;
   comm_range_ = comm_range.value;
+  body_height_ = body_height.value;
+  light_range_ = light_range.value;
   ideal_range_ = ideal_range.value;
   sonar_ring_ = sensor.value == "sonar_ring";
   ring_ = ring;

@@ -172,6 +172,11 @@ void Loader::load(const YAML::Node& root) {
   model.deployment.follower_half_width = half_width.value;
   written_half_width_ = half_width.given;
   model.deployment.max_redraws = static_cast<int>(max_redraws.value);
+  model.deployment.no_overlap =
+      choice(deployment, "no_overlap", "false", {"true", "false"},
+             " (true: a drawn robot is drawn again while its body overlaps one placed before it, up to max_redraws "
+             "draws; written positions must not overlap)")
+          .value == "true";
   if (!model.deployment.positions.empty()) {
     // Explicit positions list the leader last; a separate `leader:` must agree
     // so that no part of the library sees two different leader starts.
@@ -242,6 +247,9 @@ void Loader::load(const YAML::Node& root) {
     r.sonar_ring = ring_;
     r.occluded_by_robots = occlusion_;
     r.line_of_sight = line_of_sight_;
+    r.body_height = body_height_;
+    r.light_range = light_range_;
+    r.light_occluded_by_robots = light_occlusion_;
   }
   if (method->resolve) method->resolve(model, method_keys);
   // The metrics' defaults follow the robots' resolved ranges; the model holds the values used.

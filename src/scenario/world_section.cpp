@@ -183,6 +183,11 @@ void Loader::load_world(const Section& top) {
     add_at(list_path, e.what());
     obstacle_paths_.clear();
   }
+  // The one point light (docs/scenario-format.md "world"): [x, y] on the ground or [x, y, z].
+  if (const Section::Entry* e = world.find("light"); e && !e->value.IsNull()) {
+    Field<Vec3> light = vector(world, "light", Vec3::Zero(), e->value.IsSequence() && e->value.size() == 2);
+    if (light.ok) scenario_.model.light = light.value;
+  }
   // Periodic boundaries (docs/baseline-models.md §C.3): [L_x, L_y] wraps x and y, [L_x, L_y, L_z] all three.
   if (const std::optional<std::vector<double>> sizes = numbers(world, "periodic")) {
     const std::string path = child(world.path, "periodic");

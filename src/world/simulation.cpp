@@ -147,9 +147,11 @@ void Simulation::init(std::vector<Vec3> initial_positions) {
   if (!(grid_cell_ > 0.0) || !std::isfinite(grid_cell_)) grid_cell_ = 1.0;
   body_radii_.clear();
   max_body_radius_ = 0.0;
+  max_body_height_ = 0.0;
   for (const auto& r : model_.robots) {
     body_radii_.push_back(r.body_radius);
     max_body_radius_ = std::max(max_body_radius_, r.body_radius);
+    max_body_height_ = std::max(max_body_height_, r.body_height);
   }
   // A sonar ring that sees robots queries the grid to its range: cells of that size
   // keep a step O(N·k) even with Method A's unlimited radio range (queries are exact,
@@ -213,6 +215,10 @@ void Simulation::sense(int i, Observation& obs) const {
     obs.obstacle_normals.clear();
   }
   obs.inbox = medium_->inbox(i);
+  obs.light = model_.light ? sense_light(i, *model_.light, spec.light_range, positions_, grid_, scratch,
+                                         spec.light_occluded_by_robots ? &body_radii_ : nullptr, max_body_radius_,
+                                         max_body_height_)
+                           : std::nullopt;
 }
 
 bool Simulation::cut(int a, int b) const {

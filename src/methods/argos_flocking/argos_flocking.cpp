@@ -78,16 +78,19 @@ Eigen::Vector2d ArgosFlockingController::flocking_vector(const Observation& obs,
 }
 
 Eigen::Vector2d ArgosFlockingController::light_vector(const Observation& obs) const {
-  // The light sensor: the light's direction in the robot frame, modelled from the
-  // robot's own pose (MethodNeeds::information).
-  if (!obs.position) return Eigen::Vector2d::Zero();
-  const Eigen::Vector2d to = p_.light_position - obs.position->head<2>();
+  // No reading (out of range or hidden) leaves the light vector zero, as ARGoS's
+  // VectorToLight does when every ring reading is 0. ARGoS takes the direction from
+  // the 24-photodiode ring's weighted sum, which departs from the true bearing by
+  // less than 0.02° (docs/baseline-models.md §C.5): the bearing itself is used.
+  if (!obs.light) return Eigen::Vector2d::Zero();
+  const Eigen::Vector2d to = obs.light->head<2>();
   if (!(to.norm() > 0.0)) return Eigen::Vector2d::Zero();
   const double bearing = wrap_angle(std::atan2(to.y(), to.x()) - obs.heading.value_or(0.0));
   return p_.light_factor * max_speed_ * Eigen::Vector2d(std::cos(bearing), std::sin(bearing));
 }
 
 Decision ArgosFlockingController::decide(const Observation& obs) {
+  light_seen_ = obs.light.has_value();
   const Eigen::Vector2d h = light_vector(obs) + flocking_vector(obs, &blobs_);
   turning_ = next_turning(turning_, std::abs(std::atan2(h.y(), h.x())), p_);
   const WheelSpeeds w = wheel_speeds(h, turning_, max_speed_, p_);
@@ -100,6 +103,12 @@ Decision ArgosFlockingController::decide(const Observation& obs) {
 void ArgosFlockingController::status(std::span<double> out) const {
   out[0] = static_cast<double>(turning_);
   out[1] = static_cast<double>(blobs_);
+  out[2] = light_seen_ ? 1.0 : 0.0;
+}
+
+void ArgosFlockingController::observe_initial(const Observation& obs) {
+  light_seen_ = obs.light.has_value();
+  (void)flocking_vector(obs, &blobs_);
 }
 
 }  // namespace flocksim

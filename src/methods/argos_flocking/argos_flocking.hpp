@@ -34,19 +34,21 @@ WheelSpeeds wheel_speeds(const Eigen::Vector2d& h, TurningMechanism state, doubl
 
 /// One foot-bot. It uses only its Observation: the neighbours' relative positions
 /// (the camera's blobs: distance and bearing, rotated into the robot frame by its
-/// heading), its heading, and its own position solely to model the light sensor's
-/// bearing to the one fixed light (so the robot is `localised`).
+/// heading), its heading, and the light sensor's reading (Observation::light: the
+/// light's direction when the light is in range and not hidden by a body).
 class ArgosFlockingController final : public Controller {
  public:
   ArgosFlockingController(const ArgosFlockingParams& params, const RobotSpec& self);
   Decision decide(const Observation& obs) override;
-  /// turning (0 NO_TURN, 1 SOFT_TURN, 2 HARD_TURN), blobs (neighbours used).
+  /// turning (0 NO_TURN, 1 SOFT_TURN, 2 HARD_TURN), blobs (neighbours used), light (1 if the light sensor reads the light).
   void status(std::span<double> out) const override;
+  /// Fills blobs and light for the step-0 log row.
+  void observe_initial(const Observation& obs) override;
 
   /// The flocking vector in the robot frame, m/s (mean of f·unit bearing over blobs
   /// closer than factor·D, clamped to max_speed; zero without blobs).
   Eigen::Vector2d flocking_vector(const Observation& obs, int* used = nullptr) const;
-  /// The light vector in the robot frame, m/s (unit bearing × light_factor·max_speed).
+  /// The light vector in the robot frame, m/s (unit bearing × light_factor·max_speed; zero without a light reading).
   Eigen::Vector2d light_vector(const Observation& obs) const;
   TurningMechanism turning() const { return turning_; }
 
@@ -56,6 +58,7 @@ class ArgosFlockingController final : public Controller {
   double wheel_base_;
   TurningMechanism turning_ = TurningMechanism::NoTurn;  // ARGoS's Init()
   int blobs_ = 0;
+  bool light_seen_ = false;
 };
 
 }  // namespace flocksim

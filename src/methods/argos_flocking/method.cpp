@@ -1,6 +1,6 @@
 // The ARGoS foot-bot flocking workload's registration (docs/baseline-models.md §C.5): what
 // it needs from the engine (foot-bots: differential drive, 10 ticks/s, solid
-// bodies, an occluding omnidirectional camera) and its controller.
+// bodies, an omnidirectional camera, a light sensor that bodies block) and its controller.
 #include <cmath>
 
 #include "flocksim/registry.hpp"
@@ -17,8 +17,8 @@ MethodInfo argos_flocking_method() {
   m.example = "baselines/argos_flocking.yaml";
   m.needs.kinematics = Kinematics::Unicycle;
   m.needs.planar = true;
-  // Only the light sensor needs the pose (MethodNeeds::information).
-  m.needs.localisation = Localisation::All;
+  // The light sensor reads the light's direction (Observation::light): no robot localises.
+  m.needs.localisation = Localisation::None;
   m.needs.line_of_sight = true;
   m.needs.dt = 0.1;  // 10 control ticks per second
   m.needs.max_steps = 600;
@@ -31,12 +31,18 @@ MethodInfo argos_flocking_method() {
   m.needs.process_noise_sigma = 0.0;
   // The camera must see every blob that can enter the flocking vector (1.8·D = 1.35 m).
   m.needs.comm_range = 1.35;
+  // The foot-bot light sensor (ARGoS's footbot_light rot_z_only): zero beyond 2.5 × the
+  // example light's intensity 3.0, and blocked by a body the ray from the floor crosses
+  // below the body's top (the foot-bot is 0.146899733 m tall).
+  m.needs.light_range = 7.5;
+  m.needs.light_occlusion = true;
+  m.needs.body_height = 0.146899733;
   m.needs.information =
-      "no communication; omnidirectional camera: distance and bearing of the robots within swarm.comm_range "
-      "(occluded by bodies with swarm.occlusion: robots); light sensor: bearing to one fixed light "
-      "(argos_flocking.light_position), modelled from own pose (so robots localise; the position is used for nothing else); "
-      "no goal";
-  m.status_columns = {"turning", "blobs"};
+      "no communication, no localisation; omnidirectional camera: distance and bearing of the robots within "
+      "swarm.comm_range (ARGoS's camera rays pass above the bodies: swarm.occlusion none); light sensor: the bearing "
+      "of world.light when it is within swarm.light_sensor.range and no body stands on the ray (zero light vector "
+      "otherwise); no goal";
+  m.status_columns = {"turning", "blobs", "light"};
   m.defaults = [](int) { return AnyParams::of(ArgosFlockingParams{}); };
   m.check = [](const Model& model, const IssueSink& issue) {
     const auto& p = model.params<ArgosFlockingParams>();

@@ -11,7 +11,6 @@ void ArgosFlockingParams::visit(ParamVisitor& v) {
   v.angle_deg({.key = "hard_turn_angle_deg", .unit = "deg", .doc = "|angle of h| above which the robot turns on the spot (HARD_TURN; ARGoS: 90)", .min = 0.0, .max = 180.0}, hard_turn_angle);
   v.angle_deg({.key = "soft_turn_angle_deg", .unit = "deg", .doc = "HARD_TURN ends (to SOFT_TURN) at or below this |angle| (ARGoS: 70)", .min = 0.0, .max = 180.0}, soft_turn_angle);
   v.angle_deg({.key = "no_turn_angle_deg", .unit = "deg", .doc = "SOFT_TURN ends (to NO_TURN) at or below this |angle| (ARGoS: 10)", .min = 0.0, .max = 180.0}, no_turn_angle);
-  v.point2({.key = "light_position", .unit = "m", .doc = "the one fixed light, [x, y] (its bearing is the light sensor's reading)"}, light_position);
 }
 
 }  // namespace flocksim

@@ -19,7 +19,6 @@ struct ArgosFlockingParams {
   double hard_turn_angle = 1.5707963267948966;   ///< into HARD_TURN above this |angle|, rad (90°)
   double soft_turn_angle = 1.2217304763960306;   ///< HARD → SOFT at or below this, rad (70°)
   double no_turn_angle = 0.17453292519943295;    ///< SOFT → NO at or below this, rad (10°)
-  Eigen::Vector2d light_position{5.0, 0.0};      ///< the light, m (xy)
 
   void visit(ParamVisitor& v);
 };
