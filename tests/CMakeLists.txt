@@ -41,6 +41,7 @@ set(FLOCKSIM_TEST_SUITES
   test_compare
   test_run_metrics
   test_swarmlab_peer
+  test_argos_peer
 )
 # Suites whose paper-claim tests (gtest suites named *Claims) are discovered
 # apart, labelled `claims`: Release-only, test.sh's ASan pass skips them. Each
@@ -62,7 +63,10 @@ foreach(suite IN LISTS FLOCKSIM_TEST_SUITES)
   target_compile_options(${suite} PRIVATE ${FLOCKSIM_WARNINGS} $<$<BOOL:${FLOCKSIM_WARNINGS_AS_ERRORS}>:-Werror>)
   # The soak runs 10^6 robot-steps per method: too slow under the sanitizers,
   # whose pass excludes the `soak` label.
-  if(suite STREQUAL "test_soak")
+  if(suite STREQUAL "test_argos_peer")
+    # ARGoS's own recording of its N = 100 run (tests/data/peers/argos/): ~15 s in a Release build.
+    gtest_discover_tests(${suite} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS peers)
+  elseif(suite STREQUAL "test_soak")
     gtest_discover_tests(${suite} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS soak)
   elseif(suite MATCHES "_claims$")
     # A baseline's paper claims, end to end: Release only (the ASan pass skips `claims`).

@@ -150,7 +150,7 @@ TEST(ArgosLightSensor, RangeAndBodiesOnTheRay) {
   // ray is below a body's top for the first 0.1469/0.5 = 29.4 % of the way (1.76 m).
   const Vec3 light(6.0, 0.0, 0.5);
   const double h = 0.146899733, r = 0.085;
-  std::vector<Vec3> pos{{0, 0, 0}, {1.0, 0.05, 0}, {3.0, 0, 0}, {0, 3, 0}, {-2.0, 0, 0}};
+  std::vector<Vec3> pos{{0, 0, 0}, {1.0, 0.05, 0}, {3.0, 0, 0}, {0, 3, 0}, {-2.0, 1.0, 0}};
   std::vector<double> radii(pos.size(), r);
   SpatialGrid grid;
   std::vector<int> scratch;
@@ -165,10 +165,9 @@ TEST(ArgosLightSensor, RangeAndBodiesOnTheRay) {
   pos[1] = Vec3(1.0, 0.1, 0);
   grid.build(pos, 1.35);
   EXPECT_TRUE(sense_light(0, light, 7.5, pos, grid, scratch, &radii, r, h));
-  // Robot 2 stands on the ray where it is already 0.25 m up, above its top: not hidden;
-  // robot 4 stands behind robot 0: not on the ray.
+  // Robot 2 stands on the ray where it is already 0.25 m up, above its top: not hidden.
   EXPECT_TRUE(sense_light(0, light, 7.5, pos, grid, scratch, &radii, r, h));
-  // Robot 3 sees the light at √(36 + 9 + 0.25) = 6.73 m; robot 4 at √(64 + 0.25) = 8.02 m > 7.5: nothing.
+  // Robot 3 sees the light at √(36 + 9 + 0.25) = 6.73 m; robot 4 at √(64 + 1 + 0.25) = 8.08 m > 7.5: nothing.
   EXPECT_TRUE(sense_light(3, light, 7.5, pos, grid, scratch, &radii, r, h));
   EXPECT_FALSE(sense_light(4, light, 7.5, pos, grid, scratch, &radii, r, h));
   EXPECT_TRUE(sense_light(4, light, 8.1, pos, grid, scratch, &radii, r, h));

@@ -36,7 +36,8 @@ TEST(ArgosFlockingClaims, HundredFootBotsFlockTowardsTheLight) {
   Scenario s = load_scenario_file(std::string(FLOCKSIM_SOURCE_DIR) + "/scenarios/baselines/argos_flocking.yaml");
   s.model.max_steps = 800;  // 80 s
   const auto& p = s.model.params<ArgosFlockingParams>();
-  const Vec3 light(p.light_position.x(), p.light_position.y(), 0.0);
+  ASSERT_TRUE(s.model.light);
+  const Vec3 light(s.model.light->x(), s.model.light->y(), 0.0);  // ground distances
   const double link = p.blob_range_factor * p.target_distance;  // 1.35 m
   for (std::uint64_t seed : {1u, 2u}) {
     Simulation sim(s.model, seed);
@@ -51,12 +52,13 @@ TEST(ArgosFlockingClaims, HundredFootBotsFlockTowardsTheLight) {
                                                       " nn0=" + std::to_string(nn0) + " nn1=" + std::to_string(nn1));
     std::printf("seed %llu: light distance %.3f -> %.3f m, mean NN %.3f -> %.3f m, union %.3f\n",
                 static_cast<unsigned long long>(seed), d0, d1, nn0, nn1, u);
-    EXPECT_LT(d1, d0 - 1.0) << "the swarm's centroid moves towards the light";
+    // Only the robots that read the light (20–50 % early on) pull: ARGoS's own flock
+    // closes 0.72 m in 90 s (tests/data/peers/argos/), flocksim's 0.5–0.7 m in 80 s.
+    EXPECT_LT(d1, d0 - 0.3) << "the swarm's centroid moves towards the light";
     EXPECT_EQ(u, 1.0) << "one group at link range 1.8·D";
     // f(r) = 0 at r = D for one pair, but each robot averages over every blob
     // within 1.8·D, whose second ring still attracts: the crowd settles a little
-    // tighter than D (measured 0.59 m at 80 s for both seeds, from 0.15–0.16 m at
-    // deployment). Band: within 30 % of D below, 10 % above.
+    // tighter than D (measured 0.59–0.60 m at 80 s, from 0.22 m at deployment). Band: within 30 % of D below, 10 % above.
     EXPECT_GT(nn1, 0.7 * p.target_distance);
     EXPECT_LT(nn1, 1.1 * p.target_distance);
   }
