@@ -30,6 +30,7 @@ world:
 swarm:
   count: {n}
   occlusion: none  # ARGoS's camera rays pass above the bodies
+  body_radius: 0.085036758  # the foot-bot's
   body_height: 0.146899733
   light_sensor: {{range: 7.5, occlusion: robots}}
   deployment:

@@ -254,7 +254,7 @@ TEST(ArgosScenario, DefaultsAndOptions) {
   EXPECT_NEAR((*m.light - Vec3(side + 3.9, -1.3, 0.5)).norm(), 0.0, 1e-12);
   EXPECT_TRUE(m.deployment.no_overlap);
   EXPECT_DOUBLE_EQ(m.robots[0].wheel_base, 0.14);
-  EXPECT_DOUBLE_EQ(m.robots[0].body_radius, 0.085);
+  EXPECT_DOUBLE_EQ(m.robots[0].body_radius, 0.085036758);
   EXPECT_DOUBLE_EQ(m.robots[0].max_speed, 0.1);
   EXPECT_GE(m.robots[0].sensing_range, 1.35);
   // The square deployment [0, L]²: inside it, in the plane, no two bodies overlapping,
