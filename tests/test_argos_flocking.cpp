@@ -8,6 +8,7 @@
 #include <numbers>
 #include <vector>
 
+#include "flocksim/deployment.hpp"
 #include "flocksim/errors.hpp"
 #include "flocksim/scenario.hpp"
 #include "flocksim/sensing.hpp"
@@ -339,6 +340,83 @@ TEST(ArgosScenario, BadOptionsAreRejected) {
   std::string old = head_on("resolve");
   old += "  light_position: [0, 0]\n";
   EXPECT_THROW(load_scenario_text(old), ScenarioError);
+}
+
+}  // namespace
+}  // namespace flocksim
+
+namespace flocksim {
+namespace {
+
+// swarm.deployment.no_overlap, for every kind of drawn deployment (ARGoS's placement
+// is its first user): no two bodies overlap at the start, the draw is the seed's, and a
+// region too small for the bodies is a clear error.
+double closest_pair(const std::vector<Vec3>& p, const World& world) {
+  double best = kInfinity;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j) best = std::min(best, world.offset(p[i], p[j]).norm());
+  return best;
+}
+
+std::string drawn(const std::string& controller, const std::string& world, const std::string& deployment, int count,
+                  double radius, const std::string& extra = "") {
+  return "name: t\ncontroller: " + controller + "\nworld: {" + world + "}\nswarm:\n  count: " + std::to_string(count) +
+         "\n  body_radius: " + std::to_string(radius) + "\n  deployment: {" + deployment + "}\n" + extra;
+}
+
+TEST(NoOverlapDeployment, EveryDrawnRegionPlacesBodiesApart) {
+  struct Case {
+    std::string controller, world, deployment;
+    int count;
+    double radius;
+    std::string extra;
+  };
+  const std::vector<Case> cases = {
+      // The square (ARGoS), 100 foot-bots at 10 robots/m².
+      {"argos_flocking", "", "square_side: 3.1622776601683795, square_center: [1.58, 1.58]", 100, 0.085, ""},
+      // The periodic box (Vicsek), 200 discs of 0.2 m in 10 × 10 m: bodies across the seam count.
+      {"vicsek", "periodic: [10, 10]", "region: periodic_box", 200, 0.2, ""},
+      // The follower cube about the leader (Method B), redrawn until connected as before.
+      {"leader_flocking", "", "follower_half_width: 3", 30, 0.5, "mission: {goal: [100, 0, 0]}\n"},
+  };
+  for (const Case& c : cases) {
+    const std::string yaml = drawn(c.controller, c.world, c.deployment, c.count, c.radius, c.extra);
+    const double touch = 2.0 * c.radius;
+    Scenario s = load_scenario_text(yaml);
+    const double before = closest_pair(draw_deployment(s.model, 3), s.model.world);
+    Scenario on = load_scenario_text(
+        drawn(c.controller, c.world, c.deployment + ", no_overlap: true", c.count, c.radius, c.extra));
+    ASSERT_TRUE(on.model.deployment.no_overlap);
+    const std::vector<Vec3> a = draw_deployment(on.model, 3);
+    EXPECT_LT(before, touch) << yaml << "  (without the option these draws overlap)";
+    EXPECT_GE(closest_pair(a, on.model.world), touch) << yaml;
+    EXPECT_EQ(a, draw_deployment(on.model, 3)) << "deterministic from the seed";
+    EXPECT_NE(a, draw_deployment(on.model, 4));
+  }
+}
+
+TEST(NoOverlapDeployment, TooSmallARegionIsAClearError) {
+  // 100 foot-bots cannot fit in a 0.5 m square.
+  Scenario s = load_scenario_text(
+      drawn("argos_flocking", "", "square_side: 0.5, no_overlap: true, max_redraws: 50", 100, 0.085));
+  try {
+    (void)draw_deployment(s.model, 1);
+    FAIL() << "expected a ScenarioError";
+  } catch (const ScenarioError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("swarm.deployment.no_overlap"), std::string::npos) << what;
+    EXPECT_NE(what.find("in 50 draws"), std::string::npos) << what;
+  }
+  // Written positions are not redrawn: an overlap among them is an error at its index.
+  const std::string written =
+      "name: t\ncontroller: argos_flocking\nswarm:\n  count: 3\n  deployment:\n    no_overlap: true\n"
+      "    positions: [[0, 0], [1, 0], [1.1, 0]]\n";
+  try {
+    (void)draw_deployment(load_scenario_text(written).model, 1);
+    FAIL() << "expected a ScenarioError";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("swarm.deployment.positions[2]"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
