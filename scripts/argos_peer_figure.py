@@ -60,16 +60,14 @@ def run_metrics(bin_path, seed, overrides, light, work):
     return m
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--bin", default="build/ci/flocksim")
-    ap.add_argument("--seeds", default="1,2,3,4")
-    ap.add_argument("--set", action="append", default=[], help="a scenario override (e.g. the physics)")
-    ap.add_argument("--out", default="docs/figures/argos_peer.png")
-    args = ap.parse_args()
+def curves(bin_path, seeds, overrides):
+    """flocksim's per-seed metric curves (one DataFrame per seed, every 1 s)."""
     light = light_xy(SCENARIO)
     with tempfile.TemporaryDirectory() as work:
-        runs = [run_metrics(args.bin, int(s), args.set, light, work) for s in args.seeds.split(",")]
+        return [run_metrics(bin_path, s, overrides, light, work) for s in seeds]
+
+
+def draw(runs, out):
     t = runs[0]["t"].to_numpy()
     peer = pd.read_csv(PEER)
     peer_change = peer["mean_dist_light_m"] - peer["mean_dist_light_m"].iloc[0]
@@ -93,7 +91,17 @@ def main():
     axes[0, 0].legend(fontsize=8, loc="lower right")
     fig.suptitle("ARGoS foot-bot flocking, N = 100 (scenarios/stress/argos_100.yaml): flocksim and ARGoS")
     fig.tight_layout()
-    fig.savefig(args.out, dpi=110)
+    fig.savefig(out, dpi=110)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--bin", default="build/ci/flocksim")
+    ap.add_argument("--seeds", default="1,2,3,4")
+    ap.add_argument("--set", action="append", default=[], help="a scenario override (e.g. the physics)")
+    ap.add_argument("--out", default="docs/figures/argos_peer.png")
+    args = ap.parse_args()
+    draw(curves(args.bin, [int(s) for s in args.seeds.split(",")], args.set), args.out)
     print(args.out)
 
 

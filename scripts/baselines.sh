@@ -4,7 +4,7 @@
 # which runs the CLI, measures the paper's claims and draws the figures. Each
 # section is kept in docs/figures/baselines/<method>_section.md, so one method
 # can be rerun alone; docs/baselines.md is always assembled from all of them.
-# Usage: scripts/baselines.sh [--quick] [METHOD...]   (default: all five; swarmlab: the SwarmLab runs)
+# Usage: scripts/baselines.sh [--quick] [METHOD...]   (default: all six; swarmlab: the SwarmLab runs; argos: the ARGoS runs)
 #        scripts/baselines.sh --assemble   (only rebuild docs/baselines.md from the kept sections)
 #        FLOCKSIM_BIN: the CLI (default build/release/flocksim)
 set -euo pipefail
@@ -12,7 +12,7 @@ cd "$(dirname "$0")/.."
 bin=${FLOCKSIM_BIN:-build/release/flocksim}
 py=/usr/bin/python3
 out=docs/figures/baselines
-all=(olfati_saber reynolds vicsek vasarhelyi swarmlab)
+all=(olfati_saber reynolds vicsek vasarhelyi swarmlab argos)
 quick=()
 methods=()
 assemble=0
@@ -44,8 +44,8 @@ trap 'rm -f "$tmp"' EXIT
   echo "each seeing only its observation. Every claim below is measured by the"
   echo "script named in its section and checked by a test (ctest label \`claims\`)."
   echo "The side-by-side comparison with the papers' methods is docs/comparison.md;"
-  echo "ARGoS's foot-bot flocking (§C.5), the performance workload, is in"
-  echo "docs/performance.md."
+  echo "ARGoS's foot-bot flocking (§C.5), the performance workload, is checked against"
+  echo "ARGoS's own run in its section below; its speed is in docs/performance.md."
   echo
   echo "Neighbour velocities: the baselines need each sensed neighbour's velocity;"
   echo "flocksim's neighbour sensor reports it (\`NeighbourReading::velocity\`, the"

@@ -47,6 +47,8 @@ class Model:
     obstacles: dict[str, list] = field(default_factory=empty_obstacles)
     #: None for a model.json written before it had the method's description.
     method: Method | None = None
+    #: world.light, the one point light [x, y, z] robots' light sensors read; None without.
+    light: list[float] | None = None
 
     def param(self, key: str, default=None):
         """The method parameter ``key`` (as the scenario's method section spells it), or ``default``."""
@@ -159,6 +161,8 @@ def load(path: str, error: ErrorType = RunDirError) -> Model | None:
     mission = src.map("mission", doc.get("mission", {}))
     goal = mission.get("goal")
     tolerance = mission.get("goal_tolerance")
+    world = src.map("world", doc.get("world", {}))
+    light = world.get("light")
     return Model(
         path=path,
         name=str(doc.get("name", "")),
@@ -168,6 +172,7 @@ def load(path: str, error: ErrorType = RunDirError) -> Model | None:
         robots=src.robots(doc.get("robots", [])),
         goal=None if goal is None else src.point("mission.goal", goal, 3),
         goal_tolerance=None if tolerance is None else src.number("mission.goal_tolerance", tolerance),
-        obstacles=src.obstacles(src.map("world", doc.get("world", {})).get("obstacles", [])),
+        obstacles=src.obstacles(world.get("obstacles", [])),
         method=src.method(doc.get("method")),
+        light=None if light is None else src.point("world.light", light, 3),
     )

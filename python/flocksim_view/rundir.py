@@ -97,7 +97,8 @@ class Scenario:
     comm_ranges: list[float | None] = field(default_factory=list)
     sonar_ranges: list[float] = field(default_factory=list)
     sonar_ring: dict | None = None
-    #: The ARGoS light every foot-bot steers towards (params.light_position), [x, y, z]; None without.
+    #: The light the robots' light sensors read (model.json world.light; params.light_position in
+    #: run directories written before the light was the world's), [x, y, z]; None without.
     light: list[float] | None = None
 
 
@@ -287,7 +288,7 @@ def load_scenario_of(run_dir: str) -> Scenario:
         comm_ranges=[_finite_or_none(r.get("comm_range")) for r in m.robots],
         sonar_ranges=[_finite_or_none(r.get("sonar_range")) for r in m.robots],
         sonar_ring=next((r["sonar_ring"] for r in m.robots if isinstance(r.get("sonar_ring"), dict)), None),
-        light=_light(m.param("light_position")),
+        light=m.light if m.light is not None else _light(m.param("light_position")),
     )
 
 

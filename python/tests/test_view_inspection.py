@@ -29,10 +29,10 @@ def write_run_dir(path: str, metrics_steps=(0, 1, 2), sensing=(1.5, 1.5, 1.5)) -
         f.write("".join(f"{s},{s * 0.5},{0.1 * s},1,{1 - 0.25 * s}\n" for s in metrics_steps))
     model = {"format": 1, "name": "inspect", "controller": "argos_flocking", "dt": 0.5,
              "method": {"name": "argos_flocking", "plots": [], "status_columns": ["turning"], "planar": True, "leader": False},
-             "params": {"light_position": [6.5, -1.0]},
+             "params": {},
              "robots": [{"id": i, "leader": False, "body_radius": 0.1, "sensing_range": sensing[i], "comm_range": 1e9,
                          "sonar_range": 5.0, "sonar_ring": None} for i in range(3)],
-             "mission": {"goal": None, "goal_tolerance": 1.0}, "world": {"obstacles": []}}
+             "mission": {"goal": None, "goal_tolerance": 1.0}, "world": {"obstacles": [], "light": [6.5, -1.0, 0.5]}}
     with open(os.path.join(path, "model.json"), "w", encoding="utf-8") as f:
         json.dump(model, f)
 
@@ -63,12 +63,12 @@ class ViewInspection(unittest.TestCase):
         first = doc["columns"]["rows"][0]  # frame 0 absolute, in 1e-3 units, robot-major
         self.assertEqual(first[5:10], [250, -500, 0, 500, 1000])  # robot 1: vx, vy, vz, speed, turning (1 = 1000 thousandths)
 
-    def test_ranges_pack_to_one_number_when_every_robot_agrees_and_the_light_gets_a_z(self):
+    def test_ranges_pack_to_one_number_when_every_robot_agrees_and_the_light_is_the_worlds(self):
         run_dir = util.temp_dir(self)
         write_run_dir(run_dir)
         doc = packed(run_dir)
         self.assertEqual(doc["ranges"], {"sensing": 1.5, "radio": 1e9, "sonar": 5.0, "sonarRing": None})
-        self.assertEqual(doc["light"], [6.5, -1.0, 0.0])
+        self.assertEqual(doc["light"], [6.5, -1.0, 0.5])
         write_run_dir(run_dir, sensing=(1.0, 2.0, 3.0))
         self.assertEqual(packed(run_dir)["ranges"]["sensing"], [1.0, 2.0, 3.0])
 

@@ -226,6 +226,8 @@ std::string model_json(const Model& model) {
   ordered_json obstacles = ordered_json::array();
   for (const Obstacle& o : model.world.obstacles()) obstacles.push_back(obstacle_json(o));
   j["world"] = {{"obstacles", std::move(obstacles)}};
+  // Written only when set: model.json of runs without a light is unchanged.
+  if (model.light) j["world"]["light"] = vec(*model.light);
   return j.dump(2) + "\n";
 }
 

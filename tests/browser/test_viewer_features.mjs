@@ -126,10 +126,10 @@ describe('ARGoS foot-bots (2D, light, metrics)', { timeout: TIMEOUT }, () => {
     });
   });
 
-  test('16: the ARGoS light is drawn at the model\'s light_position', async () => {
+  test('16: the ARGoS light is drawn at the model\'s world.light', async () => {
     await withReplay(html, async (page) => {
-      const [lx, ly] = model(dir).params.light_position;
-      assert.deepEqual(await viewer(page, 'light'), [lx, ly, 0]);
+      const [lx, ly, lz] = model(dir).world.light;
+      assert.deepEqual(await viewer(page, 'light'), [lx, ly, lz]);
       assert.match(await page.textContent('.fs-legend'), /light/);
       const [x, y] = await viewer(page, 'project', lx, ly, 0);
       const [l, t, r, b] = await viewer(page, 'freeRect');
