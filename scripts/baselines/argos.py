@@ -65,7 +65,7 @@ def main():
             cells.append(f"{f.format(m)} [{f.format(lo)}, {f.format(hi)}] | {f.format(theirs)}")
         p(f"| {t} | " + " | ".join(cells) + " |")
     p()
-    p("![flocksim and ARGoS, N = 100](../figures/argos_peer.png)")
+    p("![flocksim and ARGoS, N = 100](figures/argos_peer.png)")
     p()
     p("**Reproduced exactly** (the same rule, checked by tests/test_argos_flocking.cpp): the controller")
     p("(generalised Lennard-Jones over blobs closer than 1.8·D, the light vector 0.25·max_speed, the")
