@@ -178,9 +178,9 @@ export function groundGrid(bounds, scale) {
 }
 
 /**
- * The ARGoS light (argos_flocking's light_position, which every foot-bot's
- * light sensor sees from anywhere): a yellow core with a halo ring, `size` m
- * across, drawn over everything.
+ * The world's light (model.json world.light, which the robots' light sensors
+ * read within their range when no body is on the ray): a yellow core with a
+ * halo ring, `size` m across, drawn over everything.
  */
 export function lightMarker(replay, size) {
   if (!replay.light) return null;
