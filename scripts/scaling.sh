@@ -8,10 +8,12 @@
 # replaces the one between <!-- scaling:begin --> and <!-- scaling:end --> in
 # docs/performance.md.
 #
-# Usage: scripts/scaling.sh [--quick] [--full] [--bin PATH] [--no-write]
+# Usage: scripts/scaling.sh [--quick] [--full] [--full-defaults] [--bin PATH] [--no-write]
 #   --quick     smoke run: few steps, 10^2 and 10^3 only; prints, never writes docs
 #   --full      also 10^5 robots, 5 and 25 steps (2 threads; ~380 MB): the per-step
 #               rate from their difference, set-up and teardown from the rest
+#   --full-defaults  with --full, also 10^5 robots with the defaults (λ₂ of a 10^5-node
+#               graph every step and every step logged: many minutes; "—" without it)
 #   --bin PATH  the flocksim binary (default build/ci/flocksim, a Release build)
 #   --no-write  print the table only
 # Timings are only comparable on a quiet machine: the load average is recorded
@@ -20,11 +22,12 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 py=/usr/bin/python3
 bin=build/ci/flocksim
-quick=0 full=0 write=1
+quick=0 full=0 full_defaults=0 write=1
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --quick) quick=1; write=0 ;;
     --full) full=1 ;;
+    --full-defaults) full=1; full_defaults=1 ;;
     --bin) bin=$2; shift ;;
     --no-write) write=0 ;;
     *) echo "scaling.sh: unknown option $1" >&2; exit 2 ;;
@@ -89,8 +92,12 @@ if [[ $full == 1 ]]; then
     "$py" -c "import sys; a, b = float(sys.argv[1]), float(sys.argv[2]); step = (b - a) / 20; print(1e5 / step, f'{step * 1e6 / 1e5:.1f}', f'{a - 5 * step:.1f}', sys.argv[3])" "$wall5" "$wall25" "$rss2"
   }
   read -r r2 us setup rss2 < <(rate100k off)
-  read -r rd _ setupd _ < <(rate100k defaults)
-  rows+="| 100,000 | 25 − 5 | — | $(fmt_rate "$r2") (set-up and teardown $setup s) | $(fmt_rate "$rd") (set-up and teardown $setupd s) | — | $us | $("$py" -c "import sys; k=int(sys.argv[1]); print(f'{k/1024:.0f} MB ({k*1.024/1e5:.1f} kB/robot)')" "$rss2") |"$'\n'
+  defaults_cell="— (\`--full-defaults\`)"
+  if [[ $full_defaults == 1 ]]; then
+    read -r rd _ setupd _ < <(rate100k defaults)
+    defaults_cell="$(fmt_rate "$rd") (set-up and teardown $setupd s)"
+  fi
+  rows+="| 100,000 | 25 − 5 | — | $(fmt_rate "$r2") (set-up and teardown $setup s) | $defaults_cell | — | $us | $("$py" -c "import sys; k=int(sys.argv[1]); print(f'{k/1024:.0f} MB ({k*1.024/1e5:.1f} kB/robot)')" "$rss2") |"$'\n'
 fi
 load_after=$(cut -d' ' -f1-3 /proc/loadavg)
 
