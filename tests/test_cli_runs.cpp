@@ -203,3 +203,25 @@ TEST(CliRunView, RunViewWritesTheReplayAfterTheRun) {
   EXPECT_NE(html.find("<html"), std::string::npos);
   EXPECT_NE(html.find("kim2023-scenario2"), std::string::npos);  // this run's, not another's
 }
+
+// The progress line (apps/flocksim/progress.hpp): on a terminal (script(1) gives
+// the run one) it shows the steps done; into a pipe, or with --quiet, nothing.
+// FLOCKSIM_PROGRESS_AFTER=0 draws it from the first step, so no run has to last.
+TEST(CliProgress, OnATerminalOnlyAndNeverWithQuiet) {
+  if (run_command("command -v script >/dev/null").exit_code != 0) GTEST_SKIP() << "needs script(1) (util-linux)";
+  const fs::path out = fresh_dir("cli_progress");
+  const std::string run = std::string("FLOCKSIM_PROGRESS_AFTER=0 \"") + FLOCKSIM_CLI + "\" run " + FLOCKSIM_SOURCE_DIR +
+                          "/scenarios/kim2023/scenario1.yaml --set time.max_steps=40 --out " + out.string();
+  const auto on_tty = run_command("script -qec '" + run + "' /dev/null");
+  ASSERT_EQ(on_tty.exit_code, 0) << on_tty.output;
+  EXPECT_NE(on_tty.output.find("\r\033[Krun "), std::string::npos) << on_tty.output;
+  EXPECT_NE(on_tty.output.find("/40 steps"), std::string::npos) << on_tty.output;
+  EXPECT_NE(on_tty.output.find("steps/s"), std::string::npos) << on_tty.output;
+  const auto quiet = run_command("script -qec '" + run + " --quiet' /dev/null");
+  ASSERT_EQ(quiet.exit_code, 0) << quiet.output;
+  EXPECT_EQ(quiet.output.find("steps/s"), std::string::npos) << quiet.output;
+  const auto piped = run_command(run);
+  ASSERT_EQ(piped.exit_code, 0) << piped.output;
+  EXPECT_EQ(piped.output.find('\r'), std::string::npos) << piped.output;
+  EXPECT_NE(piped.output.find("wrote "), std::string::npos) << piped.output;  // the results themselves
+}

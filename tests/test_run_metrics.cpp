@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -18,6 +19,7 @@
 
 #include "flocksim/batch.hpp"
 #include "flocksim/output.hpp"
+#include "flocksim/registry.hpp"
 #include "flocksim/scenario.hpp"
 #include "flocksim/trajectory_hdf5.hpp"
 #include "test_helpers.hpp"
@@ -181,7 +183,7 @@ TEST(RunMetricsCsv, LogEveryKeepsTheTrajectorysStepsWithTheSameValues) {
   EXPECT_DOUBLE_EQ(full_summary.value_of("swarm_order_mean"), decimated_summary.value_of("swarm_order_mean"));
 }
 
-TEST(RunMetricsCsv, ConnectivityEveryKIsCarriedBetween) {
+TEST(RunMetricsCsv, ConnectivityEveryKIsAbsentBetween) {
   std::string yaml = kThree;
   // Robots 0 and 2 closer: one flock with λ₂ > 0 for a while.
   yaml.replace(yaml.find("[5, 0]"), 6, "[2, 0]");
@@ -190,28 +192,113 @@ TEST(RunMetricsCsv, ConnectivityEveryKIsCarriedBetween) {
   // metrics one: docs/method-a.md §11).
   yaml.insert(yaml.find("metrics:"), "sa_flocking: {alignment: off}\n");
   // The same run with λ₂ every step: the metrics do not move the robots.
-  const Table each = read_csv(run_csv(yaml, "metrics_every_1") / "metrics.csv");
-  yaml += "  every: 4\n";
-  const Table t = read_csv(run_csv(yaml, "metrics_every") / "metrics.csv");
+  RunSummary each_summary, every4_summary;
+  const Table each = read_csv(run_csv(yaml, "metrics_every_1", 1, &each_summary) / "metrics.csv");
+  const Table t = read_csv(run_csv(yaml + "  every: 4\n", "metrics_every", 1, &every4_summary) / "metrics.csv");
   const std::size_t c = t.col("algebraic_connectivity");
   ASSERT_EQ(t.rows.size(), 24u);  // steps 0..23
   ASSERT_EQ(each.rows.size(), t.rows.size());
   EXPECT_GT(t.at(0, "algebraic_connectivity"), 0.0);
   const std::size_t last = t.rows.size() - 1;
-  int changed = 0, carried_stale = 0;
+  double sum = 0.0;
+  int computed = 0;
   for (std::size_t r = 0; r <= last; ++r) {
-    // Steps 0, 4, 8, ... and the last are computed afresh (the every-step value);
-    // the others carry the value of the step k·4 before them.
-    const std::size_t source = r % 4 == 0 || r == last ? r : r - r % 4;
-    EXPECT_EQ(t.rows[r][c], each.rows[source][c]) << "row " << r;
-    if (r > 0 && r % 4 == 0) changed += each.rows[r][c] != each.rows[r - 4][c];
-    carried_stale += source != r && each.rows[r][c] != each.rows[source][c];
+    // Steps 0, 4, 8, ... and the last are computed (the every-step value); the
+    // others have an empty cell: no carried or made-up value.
+    ASSERT_EQ(t.rows[r].size(), t.header.size()) << "row " << r;
+    if (r % 4 == 0 || r == last) {
+      EXPECT_EQ(t.rows[r][c], each.rows[r][c]) << "row " << r;
+      sum += std::stod(each.rows[r][c]);
+      ++computed;
+    } else {
+      EXPECT_EQ(t.rows[r][c], "") << "row " << r;
+    }
+    // Every other column is the every-step run's.
+    for (std::size_t k = 0; k < t.header.size(); ++k)
+      if (k != c) EXPECT_EQ(t.rows[r][k], each.rows[r][k]) << "row " << r << " " << t.header[k];
   }
-  // The graph completes at step 3 (λ₂/N 1/3 → 1): step 4's fresh value differs
-  // from step 0's, so a λ₂ computed once per run fails above, and step 3 carries
-  // the stale 1/3, so a λ₂ computed every step fails too.
-  EXPECT_GE(changed, 1);
-  EXPECT_GE(carried_stale, 1);
+  EXPECT_EQ(computed, 7);  // 0, 4, ..., 20 and 23
+  // The summary's λ₂ figures are over the computed steps, the last always among them.
+  EXPECT_DOUBLE_EQ(every4_summary.value_of("swarm_connectivity_mean"), sum / computed);
+  EXPECT_EQ(every4_summary.value_of("swarm_connectivity_final"), each_summary.value_of("swarm_connectivity_final"));
+  EXPECT_NE(every4_summary.value_of("swarm_connectivity_mean"), each_summary.value_of("swarm_connectivity_mean"));
+}
+
+TEST(RunMetricsCsv, ConnectivityAtTheEndOnlyOrOff) {
+  RunSummary each, end, off;
+  const Table e = read_csv(run_csv(kThree, "metrics_conn_each", 1, &each) / "metrics.csv");
+  const Table t = read_csv(run_csv(std::string(kThree) + "  connectivity: end\n", "metrics_conn_end", 1, &end) / "metrics.csv");
+  const std::size_t c = t.col("algebraic_connectivity");
+  for (std::size_t r = 0; r + 1 < t.rows.size(); ++r) EXPECT_EQ(t.rows[r][c], "") << "row " << r;
+  EXPECT_EQ(t.rows.back()[c], e.rows.back()[c]);
+  EXPECT_EQ(end.value_of("swarm_connectivity_final"), each.value_of("swarm_connectivity_final"));
+  EXPECT_EQ(end.value_of("swarm_connectivity_mean"), end.value_of("swarm_connectivity_final"));
+  // off: no column, no figure (on demand: the library's algebraic_connectivity, Python's Simulation.swarm_metrics).
+  const Table o = read_csv(run_csv(std::string(kThree) + "  connectivity: off\n", "metrics_conn_off", 1, &off) / "metrics.csv");
+  EXPECT_EQ(std::find(o.header.begin(), o.header.end(), "algebraic_connectivity"), o.header.end());
+  EXPECT_EQ(o.header.size() + 1, e.header.size());
+  EXPECT_EQ(off.figure("swarm_connectivity_mean"), nullptr);
+  EXPECT_EQ(off.figure("swarm_connectivity_final"), nullptr);
+  EXPECT_EQ(off.value_of("swarm_order_mean"), each.value_of("swarm_order_mean"));
+}
+
+// docs/metrics.md#schedules is the schedule every run uses: its table of columns
+// (every step, or on the metrics.every schedule) against the probe's sparse
+// columns, its table of auto k against auto_metrics_every, and the key's default.
+TEST(RunMetricsSchedule, EachMetricsDefaultScheduleIsTheDocumentedOne) {
+  const std::string doc = slurp(fs::path(FLOCKSIM_SOURCE_DIR) / "docs" / "metrics.md");
+  const std::size_t at = doc.find("\n### Schedules\n");
+  ASSERT_NE(at, std::string::npos) << "docs/metrics.md has no '### Schedules' section";
+  const std::size_t end = doc.find("\n#", at + 1);  // the next heading of any level
+  const std::string section = doc.substr(at, end == std::string::npos ? std::string::npos : end - at);
+  // Table rows "| `column` | schedule |" and "| N | k |".
+  std::map<std::string, std::string> schedule_of;
+  std::vector<std::pair<long long, int>> auto_k;
+  std::istringstream in(section);
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("| `", 0) == 0) {
+      const std::size_t a = line.find('`') + 1, b = line.find('`', a);
+      const std::size_t cell = line.find('|', b) + 1;
+      std::string text = line.substr(cell, line.find('|', cell) - cell);
+      text.erase(0, text.find_first_not_of(' '));
+      text.erase(text.find_last_not_of(' ') + 1);
+      schedule_of[line.substr(a, b - a)] = text;
+    } else if (line.size() > 2 && line[0] == '|' && std::isdigit(static_cast<unsigned char>(line[2]))) {
+      long long n = 0;
+      int k = 0;
+      std::string digits;
+      for (char ch : line.substr(1, line.find('|', 1) - 1))
+        if (std::isdigit(static_cast<unsigned char>(ch))) digits += ch;
+      n = std::stoll(digits);
+      const std::size_t cell = line.find('|', 1) + 1;
+      k = std::stoi(line.substr(cell));
+      auto_k.emplace_back(n, k);
+    }
+  }
+  // The probe of a default run: which columns it writes, and which may be absent.
+  const Scenario s = load_scenario_text(kThree, "three.yaml");
+  EXPECT_EQ(s.model.metrics.every, 0);  // auto
+  EXPECT_EQ(s.model.metrics.connectivity, MetricsConfig::Connectivity::kScheduled);
+  const MetricInfo* swarm = nullptr;
+  for (const MetricInfo& m : metric_registry())
+    if (m.name == "swarm") swarm = &m;
+  ASSERT_NE(swarm, nullptr);
+  const std::unique_ptr<RunProbe> probe = swarm->probe(s.model);
+  const std::vector<std::string> columns = probe->series_columns();
+  const std::vector<std::string> sparse = probe->series_sparse_columns();
+  ASSERT_FALSE(columns.empty());
+  for (const std::string& c : columns) {
+    ASSERT_TRUE(schedule_of.count(c)) << c << " has no row in docs/metrics.md#schedules";
+    const bool scheduled = std::find(sparse.begin(), sparse.end(), c) != sparse.end();
+    EXPECT_EQ(schedule_of[c], scheduled ? "`metrics.every`" : "every step") << c;
+  }
+  for (const auto& [c, text] : schedule_of)
+    EXPECT_TRUE(std::find(columns.begin(), columns.end(), c) != columns.end() || c == "min_obstacle_distance_m")
+        << "docs/metrics.md#schedules lists " << c << ", which the probe does not write";
+  ASSERT_GE(auto_k.size(), 4u) << "no table of auto k in docs/metrics.md#schedules";
+  for (const auto& [n, k] : auto_k) EXPECT_EQ(auto_metrics_every(static_cast<std::size_t>(n)), k) << "N = " << n;
+  // And the schedule in a run follows it: a 3-robot run computes λ₂ every step.
+  EXPECT_EQ(metrics_every(s.model), 1);
 }
 
 TEST(RunMetricsCsv, NoObstacleNoGapColumnAndDisabledNoFile) {
@@ -285,7 +372,8 @@ void expect_issue(const std::string& metrics, const std::string& key_path, const
 TEST(MetricsSection, DefaultsResolveFromTheRobots) {
   const Scenario s = load_scenario_text(kMinimal, "test.yaml");
   EXPECT_TRUE(s.model.metrics.enabled);
-  EXPECT_EQ(s.model.metrics.every, 1);
+  EXPECT_EQ(s.model.metrics.every, 0);  // auto: every step below 1000 robots
+  EXPECT_EQ(metrics_every(s.model), 1);
   double link = 1e300;
   for (const auto& r : s.model.robots) link = std::min(link, r.comm_range);
   EXPECT_DOUBLE_EQ(s.model.metrics.link_range, link);
@@ -299,7 +387,8 @@ TEST(MetricsSection, DefaultsResolveFromTheRobots) {
 }
 
 TEST(MetricsSection, BadValuesAreReportedAtTheirKey) {
-  expect_issue("  every: 0\n", "metrics.every", "must be >= 1");
+  expect_issue("  every: -1\n", "metrics.every", "must be >= 0");
+  expect_issue("  connectivity: sometimes\n", "metrics.connectivity", "must be one of 'every', 'end', 'off'");
   expect_issue("  every: 1.5\n", "metrics.every", "expected an integer");
   expect_issue("  link_range: -1\n", "metrics.link_range", "must be >= 0");
   expect_issue("  deviation_distance: x\n", "metrics.deviation_distance", "expected a number");

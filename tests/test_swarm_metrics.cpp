@@ -182,6 +182,47 @@ TEST(Connectivity, DenseAndSparseAgreeOnRandomGeometricGraph) {
   EXPECT_NEAR(sparse / dense, 1.0, 1e-8) << dense << " vs " << sparse;
 }
 
+// The warm-started tracker of a run's λ₂ against the exact (dense) value along a
+// moving swarm: a well-connected 3D cloud (the plain Lanczos path) and a long
+// planar strip whose λ₂ is tiny against its degrees (the shift-invert path).
+TEST(Connectivity, TrackerMatchesTheExactValueAlongAMovingSwarm) {
+  struct Case {
+    const char* name;
+    int n;
+    Vec3 extent;
+    double range;
+  };
+  for (const Case& c : {Case{"cloud", 400, Vec3(3, 3, 3), 0.9}, Case{"strip", 400, Vec3(40, 1, 0), 0.7}}) {
+    Rng rng(23);
+    std::vector<Vec3> q(static_cast<std::size_t>(c.n));
+    for (auto& p : q) p = Vec3(rng.uniform(0, c.extent.x()), rng.uniform(0, c.extent.y()), rng.uniform(0, c.extent.z()));
+    FiedlerTracker tracker(solver(EigenMethod::kSparse));
+    int checked = 0;
+    for (int step = 0; step < 6; ++step) {
+      const LinkGraph g = build_link_graph(q, {c.range, 0});
+      if (connected_components(g).count == 1) {
+        const double exact = fiedler_value(g, solver(EigenMethod::kDense));
+        EXPECT_GT(exact, 0.0);
+        EXPECT_NEAR(tracker.fiedler_value(g) / exact, 1.0, 1e-8) << c.name << " step " << step;
+        EXPECT_NEAR(fiedler_value(g, solver(EigenMethod::kSparse)) / exact, 1.0, 1e-8) << c.name << " step " << step;
+        EXPECT_DOUBLE_EQ(tracker.algebraic_connectivity(g), tracker.fiedler_value(g) / c.n);
+        ++checked;
+      } else {
+        EXPECT_EQ(tracker.fiedler_value(g), 0.0);
+      }
+      // A step of a swarm: every agent moves a little.
+      for (auto& p : q) p += 0.05 * Vec3(rng.uniform(-1, 1), rng.uniform(-1, 1), c.extent.z() > 0 ? rng.uniform(-1, 1) : 0.0);
+    }
+    EXPECT_GE(checked, 4) << c.name << ": pick a geometry whose graph stays connected";
+  }
+  // A graph of another size starts afresh (no vector of the wrong length is reused).
+  FiedlerTracker tracker(solver(EigenMethod::kSparse));
+  for (int n : {50, 80, 50}) {
+    const LinkGraph g = build_link_graph(line(n, 1.0), {1.5, 0});
+    EXPECT_NEAR(tracker.fiedler_value(g) / path_fiedler(n), 1.0, 1e-8) << n;
+  }
+}
+
 // ---- Agent–agent safety against brute force ----
 
 TEST(SwarmMetrics, SafetyMatchesBruteForce) {
@@ -193,6 +234,31 @@ TEST(SwarmMetrics, SafetyMatchesBruteForce) {
   }
   ASSERT_GT(close, 0);
   EXPECT_NEAR(safety(q, r_body), 1.0 - close / (300.0 * 299.0 / 2.0), kTol);
+}
+
+// swarm_metrics counts contacts on G's links when they all are links (2 r_body ≤
+// r_link) and builds G on threads: the same values as the one-thread, own-grid path.
+TEST(SwarmMetrics, SafetyFromTheGraphAndThreadsChangeNothing) {
+  const auto q = random_points(600, 6.0, 17, false);
+  const auto v = random_points(600, 1.0, 18, false);
+  for (const double range : {0.5, 0.3}) {  // 2 r_body = 0.4: within G, then not
+    SwarmMetricsOptions o;
+    o.link.range = range;
+    o.r_body = 0.2;
+    o.connectivity = false;
+    const SwarmMetrics one = swarm_metrics(q, v, {}, o);
+    EXPECT_EQ(one.safety, safety(q, o.r_body)) << range;
+    EXPECT_LT(one.safety, 1.0);
+    o.threads = 2;
+    const SwarmMetrics two = swarm_metrics(q, v, {}, o);
+    EXPECT_EQ(two.safety, one.safety);
+    EXPECT_EQ(two.order, one.order);
+    EXPECT_EQ(two.deviation_energy, one.deviation_energy);
+    EXPECT_EQ(two.links, one.links);
+    const LinkGraph a = build_link_graph(q, o.link), b = build_link_graph(q, o.link, 3);
+    EXPECT_EQ(a.offsets, b.offsets);
+    EXPECT_EQ(a.adjacency, b.adjacency);
+  }
 }
 
 // ---- Obstacles ----

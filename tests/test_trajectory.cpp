@@ -127,11 +127,27 @@ TEST(Trajectory, AutoFormatSwitchesToHdf5AboveAMillionRows) {
   EXPECT_THROW(parse_trajectory_format("h5"), std::invalid_argument);
   // 10 robots × 1000 steps: 10^4 rows.
   EXPECT_EQ(resolve_trajectory_format(TrajectoryFormat::Auto, 10, 1000, 1), TrajectoryFormat::Csv);
-  // 10^4 robots × 1000 steps: 10^7 rows; at --log-every 100, 1.2·10^5.
-  EXPECT_EQ(resolve_trajectory_format(TrajectoryFormat::Auto, 10000, 1000, 1), TrajectoryFormat::Hdf5);
-  EXPECT_EQ(resolve_trajectory_format(TrajectoryFormat::Auto, 10000, 1000, 100), TrajectoryFormat::Csv);
+  // 999 robots × 2000 steps: 2·10^6 rows; at --log-every 100, 2.2·10^4.
+  EXPECT_EQ(resolve_trajectory_format(TrajectoryFormat::Auto, 999, 2000, 1), TrajectoryFormat::Hdf5);
+  EXPECT_EQ(resolve_trajectory_format(TrajectoryFormat::Auto, 999, 2000, 100), TrajectoryFormat::Csv);
+  // From 1000 robots on HDF5 whatever the rows (a large run's float32 storage is HDF5's).
+  EXPECT_EQ(resolve_trajectory_format(TrajectoryFormat::Auto, 1000, 10, 100), TrajectoryFormat::Hdf5);
   EXPECT_EQ(resolve_trajectory_format(TrajectoryFormat::Csv, 10000, 1000, 1), TrajectoryFormat::Csv);
   EXPECT_EQ(trajectory_file_name(TrajectoryFormat::Hdf5), "trajectory.h5");
+}
+
+TEST(Trajectory, LargeRunDefaultsDecimateAndStoreFloat32) {
+  EXPECT_EQ(auto_log_every(1), 1);
+  EXPECT_EQ(auto_log_every(999), 1);
+  EXPECT_EQ(auto_log_every(1000), 1);
+  EXPECT_EQ(auto_log_every(1001), 2);
+  EXPECT_EQ(auto_log_every(10000), 10);
+  EXPECT_EQ(auto_log_every(100000), 100);
+  EXPECT_EQ(parse_trajectory_precision("float32"), TrajectoryPrecision::Float32);
+  EXPECT_THROW(parse_trajectory_precision("half"), std::invalid_argument);
+  EXPECT_EQ(resolve_trajectory_precision(TrajectoryPrecision::Auto, 999), TrajectoryPrecision::Float64);
+  EXPECT_EQ(resolve_trajectory_precision(TrajectoryPrecision::Auto, 1000), TrajectoryPrecision::Float32);
+  EXPECT_EQ(resolve_trajectory_precision(TrajectoryPrecision::Float64, 10000), TrajectoryPrecision::Float64);
 }
 
 TEST(Trajectory, Hdf5HoldsTheDecimatedStepsAndTheirValues) {

@@ -13,6 +13,7 @@
 #include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <mutex>
 #include <optional>
 #include <string_view>
@@ -30,6 +31,7 @@
 #include "flocksim/scenario.hpp"
 #include "flocksim/suggest.hpp"
 #include "flocksim/sweep.hpp"
+#include "progress.hpp"
 #ifdef FLOCKSIM_MPI
 #include "mpi_driver.hpp"  // flocksim-mpi: sweep and mc over the ranks of an MPI job (docs/cluster.md)
 #endif
@@ -324,14 +326,21 @@ int cmd_view(const std::string& dir, const std::string& out, std::optional<long 
 
 int cmd_run(const std::string& path, const std::vector<ScenarioOverride>& overrides,
             std::optional<std::uint64_t> seed_opt, std::string out, bool plot, bool view, const std::string& format_name,
-            int log_every, bool gzip, int threads) {
+            std::optional<int> log_every_opt, const std::string& precision_name, bool gzip, int threads, bool quiet) {
   // CLI11 has checked both; a library caller's bad value is still refused here.
-  if (log_every < 1) throw BadArgument(fmt::format("--log-every {}: must be an integer >= 1", log_every));
+  if (log_every_opt && *log_every_opt < 1)
+    throw BadArgument(fmt::format("--log-every {}: must be an integer >= 1", *log_every_opt));
   TrajectoryFormat format;
+  TrajectoryPrecision precision;
   try {
     format = parse_trajectory_format(format_name);
   } catch (const std::invalid_argument& e) {
     throw BadArgument(fmt::format("--format: {}", e.what()));
+  }
+  try {
+    precision = parse_trajectory_precision(precision_name);
+  } catch (const std::invalid_argument& e) {
+    throw BadArgument(fmt::format("--precision: {}", e.what()));
   }
   const std::string file_text = read_scenario_file(path);
   const Scenario scenario = load_scenario_text(file_text, path, overrides);
@@ -344,10 +353,17 @@ int cmd_run(const std::string& path, const std::vector<ScenarioOverride>& overri
   create_out_dir(out, "--out");
   clear_previous_outputs(out);
   const std::string summary_path = (fs::path(out) / "summary.json").string();
-  format = resolve_trajectory_format(format, scenario.model.robots.size(), scenario.model.max_steps, log_every);
+  // Large runs log every ⌈N/1000⌉-th step in float32 unless told otherwise (output.hpp, kLargeRunRobots).
+  const std::size_t n_robots = scenario.model.robots.size();
+  const int log_every = log_every_opt.value_or(auto_log_every(n_robots));
+  format = resolve_trajectory_format(format, n_robots, scenario.model.max_steps, log_every);
+  precision = resolve_trajectory_precision(precision, n_robots);
   const std::unique_ptr<TrajectoryWriter> log =
-      make_trajectory_writer(format, out, log_every, scenario.model.max_steps, gzip ? 1 : 0);
-  const RunSummary s = run_once(scenario, seed, log.get(), {}, threads);
+      make_trajectory_writer(format, out, log_every, scenario.model.max_steps, gzip ? 1 : 0, precision);
+  cli::Progress progress(fmt::format("run {}", scenario.model.name), scenario.model.max_steps, "steps", !quiet);
+  const RunSummary s =
+      run_once(scenario, seed, log.get(), [&](const Simulation& sim) { progress.update(sim.step_index()); }, threads);
+  progress.finish();
   log->commit();
   write_file_atomic(summary_path, run_summary_json(s));
   write_file_atomic((fs::path(out) / "scenario.yaml").string(), scenario_text);
@@ -374,27 +390,20 @@ int cmd_run(const std::string& path, const std::vector<ScenarioOverride>& overri
 }
 
 int cmd_mc(const std::string& path, const std::vector<ScenarioOverride>& overrides, int runs,
-           std::optional<std::uint64_t> seed_opt, int threads, std::string out, bool plot) {
+           std::optional<std::uint64_t> seed_opt, int threads, std::string out, bool plot, bool quiet) {
   const Scenario scenario = load_scenario_file(path, overrides);
   const std::uint64_t seed = seed_opt.value_or(scenario.seed);
   if (out.empty()) out = default_out(scenario, "-mc", overrides);
   create_out_dir(out, "--out");
   clear_previous_outputs(out);
-  const bool tty = isatty(STDERR_FILENO) != 0;
-  std::mutex print_mutex;
-  auto progress = [&](int done, int total) {
-    if (!tty) return;
-    std::lock_guard lock(print_mutex);
-    const int width = 30, filled = total > 0 ? done * width / total : width;
-    std::fprintf(stderr, "\r[%s%s] %d/%d runs", std::string(filled, '#').c_str(),
-                 std::string(width - filled, ' ').c_str(), done, total);
-    if (done == total) std::fprintf(stderr, "\n");
-  };
+  cli::Progress line(fmt::format("mc {}", scenario.model.name), runs, "runs", !quiet);
+  auto progress = [&](int done, int) { line.update(done); };
 #ifdef FLOCKSIM_MPI
   McSummary mc = mpi::run_batch(read_scenario_file(path), path, overrides, runs, seed, threads, out, progress);
 #else
   McSummary mc = run_batch(scenario, runs, seed, threads, progress);
 #endif
+  line.finish();
   for (const ScenarioOverride& o : overrides) mc.overrides.push_back(to_string(o));
   const std::string summary_path = (fs::path(out) / "mc_summary.json").string();
   write_file_atomic(summary_path, mc_summary_json(mc));
@@ -433,7 +442,7 @@ int cmd_mc(const std::string& path, const std::vector<ScenarioOverride>& overrid
 // `compare`: every listed method on the scenario's world, the same seeds; a
 // bad scenario or override is refused before anything is written.
 int cmd_compare(const std::string& path, const std::vector<ScenarioOverride>& overrides, const std::string& methods_text,
-                int runs, std::optional<std::uint64_t> seed_opt, int threads, std::string out, bool plot) {
+                int runs, std::optional<std::uint64_t> seed_opt, int threads, std::string out, bool plot, bool quiet) {
   std::vector<std::string> methods;
   if (methods_text.empty()) {
     for (const MethodInfo& m : method_registry()) methods.push_back(m.name);
@@ -469,17 +478,24 @@ int cmd_compare(const std::string& path, const std::vector<ScenarioOverride>& ov
     clear_previous_outputs(fs::path(out) / m.name);
     if (fs::is_empty(fs::path(out) / m.name, ec)) fs::remove(fs::path(out) / m.name, ec);
   }
-  const bool tty = isatty(STDERR_FILENO) != 0;
-  std::mutex print_mutex;
-  auto progress = [&](const std::string& method, int done, int total) {
-    if (!tty) return;
-    std::lock_guard lock(print_mutex);
-    std::fprintf(stderr, "\r%-20s %d/%d runs", method.c_str(), done, total);
-    if (done == total) std::fprintf(stderr, "\n");
+  // One line over every method's runs: each method's count, summed.
+  cli::Progress line(fmt::format("compare {}", world.model.name),
+                     static_cast<long long>(runs) * static_cast<long long>(entries.size()), "runs", !quiet);
+  std::mutex done_mutex;
+  std::map<std::string, int> done_of;
+  auto progress = [&](const std::string& method, int done, int) {
+    long long total_done = 0;
+    {
+      std::lock_guard lock(done_mutex);
+      done_of[method] = done;
+      for (const auto& [m, d] : done_of) total_done += d;
+    }
+    line.update(total_done);
   };
   // flocksim-mpi leaves --threads 0 for its ranks; compare runs on this machine.
   if (threads < 1) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   Comparison c = run_comparison(entries, runs, seed, threads, progress);
+  line.finish();
   c.scenario = world.model.name;
   c.path = path;
   for (const ScenarioOverride& o : overrides) c.overrides.push_back(to_string(o));
@@ -497,9 +513,12 @@ int cmd_compare(const std::string& path, const std::vector<ScenarioOverride>& ov
     const Scenario& sc = *entries[i].scenario;
     const fs::path run_dir = dir / "run";
     create_out_dir(run_dir, "--out");
-    const TrajectoryFormat format =
-        resolve_trajectory_format(TrajectoryFormat::Auto, sc.model.robots.size(), sc.model.max_steps, 1);
-    const std::unique_ptr<TrajectoryWriter> log = make_trajectory_writer(format, run_dir.string(), 1, sc.model.max_steps, 0);
+    const std::size_t n_robots = sc.model.robots.size();
+    const int log_every = auto_log_every(n_robots);  // as `run` logs by default
+    const TrajectoryFormat format = resolve_trajectory_format(TrajectoryFormat::Auto, n_robots, sc.model.max_steps, log_every);
+    const std::unique_ptr<TrajectoryWriter> log =
+        make_trajectory_writer(format, run_dir.string(), log_every, sc.model.max_steps, 0,
+                               resolve_trajectory_precision(TrajectoryPrecision::Auto, n_robots));
     const RunSummary first = run_once(sc, batch_run_seed(seed, 0), log.get(), {}, threads);
     log->commit();
     write_file_atomic((run_dir / "summary.json").string(), run_summary_json(first));
@@ -549,7 +568,7 @@ extern "C" void on_sweep_signal(int sig) {
 
 int cmd_sweep(const std::string& path, const std::vector<ScenarioOverride>& overrides,
               const std::vector<std::string>& param_texts, int runs, std::optional<std::uint64_t> seed_opt,
-              int threads, std::string out, bool force) {
+              int threads, std::string out, bool force, bool quiet) {
   SweepSpec spec;
   spec.scenario_path = path;
   spec.scenario_text = read_scenario_file(path);
@@ -577,20 +596,25 @@ int cmd_sweep(const std::string& path, const std::vector<ScenarioOverride>& over
   options.threads = threads;
   options.force = force;
   options.notice = [](const std::string& m) { std::cerr << "note: " << printable(m) << '\n'; };
+  long long cell_count = 1;
+  for (const SweepParam& p : spec.params) cell_count *= static_cast<long long>(p.values.size());
+  cli::Progress line(fmt::format("sweep {}", base.model.name), cell_count, "cells", !quiet);
   options.progress = [&](std::size_t done, std::size_t total, const SweepCell& cell, bool loaded) {
     std::string assignment;
     for (std::size_t p = 0; p < cell.values.size(); ++p)
       assignment += fmt::format("{}{}={}", p ? " " : "", spec.params[p].key_path, cell.values[p]);
     const auto successes = cell.figure("successes").value.value_or(0);
     const auto rate = cell.figure("success_rate").value.value_or(0);
-    std::cerr << fmt::format("cell {}/{}  {}  success {:.0f}/{} ({:.0f}%){}\n", done, total, printable(assignment), successes,
-                             spec.runs, 100 * rate, loaded ? "  (read from its cell file)" : "");
+    line.note(fmt::format("cell {}/{}  {}  success {:.0f}/{} ({:.0f}%){}", done, total, printable(assignment), successes,
+                          spec.runs, 100 * rate, loaded ? "  (read from its cell file)" : ""));
+    line.update(static_cast<long long>(done));
   };
 #ifdef FLOCKSIM_MPI
   const std::vector<SweepCell> cells = mpi::run_sweep(spec, options, threads);
 #else
   const std::vector<SweepCell> cells = run_sweep(spec, options);
 #endif
+  line.finish();
 
   // The table on stdout: parameter values, then the headline figures.
   std::vector<std::size_t> widths;
@@ -718,17 +742,28 @@ int main(int argc, char** argv) {
   run->add_flag("--plot", plot_after, "Then write the figures into DIR/figures/ (as `flocksim plot DIR`)");
   bool view_after = false;
   run->add_flag("--view", view_after, "Then write the replay DIR/replay.html (as `flocksim view DIR`)");
-  std::string run_format = "auto";
-  int log_every = 1;
+  std::string run_format = "auto", run_precision = "auto";
+  std::optional<int> log_every;
+  bool quiet = false;
+  const std::string quiet_help = "No progress line on stderr (it is drawn only on a terminal, for work over 2 s)";
   run->add_option("--format", run_format,
-                  fmt::format("Trajectory file: csv (trajectory.csv), hdf5 (trajectory.h5) or auto: hdf5 when "
-                              "robots x logged steps > {}, else csv",
-                              kAutoHdf5Rows))
+                  fmt::format("Trajectory file: csv (trajectory.csv), hdf5 (trajectory.h5) or auto: hdf5 from {} "
+                              "robots on or when robots x logged steps > {}, else csv",
+                              kLargeRunRobots, kAutoHdf5Rows))
       ->check(CLI::IsMember({"csv", "hdf5", "auto"}))
       ->capture_default_str();
-  run->add_option("--log-every", log_every, "Log step 0, every K-th step and the final step")
-      ->check(CLI::Range(1, 1000000000))
+  run->add_option("--log-every", log_every,
+                  fmt::format("Log step 0, every K-th step and the final step (default: 1 below {} robots, else "
+                              "ceil(N/{}))",
+                              kLargeRunRobots, kLargeRunRobots))
+      ->check(CLI::Range(1, 1000000000));
+  run->add_option("--precision", run_precision,
+                  fmt::format("trajectory.h5's numbers: float64 (lossless), float32 (half the size) or auto: float32 "
+                              "from {} robots on",
+                              kLargeRunRobots))
+      ->check(CLI::IsMember({"float32", "float64", "auto"}))
       ->capture_default_str();
+  run->add_flag("--quiet", quiet, quiet_help);
   run->add_option("--threads", threads,
                   "Threads sharing each step (default: all cores; results are bit-identical for any count)")
       ->check(CLI::Range(1, 1024));
@@ -742,6 +777,7 @@ int main(int argc, char** argv) {
   mc->add_option("--threads", threads, "Worker threads (results do not depend on it)")->check(CLI::Range(1, 1024));
   mc->add_option("--out", out_dir, "Output directory (default: runs/<name>-mc, then -<overrides> with --set); " + replaced);
   mc->add_flag("--plot", plot_after, "Then write the figures into DIR/figures/ (as `flocksim plot DIR`)");
+  mc->add_flag("--quiet", quiet, quiet_help);
 
   std::vector<std::string> sets, sweep_params;
   bool force = false;
@@ -763,6 +799,7 @@ int main(int argc, char** argv) {
   compare->add_option("--threads", threads, "Worker threads (results do not depend on it)")->check(CLI::Range(1, 1024));
   compare->add_option("--out", out_dir, "Output directory (default: runs/<name>-compare, then -<overrides> with --set); " + replaced);
   compare->add_flag("--no-plot", compare_no_plot, "Do not draw DIR/comparison.png");
+  compare->add_flag("--quiet", quiet, quiet_help);
   compare->add_option("--set", sets, set_help)->allow_extra_args(false)->take_all();
   compare->footer(
       "How a method is put on the world (what the world keeps, what the method brings, the scenario's\n"
@@ -786,6 +823,7 @@ int main(int argc, char** argv) {
   sweep->add_option("--out", out_dir, "Output directory (default: runs/<name>_sweep, then -<overrides> with --set)");
   sweep->add_option("--set", sets, set_help)->allow_extra_args(false)->take_all();
   sweep->add_flag("--force", force, "Discard the cells of a different sweep found in DIR instead of refusing");
+  sweep->add_flag("--quiet", quiet, quiet_help);
   sweep->footer(
       "Each finished cell is kept in DIR/cells/<index>-<hash>.json with the sweep's fingerprint (scenario content,\n"
       "--set, --param, --runs, --seed); re-running the same command resumes, computing only the missing cells.\n"
@@ -870,13 +908,13 @@ int main(int argc, char** argv) {
     if (*run || *mc || *compare || *sweep || *validate) scenario_path = resolve_scenario(scenario_path);
     if (*run)
       return cmd_run(scenario_path, parse_overrides(sets), seed, out_dir, plot_after, view_after, run_format,
-                     log_every, run_gzip, std::max(1, threads));
-    if (*mc) return cmd_mc(scenario_path, parse_overrides(sets), runs, seed, threads, out_dir, plot_after);
+                     log_every, run_precision, run_gzip, std::max(1, threads), quiet);
+    if (*mc) return cmd_mc(scenario_path, parse_overrides(sets), runs, seed, threads, out_dir, plot_after, quiet);
     if (*compare)
       return cmd_compare(scenario_path, parse_overrides(sets), compare_methods, runs, seed, threads, out_dir,
-                         !compare_no_plot);
+                         !compare_no_plot, quiet);
     if (*sweep)
-      return cmd_sweep(scenario_path, parse_overrides(sets), sweep_params, runs, seed, threads, out_dir, force);
+      return cmd_sweep(scenario_path, parse_overrides(sets), sweep_params, runs, seed, threads, out_dir, force, quiet);
     if (*plot) return cmd_plot(plot_dir);
     if (*view) return cmd_view(view_dir, view_out, view_max);
     if (*validate) return cmd_validate(scenario_path, parse_overrides(sets));

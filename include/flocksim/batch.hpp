@@ -99,6 +99,7 @@ class SteppedRun {
   std::unique_ptr<Simulation> sim_;
   std::vector<std::unique_ptr<RunProbe>> probes_;
   std::vector<std::string> columns_;  // the probes' series columns (metrics.csv)
+  std::vector<char> sparse_;          // per column: may be absent from a row (RunProbe::series_sparse_columns)
   std::vector<double> row_;
 };
 

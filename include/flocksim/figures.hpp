@@ -3,12 +3,18 @@
 // list; a method adds its own figures from its folder (MethodInfo::figures).
 #pragma once
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 namespace flocksim {
+
+/// In a probe's time-series row (RunProbe::series_values): the metric was not
+/// computed at this step. Only in memory: the writers leave the cell empty
+/// (metrics.csv) or the row out (trajectory.h5), never write a NaN.
+inline constexpr double kSeriesAbsent = std::numeric_limits<double>::quiet_NaN();
 
 /// One figure of one run: a number, or a series (one value per robot, say).
 struct FigureValue {

@@ -173,8 +173,19 @@ struct MetricsConfig {
   bool enabled = true;              ///< false: no time series, no swarm_* figures (and no cost)
   double link_range = 0.0;          ///< r_link of the neighbour graph G, m, >= 0; 0: the robots' shortest comm range
   double deviation_distance = 0.0;  ///< d of the deviation energy, m, >= 0; 0: link range / 1.2 (Olfati-Saber's ratio)
-  int every = 1;                    ///< λ₂ is recomputed at steps 0, k, 2k, ... and the last, carried in between; >= 1
+  /// k of λ₂'s schedule: computed at steps 0, k, 2k, ... and the last, absent from the rows in
+  /// between; >= 0, 0: auto (metrics_every(); docs/metrics.md#schedules)
+  int every = 0;
+  /// When λ₂ is computed: on the `every` schedule, at the last step only, or never (on demand only).
+  enum class Connectivity { kScheduled, kEnd, kOff } connectivity = Connectivity::kScheduled;
 };
+
+/// Below this many robots `metrics.every: 0` (auto) computes λ₂ every step (docs/metrics.md#schedules).
+inline constexpr int kMetricsEveryStepBelow = 1000;
+/// At and above kMetricsEveryStepBelow robots, auto computes λ₂ every ⌈N / this⌉ steps.
+inline constexpr int kMetricsRobotsPerStep = 25;
+/// The auto schedule's k for `n_robots` robots: 1 below kMetricsEveryStepBelow, else ⌈N / kMetricsRobotsPerStep⌉.
+int auto_metrics_every(std::size_t n_robots);
 
 /// The compiled, immutable description of a run (MuJoCo's mjModel in spirit).
 struct Model {
@@ -211,5 +222,7 @@ struct Model {
 double metrics_link_range(const Model& model);
 /// MetricsConfig::deviation_distance resolved: as given (> 0), else metrics_link_range / 1.2, m.
 double metrics_deviation_distance(const Model& model);
+/// MetricsConfig::every resolved: as given (>= 1), else auto_metrics_every(robots), steps.
+int metrics_every(const Model& model);
 
 }  // namespace flocksim

@@ -58,8 +58,12 @@ class RunProbe {
   /// Columns of a per-step time series for the run log (metrics.csv, trajectory.h5's
   /// `metrics/`), fixed for the run; empty: none. Asked once, after start().
   virtual std::vector<std::string> series_columns() const { return {}; }
-  /// The current row of series_columns(), after start() or step(); finite values only.
+  /// The current row of series_columns(), after start() or step(); finite values,
+  /// or kSeriesAbsent in a column of series_sparse_columns() not computed at this step.
   virtual void series_values(std::vector<double>& out) const { (void)out; }
+  /// The columns that may be absent from a row (a metric on a schedule): an empty
+  /// cell in metrics.csv, left out of trajectory.h5 (docs/metrics.md#in-runs).
+  virtual std::vector<std::string> series_sparse_columns() const { return {}; }
 };
 
 /// Reports a cross-field problem at a key path ("leader_flocking.sonar_range").

@@ -44,6 +44,9 @@ struct LinkGraph {
 /// neighbours per agent (plus O(E log E) when k_nearest > 0).
 /// Throws std::invalid_argument for a non-finite range or a negative k_nearest.
 LinkGraph build_link_graph(const std::vector<Vec3>& positions, const LinkOptions& options);
+/// Same, its rows found on up to `threads` threads (the caller's worker pool);
+/// the graph does not depend on `threads`.
+LinkGraph build_link_graph(const std::vector<Vec3>& positions, const LinkOptions& options, int threads);
 
 /// Connected components of G; labels are numbered in order of their smallest agent.
 struct Components {
@@ -139,6 +142,24 @@ double fiedler_value(const LinkGraph& graph, const ConnectivityOptions& options 
 /// Algebraic connectivity of M: λ₂ / N, in [0, 1] (1 only for the complete graph); 0 for N ≤ 1.
 double algebraic_connectivity(const LinkGraph& graph, const ConnectivityOptions& options = {});
 
+/// λ₂ of a sequence of graphs that change little between calls (a run's G over
+/// time): the sparse solver starts from the previous call's Fiedler vector and
+/// goes straight to the solver path that converged last time. Same value as
+/// fiedler_value to its accuracy (~1e-10 relative; tests/test_swarm_metrics.cpp).
+class FiedlerTracker {
+ public:
+  explicit FiedlerTracker(ConnectivityOptions options = {}) : options_(options) {}
+  /// λ₂ of `graph` (as fiedler_value); any N, but only same-N calls reuse the vector.
+  double fiedler_value(const LinkGraph& graph);
+  /// λ₂ / N (as algebraic_connectivity).
+  double algebraic_connectivity(const LinkGraph& graph);
+
+ private:
+  ConnectivityOptions options_;
+  std::vector<double> vector_;  // the last Fiedler vector (empty: none yet)
+  bool shift_invert_ = false;   // the last sparse solve needed the shift-invert fallback
+};
+
 // ---- Lattice quality and cohesion ----
 
 /// Deviation energy (Olfati-Saber 2006, docs/metrics.md §M)
@@ -177,6 +198,8 @@ struct SwarmMetricsOptions {
   double v_flock = 0.0;              ///< m/s, for φ_vel
   bool connectivity = true;          ///< false: skip λ₂ (its cost dominates at large N); reported 0
   ConnectivityOptions eigen;         ///< λ₂ solver
+  FiedlerTracker* tracker = nullptr; ///< set: λ₂ by this tracker (warm-started; its own options) instead of `eigen`
+  int threads = 1;                   ///< threads sharing G and the per-agent sums; the values do not depend on it
 };
 
 /// Every metric of M for one snapshot.

@@ -14,12 +14,17 @@ struct Hdf5TrajectoryOptions {
   int expected_rows = 0;      ///< logged steps the run will have at most (0: unknown); caps the chunk length
   int gzip_level = 0;         ///< 0: uncompressed; 1..9: deflate level of every chunk
   std::size_t chunk_bytes = 1 << 20;  ///< target chunk size of the largest dataset, bytes
+  /// false: the per-robot datasets (position, velocity, heading, clearance, status) are
+  /// float32 (attribute `precision`); step, time and metrics/ stay exact.
+  bool float64 = true;
 };
 
 /// Writes trajectory.h5 to `path.partial` a block of steps at a time (datasets
 /// `step`, `time`, `position`, `velocity`, `heading`, `clearance`, `status`,
 /// `leader`, all extensible along T; the metrics row, if any, as group `metrics/`
-/// with one dataset per column, attribute `columns`), renamed to `path` by commit().
+/// with one dataset per column, attribute `columns`; a sparse column holds only
+/// the rows it was computed at, their steps in `<column>_step`, and is listed in
+/// the attribute `sparse_columns`), renamed to `path` by commit().
 class Hdf5TrajectoryWriter final : public TrajectoryWriter {
  public:
   explicit Hdf5TrajectoryWriter(std::string path, Hdf5TrajectoryOptions options = {});
@@ -29,7 +34,7 @@ class Hdf5TrajectoryWriter final : public TrajectoryWriter {
  private:
   void write_step(const Simulation& sim) override;
   void write_metrics(const Simulation& sim, const std::vector<std::string>& columns,
-                     const std::vector<double>& values) override;
+                     const std::vector<double>& values, const std::vector<char>& sparse) override;
   void start(const Simulation& sim);  ///< the file's attributes and datasets, at the first row
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -85,8 +85,9 @@ def load(path: str, error: ErrorType = RunDirError, wanted: tuple | None = None,
             cache: dict = {}
 
             def dataset(name):
+                # float32 files (large runs, attribute precision) read as float64 like the others.
                 if name not in cache:
-                    cache[name] = f[name][sel]
+                    cache[name] = np.asarray(f[name][sel], dtype=np.float64)
                 return cache[name]
 
             for name, (ds, k) in VECTOR_COLUMNS.items():
@@ -140,9 +141,23 @@ def load_metrics(path: str, error: ErrorType = RunDirError) -> dict | None:
                 return None
             group = f["metrics"]
             names = [_text(c) for c in group.attrs["columns"]]
-            out = {"step": f["step"][()].astype(float), "time": f["time"][()].astype(float)}
+            sparse = {_text(c) for c in group.attrs["sparse_columns"]} if "sparse_columns" in group.attrs else set()
+            steps = f["step"][()]
+            out = {"step": steps.astype(float), "time": f["time"][()].astype(float)}
             for name in names:
-                out[name] = np.asarray(group[name][()], dtype=float)
+                values = np.asarray(group[name][()], dtype=float)
+                if name in sparse:
+                    # Only the rows it was computed at (docs/metrics.md#schedules): NaN
+                    # elsewhere, as metrics.csv's empty cells read.
+                    at = np.asarray(group[name + "_step"][()], dtype=np.int64)
+                    full = np.full(len(steps), np.nan)
+                    rows = np.searchsorted(steps, at)
+                    ok = (rows < len(steps)) & (steps[np.minimum(rows, len(steps) - 1)] == at)
+                    if len(at) != len(values) or not ok.all():
+                        raise error(f"{path}: metrics/{name}_step does not match the file's steps")
+                    full[rows] = values
+                    values = full
+                out[name] = values
             return out
     except _CORRUPT as e:
         raise error(f"{path}: cannot read the metrics of the HDF5 trajectory ({e})") from e

@@ -31,7 +31,14 @@ def swarm_metrics(series: dict, summary: dict):
     for ax, (title, ylabel, lines) in zip(axes.flat, PANELS):
         for column, label in lines:
             if column in series:
-                ax.plot(t, series[column], label=label)
+                values = np.asarray(series[column], dtype=float)
+                known = np.isfinite(values)
+                if known.all():
+                    ax.plot(t, values, label=label)
+                elif known.any():
+                    # A scheduled metric (λ₂ every k steps, docs/metrics.md#schedules): its
+                    # computed values only, joined, with a marker at each.
+                    ax.plot(np.asarray(t)[known], values[known], marker=".", label=label)
         if title == "speed" and "speed_mean_mps" in series and "speed_sd_mps" in series:
             mean, sd = series["speed_mean_mps"], series["speed_sd_mps"]
             ax.fill_between(t, mean - sd, mean + sd, alpha=0.3, label="± sd")

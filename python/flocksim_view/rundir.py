@@ -123,6 +123,9 @@ def _column_indices(path: str, header: list[str], wanted: tuple[str, ...]) -> di
 
 
 def _parse_float(path: str, line: int, name: str, cell: str) -> float:
+    # An empty cell is a value not computed at that step (metrics.csv, docs/metrics.md#schedules).
+    if not cell.strip():
+        return math.nan
     try:
         return float(cell)
     except ValueError:

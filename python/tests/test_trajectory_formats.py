@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import math
 import os
 import subprocess
 import unittest
@@ -51,6 +52,13 @@ class TrajectoryFormats(unittest.TestCase):
                                 "--log-every", str(every), "--out", out], check=True, capture_output=True,
                                timeout=120)
                 cls.dirs[method, fmt, every] = out
+        # Large-run storage (float32) and λ₂ on a schedule (every 7th step: rows in between lack it).
+        for fmt, precision in (("csv", "auto"), ("hdf5", "float32"), ("hdf5", "float64")):
+            out = os.path.join(cls.tmp.name, f"B-{fmt}-{precision}-sparse")
+            subprocess.run([flocksim_bin(), "run", SCENARIOS["B"], "--set", "time.max_steps=30", "--set",
+                            "metrics.every=7", "--format", fmt, "--precision", precision, "--out", out],
+                           check=True, capture_output=True, timeout=120)
+            cls.dirs["sparse", fmt, precision] = out
 
     @classmethod
     def tearDownClass(cls):
@@ -104,6 +112,47 @@ class TrajectoryFormats(unittest.TestCase):
                 self.assertEqual(sorted(pa), sorted(pb))
                 for key in ("frameCount", "stride", "steps", "leader", "dims", "mode", "parent", "gathering"):
                     self.assertEqual(pa.get(key), pb.get(key), key)
+
+    def test_float32_file_reads_as_the_csv(self):
+        import h5py
+        d32, d64 = self.dirs["sparse", "hdf5", "float32"], self.dirs["sparse", "hdf5", "float64"]
+        with h5py.File(os.path.join(d32, "trajectory.h5"), "r") as f:
+            self.assertEqual(f["position"].dtype, np.float32)
+            self.assertEqual(f.attrs["precision"], "float32")
+        with h5py.File(os.path.join(d64, "trajectory.h5"), "r") as f:
+            self.assertEqual(f["position"].dtype, np.float64)
+        csv = plot_rundir.load_trajectory(plot_rundir.trajectory_path(self.dirs["sparse", "csv", "auto"]))
+        for reader in (plot_rundir.load_trajectory, view_rundir.load_trajectory):
+            t = reader(os.path.join(d32, "trajectory.h5"))
+            with self.subTest(reader=reader.__module__):
+                if reader is plot_rundir.load_trajectory:
+                    self.assertEqual(t.columns["x"].dtype, np.float64)
+                    for name in ("x", "y", "z", "vx", "heading"):
+                        # float32 keeps ~7 significant digits; the CSV 6 decimals.
+                        np.testing.assert_allclose(t.columns[name], csv.columns[name], rtol=1e-6, atol=1e-5,
+                                                   err_msg=name)
+                else:
+                    np.testing.assert_allclose(np.array(t.grids["x"]), csv.columns["x"].ravel(), rtol=1e-6, atol=1e-5)
+
+    def test_scheduled_lambda2_is_absent_between_its_steps(self):
+        series = {fmt: plot_rundir.load_metrics(self.dirs["sparse", fmt, p])
+                  for fmt, p in (("csv", "auto"), ("hdf5", "float64"))}
+        for fmt, s in series.items():
+            with self.subTest(format=fmt):
+                steps = s["step"].astype(int)
+                self.assertEqual(list(steps), list(range(31)))
+                known = np.isfinite(s["algebraic_connectivity"])
+                # Steps 0, 7, 14, 21, 28 and the last, 30; nothing in between (no carried value).
+                self.assertEqual(list(steps[known]), [0, 7, 14, 21, 28, 30])
+                self.assertTrue(np.isfinite(s["order"]).all())
+        np.testing.assert_array_equal(series["csv"]["algebraic_connectivity"], series["hdf5"]["algebraic_connectivity"])
+        view = view_rundir.load_metrics(self.dirs["sparse", "csv", "auto"])
+        self.assertEqual([math.isfinite(v) for v in view["algebraic_connectivity"]],
+                         list(np.isfinite(series["csv"]["algebraic_connectivity"])))
+        r = util.run_plot(self.dirs["sparse", "hdf5", "float32"])
+        self.assertEqual(r.returncode, 0, r.stderr)
+        self.assertIsNone(util.png_problem(os.path.join(self.dirs["sparse", "hdf5", "float32"], "figures",
+                                                        "swarm_metrics.png")))
 
     def test_plot_draws_an_hdf5_run(self):
         run_dir = self.dirs["B", "hdf5", 7]

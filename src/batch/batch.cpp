@@ -62,15 +62,20 @@ SteppedRun::SteppedRun(const Scenario& scenario, std::uint64_t seed, int threads
     if (auto probe = metric.probe(scenario.model)) probes_.push_back(std::move(probe));
   for (const auto& probe : probes_) probe->start(*sim_);
   // The probes' time series, one row per logged step beside the trajectory (metrics.csv).
-  for (const auto& probe : probes_)
-    for (auto& c : probe->series_columns()) columns_.push_back(std::move(c));
+  for (const auto& probe : probes_) {
+    const std::vector<std::string> sparse = probe->series_sparse_columns();
+    for (auto& c : probe->series_columns()) {
+      sparse_.push_back(std::find(sparse.begin(), sparse.end(), c) != sparse.end() ? 1 : 0);
+      columns_.push_back(std::move(c));
+    }
+  }
 }
 
 void SteppedRun::log(TrajectoryWriter& writer) {
   row_.clear();
   if (!columns_.empty() && writer.keeps(sim_->step_index(), sim_->finished()))
     for (const auto& probe : probes_) probe->series_values(row_);
-  writer.write(*sim_, columns_, row_);
+  writer.write(*sim_, columns_, row_, sparse_);
 }
 
 SteppedRun::~SteppedRun() = default;

@@ -174,12 +174,19 @@ void TrajectoryWriter::write(const Simulation& sim) {
 }
 
 void TrajectoryWriter::write(const Simulation& sim, const std::vector<std::string>& columns,
-                             const std::vector<double>& values) {
+                             const std::vector<double>& values, const std::vector<char>& sparse) {
   if (!keeps(sim.step_index(), sim.finished())) return;
   if (!columns.empty()) {
     if (values.size() != columns.size())
       throw std::logic_error(fmt::format("metrics row has {} values for {} columns", values.size(), columns.size()));
-    write_metrics(sim, columns, values);
+    const std::vector<char> flags = sparse.empty() ? std::vector<char>(columns.size(), 0) : sparse;
+    if (flags.size() != columns.size())
+      throw std::logic_error(fmt::format("metrics row has {} sparse flags for {} columns", flags.size(), columns.size()));
+    // Only a sparse column may be absent; anything else non-finite is a probe's bug, never a file's NaN.
+    for (std::size_t k = 0; k < values.size(); ++k)
+      if (!std::isfinite(values[k]) && !(flags[k] && std::isnan(values[k])))
+        throw std::logic_error(fmt::format("metrics column {} is not finite at step {}", columns[k], sim.step_index()));
+    write_metrics(sim, columns, values, flags);
   }
   write_step(sim);
 }
@@ -198,8 +205,27 @@ long long logged_steps(int max_steps, int log_every) { return max_steps / log_ev
 
 TrajectoryFormat resolve_trajectory_format(TrajectoryFormat f, std::size_t n_robots, int max_steps, int log_every) {
   if (f != TrajectoryFormat::Auto) return f;
+  // A large swarm's file is HDF5 even when decimation keeps its rows few: float32 storage is HDF5's.
+  if (n_robots >= static_cast<std::size_t>(kLargeRunRobots)) return TrajectoryFormat::Hdf5;
   const long long rows = static_cast<long long>(n_robots) * logged_steps(max_steps, std::max(1, log_every));
   return rows > kAutoHdf5Rows ? TrajectoryFormat::Hdf5 : TrajectoryFormat::Csv;
+}
+
+int auto_log_every(std::size_t n_robots) {
+  if (n_robots < static_cast<std::size_t>(kLargeRunRobots)) return 1;
+  return static_cast<int>((n_robots + kLargeRunRobots - 1) / kLargeRunRobots);
+}
+
+TrajectoryPrecision parse_trajectory_precision(const std::string& name) {
+  if (name == "float32") return TrajectoryPrecision::Float32;
+  if (name == "float64") return TrajectoryPrecision::Float64;
+  if (name == "auto") return TrajectoryPrecision::Auto;
+  throw std::invalid_argument(fmt::format("unknown precision '{}' (expected float32, float64 or auto)", name));
+}
+
+TrajectoryPrecision resolve_trajectory_precision(TrajectoryPrecision p, std::size_t n_robots) {
+  if (p != TrajectoryPrecision::Auto) return p;
+  return n_robots >= static_cast<std::size_t>(kLargeRunRobots) ? TrajectoryPrecision::Float32 : TrajectoryPrecision::Float64;
 }
 
 std::string trajectory_file_name(TrajectoryFormat f) {
@@ -207,12 +233,13 @@ std::string trajectory_file_name(TrajectoryFormat f) {
 }
 
 std::unique_ptr<TrajectoryWriter> make_trajectory_writer(TrajectoryFormat f, const std::string& dir, int log_every,
-                                                         int max_steps, int gzip_level) {
+                                                         int max_steps, int gzip_level, TrajectoryPrecision precision) {
   const std::string path = (std::filesystem::path(dir) / trajectory_file_name(f)).string();
   if (f == TrajectoryFormat::Hdf5) {
     Hdf5TrajectoryOptions o;
     o.log_every = log_every;
     o.gzip_level = gzip_level;
+    o.float64 = precision != TrajectoryPrecision::Float32;
     o.expected_rows = static_cast<int>(std::min<long long>(logged_steps(max_steps, std::max(1, log_every)), 1 << 30));
     return std::make_unique<Hdf5TrajectoryWriter>(path, o);
   }
@@ -239,7 +266,8 @@ CsvTrajectoryWriter::~CsvTrajectoryWriter() {
 }
 
 void CsvTrajectoryWriter::write_metrics(const Simulation& sim, const std::vector<std::string>& columns,
-                                        const std::vector<double>& values) {
+                                        const std::vector<double>& values, const std::vector<char>& sparse) {
+  (void)sparse;  // an absent value is an empty cell whatever the column
   buffer_.clear();
   if (!metrics_file_) {
     metrics_file_ = std::fopen(metrics_partial_.c_str(), "wb");
@@ -249,8 +277,11 @@ void CsvTrajectoryWriter::write_metrics(const Simulation& sim, const std::vector
     buffer_ += '\n';
   }
   fmt::format_to(std::back_inserter(buffer_), "{},{:.3f}", sim.step_index(), sim.time());
-  // Shortest round-trip form: exact, and 1 stays "1".
-  for (double v : values) fmt::format_to(std::back_inserter(buffer_), ",{}", v);
+  // Shortest round-trip form: exact, and 1 stays "1"; a metric not computed at this step is empty.
+  for (double v : values) {
+    buffer_ += ',';
+    if (std::isfinite(v)) fmt::format_to(std::back_inserter(buffer_), "{}", v);
+  }
   buffer_ += '\n';
   if (std::fwrite(buffer_.data(), 1, buffer_.size(), metrics_file_) != buffer_.size())
     throw std::runtime_error("error writing " + metrics_partial_);

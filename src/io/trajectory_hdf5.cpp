@@ -78,6 +78,11 @@ struct Hdf5TrajectoryWriter::Impl {
   Series<double> time, position, velocity, heading, clearance, status;
   Id metrics_group;              // metrics/: one dataset per column of the metrics row
   std::vector<Series<double>> metrics;
+  // A sparse column's rows are only those it was computed at: its own row count
+  // and a step dataset beside it (the others' rows are the file's).
+  std::vector<char> sparse;
+  std::vector<Series<std::int64_t>> sparse_steps;
+  std::vector<hsize_t> sparse_written;
 
   template <class T>
   void create(Series<T>& s, const char* name, hid_t file_type, std::vector<hsize_t> row, hid_t where = -1) {
@@ -101,9 +106,9 @@ struct Hdf5TrajectoryWriter::Impl {
   }
 
   template <class T>
-  void append(Series<T>& s, hsize_t rows) {
-    if (!s.dataset.valid()) return;
-    std::vector<hsize_t> dims{written + rows}, start{written}, count{rows};
+  void append(Series<T>& s, hsize_t rows, hsize_t at) {
+    if (!s.dataset.valid() || rows == 0) return;
+    std::vector<hsize_t> dims{at + rows}, start{at}, count{rows};
     for (hsize_t d : s.row) {
       dims.push_back(d);
       start.push_back(0);
@@ -122,14 +127,18 @@ struct Hdf5TrajectoryWriter::Impl {
 
   void flush() {
     if (buffered == 0) return;
-    append(step, buffered);
-    append(time, buffered);
-    append(position, buffered);
-    append(velocity, buffered);
-    append(heading, buffered);
-    append(clearance, buffered);
-    append(status, buffered);
-    for (auto& series : metrics) append(series, buffered);
+    for (Series<std::int64_t>* s : {&step}) append(*s, buffered, written);
+    for (Series<double>* s : {&time, &position, &velocity, &heading, &clearance, &status}) append(*s, buffered, written);
+    for (std::size_t k = 0; k < metrics.size(); ++k) {
+      if (!sparse[k]) {
+        append(metrics[k], buffered, written);
+        continue;
+      }
+      const hsize_t rows = sparse_steps[k].buffer.size();
+      append(metrics[k], rows, sparse_written[k]);
+      append(sparse_steps[k], rows, sparse_written[k]);
+      sparse_written[k] += rows;
+    }
     written += buffered;
     buffered = 0;
   }
@@ -139,6 +148,7 @@ struct Hdf5TrajectoryWriter::Impl {
                    &clearance.dataset, &status.dataset})
       id->reset();
     for (auto& series : metrics) series.dataset.reset();
+    for (auto& series : sparse_steps) series.dataset.reset();
     metrics_group.reset();
   }
 };
@@ -194,7 +204,7 @@ Hdf5TrajectoryWriter::~Hdf5TrajectoryWriter() {
 }
 
 void Hdf5TrajectoryWriter::write_metrics(const Simulation& sim, const std::vector<std::string>& columns,
-                                         const std::vector<double>& values) {
+                                         const std::vector<double>& values, const std::vector<char>& sparse) {
   Impl& m = *impl_;
   start(sim);
   if (!m.metrics_group.valid()) {
@@ -202,11 +212,29 @@ void Hdf5TrajectoryWriter::write_metrics(const Simulation& sim, const std::vecto
     m.metrics_group = Id(H5Gcreate2(m.file.get(), "metrics", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
     if (!m.metrics_group.valid()) fail(m.partial, "creating group metrics");
     write_string_attribute(m.metrics_group.get(), "columns", columns, false, m.partial);
-    m.metrics.resize(columns.size());
+    std::vector<std::string> sparse_names;
     for (std::size_t k = 0; k < columns.size(); ++k)
+      if (sparse[k]) sparse_names.push_back(columns[k]);
+    // Only when there is one: a reader without the attribute reads every column as dense.
+    if (!sparse_names.empty()) write_string_attribute(m.metrics_group.get(), "sparse_columns", sparse_names, false, m.partial);
+    m.metrics.resize(columns.size());
+    m.sparse = sparse;
+    m.sparse_steps.resize(columns.size());
+    m.sparse_written.assign(columns.size(), 0);
+    for (std::size_t k = 0; k < columns.size(); ++k) {
       m.create(m.metrics[k], columns[k].c_str(), H5T_IEEE_F64LE, {}, m.metrics_group.get());
+      if (!sparse[k]) continue;
+      m.sparse_steps[k].mem_type = H5T_NATIVE_INT64;
+      m.create(m.sparse_steps[k], (columns[k] + "_step").c_str(), H5T_STD_I64LE, {}, m.metrics_group.get());
+    }
   }
-  for (std::size_t k = 0; k < m.metrics.size() && k < values.size(); ++k) m.metrics[k].buffer.push_back(values[k]);
+  for (std::size_t k = 0; k < m.metrics.size() && k < values.size(); ++k) {
+    if (m.sparse[k]) {
+      if (std::isnan(values[k])) continue;  // not computed at this step: no row
+      m.sparse_steps[k].buffer.push_back(sim.step_index());
+    }
+    m.metrics[k].buffer.push_back(values[k]);
+  }
 }
 
 void Hdf5TrajectoryWriter::start(const Simulation& sim) {
@@ -226,16 +254,19 @@ void Hdf5TrajectoryWriter::start(const Simulation& sim) {
     write_number_attribute(f, "dt", H5T_NATIVE_DOUBLE, sim.model().dt, m.partial);
     write_number_attribute(f, "n_robots", H5T_NATIVE_INT64, static_cast<std::int64_t>(n), m.partial);
     write_number_attribute(f, "log_every", H5T_NATIVE_INT64, static_cast<std::int64_t>(log_every()), m.partial);
+    // float32 keeps ~7 digits: 4 µm at 30 m, plenty for a figure or a replay, not a restart.
+    write_string_attribute(f, "precision", {m.options.float64 ? "float64" : "float32"}, true, m.partial);
+    const hid_t real = m.options.float64 ? H5T_IEEE_F64LE : H5T_IEEE_F32LE;
     m.step.mem_type = H5T_NATIVE_INT64;
     m.create(m.step, "step", H5T_STD_I64LE, {});
     m.create(m.time, "time", H5T_IEEE_F64LE, {});
-    m.create(m.position, "position", H5T_IEEE_F64LE, {n, 3});
-    m.create(m.velocity, "velocity", H5T_IEEE_F64LE, {n, 3});
-    m.create(m.heading, "heading", H5T_IEEE_F64LE, {n});
-    m.create(m.clearance, "clearance", H5T_IEEE_F64LE, {n});
+    m.create(m.position, "position", real, {n, 3});
+    m.create(m.velocity, "velocity", real, {n, 3});
+    m.create(m.heading, "heading", real, {n});
+    m.create(m.clearance, "clearance", real, {n});
     // A zero-sized chunk is not allowed: a controller without status columns has no `status`.
     if (c > 0) {
-      m.create(m.status, "status", H5T_IEEE_F64LE, {n, c});
+      m.create(m.status, "status", real, {n, c});
       write_string_attribute(m.status.dataset.get(), "columns", sim.status_columns(), false, m.partial);
     }
     // Whether each robot is the leader does not change over a run: one value per robot.

@@ -105,26 +105,44 @@ class ProjectedShiftInvert {
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> factor_;
 };
 
-double sparse_fiedler(const LinkGraph& g) {
+// The sparse solve; `warm` (size n, or empty) starts Lanczos from a previous
+// Fiedler vector, `shift_invert` skips the plain step (it failed last time).
+// On return `warm` holds this graph's Fiedler vector and `shift_invert` the path taken.
+double sparse_fiedler(const LinkGraph& g, std::vector<double>& warm, bool& shift_invert) {
   const int n = g.size();
   if (n == 2) return 2.0;  // connected K₂; Lanczos needs more room than n − 1 = 1 vector
   const Eigen::SparseMatrix<double> lap = sparse_laplacian(g);
   int max_degree = 0;
   for (int i = 0; i < n; ++i) max_degree = std::max(max_degree, g.degree(i));
   constexpr double kTol = 1e-13;
+  // A start vector in 1⊥ (the operators project 1 out anyway); Spectra's own
+  // default otherwise, so a cold solve is what it always was.
+  const bool have_start = static_cast<int>(warm.size()) == n;
+  Eigen::VectorXd start;
+  if (have_start) {
+    start = Eigen::Map<const Eigen::VectorXd>(warm.data(), n);
+    project_out_ones(start);
+  }
+  const auto keep = [&](const Eigen::VectorXd& v) { warm.assign(v.data(), v.data() + n); };
 
   // Gershgorin: λ_max ≤ 2·max degree. Spectra stops at a residual ≤ tol·θ ≈ tol·c,
   // which bounds λ₂'s error; accept only when that is ≤ 1e-10·λ₂. The restart
   // budget (~1000 products) keeps a slow case from costing more than the fallback.
-  {
+  if (!shift_invert) {
     const double c = 2.0 * max_degree;
     ProjectedReflected op(lap, c);
     Spectra::SymEigsSolver<ProjectedReflected> eigs(op, 1, std::min(20, n));
-    eigs.init();
+    if (have_start && start.norm() > 0.0)
+      eigs.init(start.data());
+    else
+      eigs.init();
     eigs.compute(Spectra::SortRule::LargestAlge, 50, kTol);
     if (eigs.info() == Spectra::CompInfo::Successful) {
       const double lambda2 = c - eigs.eigenvalues()(0);
-      if (lambda2 * 1e-10 >= kTol * c) return lambda2;
+      if (lambda2 * 1e-10 >= kTol * c) {
+        keep(eigs.eigenvectors().col(0));
+        return lambda2;
+      }
     }
   }
 
@@ -134,23 +152,53 @@ double sparse_fiedler(const LinkGraph& g) {
   ProjectedShiftInvert op(lap);
   for (const int ncv : {20, 60}) {
     Spectra::SymEigsShiftSolver<ProjectedShiftInvert> eigs(op, 1, std::min(ncv, n), sigma);
-    eigs.init();
+    if (have_start && start.norm() > 0.0)
+      eigs.init(start.data());
+    else
+      eigs.init();
     eigs.compute(Spectra::SortRule::LargestMagn, 10000, kTol);
-    if (eigs.info() == Spectra::CompInfo::Successful) return std::max(0.0, eigs.eigenvalues()(0));
+    if (eigs.info() == Spectra::CompInfo::Successful) {
+      shift_invert = true;
+      keep(eigs.eigenvectors().col(0));
+      return std::max(0.0, eigs.eigenvalues()(0));
+    }
   }
   throw std::runtime_error("fiedler_value: sparse eigen-solver did not converge");
+}
+
+// The checks every path shares: N ≤ 1 and a disconnected G have λ₂ = 0 without a solve.
+bool trivially_zero(const LinkGraph& graph) {
+  // Disconnected ⇔ λ₂ = 0: the component count is exact and cheaper than any solve.
+  return graph.size() <= 1 || connected_components(graph).count > 1;
+}
+
+bool use_dense(int n, const ConnectivityOptions& options) {
+  return options.method == EigenMethod::kDense || (options.method == EigenMethod::kAuto && n <= options.dense_max_agents);
 }
 
 }  // namespace
 
 double fiedler_value(const LinkGraph& graph, const ConnectivityOptions& options) {
+  if (trivially_zero(graph)) return 0.0;
+  if (use_dense(graph.size(), options)) return dense_fiedler(graph);
+  std::vector<double> cold;
+  bool shift_invert = false;
+  return sparse_fiedler(graph, cold, shift_invert);
+}
+
+double FiedlerTracker::fiedler_value(const LinkGraph& graph) {
+  if (trivially_zero(graph)) return 0.0;
+  if (use_dense(graph.size(), options_)) return dense_fiedler(graph);
+  if (static_cast<int>(vector_.size()) != graph.size()) {
+    vector_.clear();
+    shift_invert_ = false;
+  }
+  return sparse_fiedler(graph, vector_, shift_invert_);
+}
+
+double FiedlerTracker::algebraic_connectivity(const LinkGraph& graph) {
   const int n = graph.size();
-  if (n <= 1) return 0.0;
-  // Disconnected ⇔ λ₂ = 0: the component count is exact and cheaper than any solve.
-  if (connected_components(graph).count > 1) return 0.0;
-  const bool dense = options.method == EigenMethod::kDense ||
-                     (options.method == EigenMethod::kAuto && n <= options.dense_max_agents);
-  return dense ? dense_fiedler(graph) : sparse_fiedler(graph);
+  return n <= 1 ? 0.0 : fiedler_value(graph) / n;
 }
 
 double algebraic_connectivity(const LinkGraph& graph, const ConnectivityOptions& options) {

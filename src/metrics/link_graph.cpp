@@ -6,6 +6,7 @@
 
 #include "flocksim/spatial_grid.hpp"
 #include "flocksim/swarm_metrics.hpp"
+#include "world/parallel_for.hpp"
 
 namespace flocksim {
 
@@ -28,6 +29,10 @@ void keep_nearest(const std::vector<Vec3>& positions, const Vec3& p, int k, cons
 }  // namespace
 
 LinkGraph build_link_graph(const std::vector<Vec3>& positions, const LinkOptions& options) {
+  return build_link_graph(positions, options, 1);
+}
+
+LinkGraph build_link_graph(const std::vector<Vec3>& positions, const LinkOptions& options, int threads) {
   if (!std::isfinite(options.range)) throw std::invalid_argument("build_link_graph: range must be finite");
   if (options.k_nearest < 0) throw std::invalid_argument("build_link_graph: k_nearest must be >= 0");
   const int n = static_cast<int>(positions.size());
@@ -41,14 +46,35 @@ LinkGraph build_link_graph(const std::vector<Vec3>& positions, const LinkOptions
 
   if (options.k_nearest == 0) {
     // The r-disk relation is symmetric as computed (‖a − b‖ and ‖b − a‖ round
-    // identically), so the rows can be written directly.
-    for (int i = 0; i < n; ++i) {
-      found.clear();
-      grid.query(positions[i], options.range, found);
-      for (int j : found) {
-        if (j != i) g.adjacency.push_back(j);
+    // identically), so the rows can be written directly: each of a few blocks of
+    // consecutive rows into its own buffer, on the threads, then joined in order.
+    const int blocks = threads > 1 ? 4 * threads : 1;
+    std::vector<std::vector<int>> adjacency(static_cast<std::size_t>(blocks));
+    parallel_for(blocks, threads, [&](int b) {
+      const int begin = static_cast<int>(static_cast<long long>(n) * b / blocks);
+      const int end = static_cast<int>(static_cast<long long>(n) * (b + 1) / blocks);
+      std::vector<int>& out = blocks == 1 ? g.adjacency : adjacency[static_cast<std::size_t>(b)];
+      std::vector<int> near;
+      for (int i = begin; i < end; ++i) {
+        near.clear();
+        grid.query(positions[i], options.range, near);
+        for (int j : near)
+          if (j != i) out.push_back(j);
+        g.offsets[i + 1] = static_cast<int>(out.size());  // within the block; shifted below
       }
-      g.offsets[i + 1] = static_cast<int>(g.adjacency.size());
+    });
+    if (blocks > 1) {
+      std::size_t total = 0;
+      for (const auto& a : adjacency) total += a.size();
+      g.adjacency.reserve(total);
+      for (int b = 0; b < blocks; ++b) {
+        const int begin = static_cast<int>(static_cast<long long>(n) * b / blocks);
+        const int end = static_cast<int>(static_cast<long long>(n) * (b + 1) / blocks);
+        const int shift = static_cast<int>(g.adjacency.size());
+        for (int i = begin; i < end; ++i) g.offsets[i + 1] += shift;
+        g.adjacency.insert(g.adjacency.end(), adjacency[static_cast<std::size_t>(b)].begin(),
+                           adjacency[static_cast<std::size_t>(b)].end());
+      }
     }
     return g;
   }

@@ -38,7 +38,12 @@ class SwarmProbe final : public RunProbe {
     if (model.world.periodic() != nullptr) options_.link.box = *model.world.periodic();
     for (const RobotSpec& r : model.robots) options_.r_body = std::max(options_.r_body, r.body_radius);
     options_.desired_distance = metrics_deviation_distance(model);
-    every_ = std::max(1, model.metrics.every);
+    every_ = metrics_every(model);
+    schedule_ = model.metrics.connectivity;
+    // Warm starts change λ₂ in its last bits only (FiedlerTracker), but that is
+    // enough to move a golden summary: runs below the auto threshold, where λ₂ is
+    // computed every step by default, keep the cold solver they always had.
+    if (model.robots.size() >= static_cast<std::size_t>(kMetricsEveryStepBelow)) options_.tracker = &tracker_;
     const World& world = model.world;
     obstacles_.count = world.obstacle_count();
     obstacles_.clearance = [&world](const Vec3& p) { return world.clearance(p); };
@@ -60,8 +65,11 @@ class SwarmProbe final : public RunProbe {
     put("swarm_safety_obs_min", safety_obs_.min);
     put("swarm_union_mean", union_.mean());
     put("swarm_union_final", union_.last);
-    put("swarm_connectivity_mean", connectivity_.mean());
-    put("swarm_connectivity_final", connectivity_.last);
+    // Over the steps λ₂ was computed at, the last always among them (docs/metrics.md#schedules).
+    if (schedule_ != MetricsConfig::Connectivity::kOff) {
+      put("swarm_connectivity_mean", connectivity_.mean());
+      put("swarm_connectivity_final", connectivity_.last);
+    }
     put("swarm_deviation_energy_mean_m2", deviation_.mean());
     put("swarm_cohesion_radius_final_m", cohesion_.last);
     put("swarm_largest_cluster_final", cluster_.last);
@@ -72,25 +80,38 @@ class SwarmProbe final : public RunProbe {
     std::vector<std::string> c = {"order", "polarisation", "safety", "safety_obs"};
     // Without obstacles the gap is undefined (kNoObstacleGap): no column rather than a sentinel.
     if (obstacles_.count > 0) c.push_back("min_obstacle_distance_m");
-    c.insert(c.end(), {"union", "components", "links", "algebraic_connectivity", "deviation_energy_m2",
-                       "cohesion_radius_m", "largest_cluster", "speed_mean_mps", "speed_sd_mps"});
+    c.insert(c.end(), {"union", "components", "links"});
+    if (schedule_ != MetricsConfig::Connectivity::kOff) c.push_back("algebraic_connectivity");
+    c.insert(c.end(), {"deviation_energy_m2", "cohesion_radius_m", "largest_cluster", "speed_mean_mps", "speed_sd_mps"});
     return c;
+  }
+
+  // λ₂ is absent from the rows of the steps it was not computed at.
+  std::vector<std::string> series_sparse_columns() const override {
+    if (schedule_ == MetricsConfig::Connectivity::kOff) return {};
+    return {"algebraic_connectivity"};
   }
 
   void series_values(std::vector<double>& out) const override {
     const SwarmMetrics& m = now_;
     out.insert(out.end(), {m.order, m.polarisation, m.safety, m.obstacles.safety_obs});
     if (obstacles_.count > 0) out.push_back(m.obstacles.min_distance);
-    out.insert(out.end(), {m.union_fraction, static_cast<double>(m.components), static_cast<double>(m.links),
-                           connectivity_.last, m.deviation_energy, m.cohesion_radius, m.largest_cluster_fraction,
-                           m.speed.mean, m.speed.stddev});
+    out.insert(out.end(), {m.union_fraction, static_cast<double>(m.components), static_cast<double>(m.links)});
+    if (schedule_ != MetricsConfig::Connectivity::kOff)
+      out.push_back(computed_now_ ? m.algebraic_connectivity : kSeriesAbsent);
+    out.insert(out.end(), {m.deviation_energy, m.cohesion_radius, m.largest_cluster_fraction, m.speed.mean, m.speed.stddev});
   }
 
  private:
   void measure(const Simulation& sim) {
-    // λ₂ dominates the cost at large N (docs/metrics.md): every k-th step and the last.
-    const bool connectivity = sim.step_index() % every_ == 0 || sim.finished();
+    // λ₂ dominates the cost at large N (docs/metrics.md#schedules): every k-th step
+    // and the last, or the last only; the summary's final value is always computed.
+    const bool connectivity = schedule_ == MetricsConfig::Connectivity::kScheduled
+                                  ? sim.step_index() % every_ == 0 || sim.finished()
+                                  : schedule_ == MetricsConfig::Connectivity::kEnd && sim.finished();
     options_.connectivity = connectivity;
+    options_.threads = sim.threads();
+    computed_now_ = connectivity;
     now_ = swarm_metrics(sim.positions(), sim.velocities(), obstacles_, options_);
     order_.add(now_.order);
     polarisation_.add(now_.polarisation);
@@ -107,6 +128,9 @@ class SwarmProbe final : public RunProbe {
   SwarmMetricsOptions options_;
   ObstacleView obstacles_;
   int every_ = 1;
+  MetricsConfig::Connectivity schedule_ = MetricsConfig::Connectivity::kScheduled;
+  bool computed_now_ = false;
+  FiedlerTracker tracker_;
   SwarmMetrics now_;
   Track order_, polarisation_, safety_, safety_obs_, union_, connectivity_, deviation_, cohesion_, cluster_, speed_;
 };
@@ -122,6 +146,15 @@ double metrics_link_range(const Model& model) {
   double link = std::numeric_limits<double>::infinity();
   for (const RobotSpec& r : model.robots) link = std::min(link, r.comm_range);
   return std::isfinite(link) ? link : 0.0;
+}
+
+int auto_metrics_every(std::size_t n_robots) {
+  if (n_robots < static_cast<std::size_t>(kMetricsEveryStepBelow)) return 1;
+  return static_cast<int>((n_robots + kMetricsRobotsPerStep - 1) / kMetricsRobotsPerStep);
+}
+
+int metrics_every(const Model& model) {
+  return model.metrics.every >= 1 ? model.metrics.every : auto_metrics_every(model.robots.size());
 }
 
 double metrics_deviation_distance(const Model& model) {

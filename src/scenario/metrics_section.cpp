@@ -18,10 +18,16 @@ void Loader::load_metrics(const Section& top) {
   check(link_range, link_range.value >= 0.0, "must be >= 0 (m; 0 = the robots' shortest comm range)");
   Field<double> deviation = number(section, "deviation_distance", 0.0);
   check(deviation, deviation.value >= 0.0, "must be >= 0 (m; 0 = link_range / 1.2)");
-  Field<long long> every = integer(section, "every", 1, 1);
+  Field<long long> every = integer(section, "every", 0, 0);
+  const Field<std::string> connectivity =
+      choice(section, "connectivity", "every", {"every", "end", "off"},
+             " (every: on the metrics.every schedule; end: the last step only; off: never)");
   metrics.link_range = link_range.value;
   metrics.deviation_distance = deviation.value;
   metrics.every = static_cast<int>(every.value);
+  metrics.connectivity = connectivity.value == "end"   ? MetricsConfig::Connectivity::kEnd
+                         : connectivity.value == "off" ? MetricsConfig::Connectivity::kOff
+                                                       : MetricsConfig::Connectivity::kScheduled;
 }
 
 }  // namespace flocksim::detail

@@ -53,7 +53,7 @@ const Schema& engine_schema() {
       {"faults.message_delay_steps", {"leader", "peer"}},
       {"faults.sensor_noise", {"neighbour_sigma", "sonar_sigma"}},
       {"faults.drift", {"velocity", "gradient"}},
-      {"metrics", {"enabled", "link_range", "deviation_distance", "every"}},
+      {"metrics", {"enabled", "link_range", "deviation_distance", "every", "connectivity"}},
   };
   return sections;
 }
