@@ -110,7 +110,7 @@ TEST(ParamDocs, EveryNumericEngineKeyDeclaresABoundedRange) {
   const std::set<std::string> not_numbers = {
       "name", "description", "controller", "seed", "compare", "world.contact", "world.robot_collisions",
       "swarm.kinematics", "swarm.obstacle_sensor", "swarm.planar", "swarm.occlusion", "swarm.line_of_sight", "swarm.sonar_ring.see_robots",
-      "swarm.deployment.region", "swarm.deployment.random_headings", "comms.line_of_sight", "metrics.enabled"};
+      "swarm.deployment.region", "swarm.deployment.random_headings", "comms.line_of_sight", "metrics.enabled", "metrics.connectivity"};
   int declared = 0;
   for (const auto& [section, keys] : scenario_schema()) {
     const std::string top = section.substr(0, section.find_first_of(".["));

@@ -215,7 +215,9 @@ TEST(RunMetricsCsv, ConnectivityEveryKIsAbsentBetween) {
     }
     // Every other column is the every-step run's.
     for (std::size_t k = 0; k < t.header.size(); ++k)
-      if (k != c) EXPECT_EQ(t.rows[r][k], each.rows[r][k]) << "row " << r << " " << t.header[k];
+      if (k != c) {
+        EXPECT_EQ(t.rows[r][k], each.rows[r][k]) << "row " << r << " " << t.header[k];
+      }
   }
   EXPECT_EQ(computed, 7);  // 0, 4, ..., 20 and 23
   // The summary's λ₂ figures are over the computed steps, the last always among them.

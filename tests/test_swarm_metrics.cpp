@@ -50,6 +50,32 @@ TEST(LinkGraph, RDiskMatchesBruteForce) {
   EXPECT_EQ(g.edge_count() * 2, edges);
 }
 
+// The same on threads, in the plane, and at the strict boundary: a lattice of
+// spacing exactly r has no links (‖q − p‖ < r), one of spacing just below has.
+TEST(LinkGraph, RDiskOnThreadsAndAtTheBoundary) {
+  const auto q = random_points(500, 8.0, 4, true);
+  for (int threads : {1, 2, 3}) {
+    const LinkGraph g = build_link_graph(q, {0.9, 0}, threads);
+    for (int i = 0; i < 500; ++i) {
+      std::vector<int> expected;
+      for (int j = 0; j < 500; ++j)
+        if (j != i && (q[j] - q[i]).norm() < 0.9) expected.push_back(j);
+      const std::vector<int> row(g.adjacency.begin() + g.offsets[i], g.adjacency.begin() + g.offsets[i + 1]);
+      ASSERT_EQ(row, expected) << "agent " << i << ", " << threads << " threads";
+    }
+  }
+  std::vector<Vec3> lattice;
+  for (int x = 0; x < 10; ++x)
+    for (int y = 0; y < 10; ++y) lattice.emplace_back(0.1 * x, 0.1 * y, 0.0);
+  long long exact = 0;
+  for (int i = 0; i < 100; ++i)
+    for (int j = 0; j < 100; ++j) exact += i != j && (lattice[j] - lattice[i]).norm() < 0.1 ? 1 : 0;
+  EXPECT_EQ(build_link_graph(lattice, {0.1, 0}).edge_count() * 2, exact);
+  EXPECT_EQ(build_link_graph(lattice, {0.1 * (1 + 1e-15), 0}, 2).edge_count(),
+            build_link_graph(lattice, {0.1 * (1 + 1e-15), 0}).edge_count());
+  EXPECT_EQ(build_link_graph(lattice, {0.1000001, 0}).edge_count(), 180);  // 2·10·9 lattice links
+}
+
 TEST(LinkGraph, KNearestIsSymmetrisedWithTiesByIndex) {
   // Inner agents have two neighbours at distance 1: the tie goes to the lower index.
   const LinkGraph g = build_link_graph(line(4, 1.0), {10.0, 1});
@@ -205,7 +231,9 @@ TEST(Connectivity, TrackerMatchesTheExactValueAlongAMovingSwarm) {
         EXPECT_GT(exact, 0.0);
         EXPECT_NEAR(tracker.fiedler_value(g) / exact, 1.0, 1e-8) << c.name << " step " << step;
         EXPECT_NEAR(fiedler_value(g, solver(EigenMethod::kSparse)) / exact, 1.0, 1e-8) << c.name << " step " << step;
-        EXPECT_DOUBLE_EQ(tracker.algebraic_connectivity(g), tracker.fiedler_value(g) / c.n);
+        // Again on the same graph (started on its own Fiedler vector): still the exact value.
+        EXPECT_NEAR(tracker.algebraic_connectivity(g) * c.n / exact, 1.0, 1e-8) << c.name << " step " << step;
+        EXPECT_NEAR(tracker.fiedler_value(g) / exact, 1.0, 1e-8) << c.name << " step " << step;
         ++checked;
       } else {
         EXPECT_EQ(tracker.fiedler_value(g), 0.0);

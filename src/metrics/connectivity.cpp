@@ -12,6 +12,7 @@
 #include <Spectra/SymEigsShiftSolver.h>
 #include <Spectra/SymEigsSolver.h>
 #include <algorithm>
+#include <cstdint>
 #include <stdexcept>
 #include <vector>
 
@@ -117,11 +118,27 @@ double sparse_fiedler(const LinkGraph& g, std::vector<double>& warm, bool& shift
   constexpr double kTol = 1e-13;
   // A start vector in 1⊥ (the operators project 1 out anyway); Spectra's own
   // default otherwise, so a cold solve is what it always was.
+  // Half of it a fixed pseudo-random vector: started on an exact eigenvector
+  // (the same graph twice, or a nearly degenerate λ₂ = λ₃) Lanczos would see no
+  // other direction and could settle on the wrong eigenvalue; mixed, every
+  // direction is there and λ₂'s still dominates.
   const bool have_start = static_cast<int>(warm.size()) == n;
   Eigen::VectorXd start;
   if (have_start) {
     start = Eigen::Map<const Eigen::VectorXd>(warm.data(), n);
     project_out_ones(start);
+    Eigen::VectorXd noise(n);
+    std::uint64_t state = 0x9E3779B97F4A7C15ull;
+    for (int i = 0; i < n; ++i) {
+      state += 0x9E3779B97F4A7C15ull;  // splitmix64
+      std::uint64_t z = state;
+      z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+      z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+      noise(i) = static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-53 - 0.5;
+    }
+    project_out_ones(noise);
+    const double a = start.norm(), b = noise.norm();
+    if (a > 0.0 && b > 0.0) start = start / a + noise / b;
   }
   const auto keep = [&](const Eigen::VectorXd& v) { warm.assign(v.data(), v.data() + n); };
 

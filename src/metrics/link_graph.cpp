@@ -26,6 +26,91 @@ void keep_nearest(const std::vector<Vec3>& positions, const Vec3& p, int k, cons
   std::sort(found.begin(), found.end());
 }
 
+// G's rows, r-disk, open world, by a cell list of their own instead of
+// SpatialGrid queries (the metrics' largest per-step cost at 10⁴ robots): cells of
+// edge r·(1 + 1e-9) over the occupied box, each agent tested against the 3×3×3
+// cells around its own by squared distance, with SpatialGrid::within's exact test
+// (‖q − p‖ < r) only where rounding could decide, so the links are the same; each
+// row sorted ascending, as the grid gives it (the sums over a row keep their order).
+// False: a periodic box, a non-finite position, or a cloud whose box would hold
+// many more cells than agents; the caller then queries the grid.
+bool rows_by_cells(const std::vector<Vec3>& positions, double r, int threads, LinkGraph& g) {
+  const int n = static_cast<int>(positions.size());
+  Vec3 lo = positions[0], hi = positions[0];
+  for (const Vec3& p : positions) {
+    if (!p.allFinite()) return false;
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const double cell = r * (1.0 + 1e-9);
+  long long dims[3];
+  double cells = 1.0;
+  for (int k = 0; k < 3; ++k) {
+    const double span = std::floor((hi[k] - lo[k]) / cell) + 1.0;
+    if (!(span < 1e9)) return false;
+    dims[k] = static_cast<long long>(span);
+    cells *= span;
+  }
+  if (cells > 2.0 * n + 64.0) return false;
+  const auto coord = [&](const Vec3& p, int k) {
+    return std::clamp(static_cast<long long>((p[k] - lo[k]) / cell), 0LL, dims[k] - 1);
+  };
+  const auto index_of = [&](long long x, long long y, long long z) { return (x * dims[1] + y) * dims[2] + z; };
+  // Counting sort of the agents by cell, ascending index within a cell.
+  std::vector<int> start(static_cast<std::size_t>(cells) + 1, 0), entries(static_cast<std::size_t>(n));
+  std::vector<long long> cell_of(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const Vec3& p = positions[static_cast<std::size_t>(i)];
+    cell_of[static_cast<std::size_t>(i)] = index_of(coord(p, 0), coord(p, 1), coord(p, 2));
+    ++start[static_cast<std::size_t>(cell_of[static_cast<std::size_t>(i)]) + 1];
+  }
+  for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+  {
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (int i = 0; i < n; ++i) entries[static_cast<std::size_t>(fill[static_cast<std::size_t>(cell_of[static_cast<std::size_t>(i)])]++)] = i;
+  }
+  const double r2 = r * r, below = r2 * (1.0 - 1e-12), above = r2 * (1.0 + 1e-12);
+  const int blocks = threads > 1 ? 4 * threads : 1;
+  std::vector<std::vector<int>> adjacency(static_cast<std::size_t>(blocks));
+  parallel_for(blocks, threads, [&](int b) {
+    const int begin = static_cast<int>(static_cast<long long>(n) * b / blocks);
+    const int end = static_cast<int>(static_cast<long long>(n) * (b + 1) / blocks);
+    std::vector<int>& out = adjacency[static_cast<std::size_t>(b)];
+    for (int i = begin; i < end; ++i) {
+      const Vec3& p = positions[static_cast<std::size_t>(i)];
+      const long long cx = coord(p, 0), cy = coord(p, 1), cz = coord(p, 2);
+      const std::size_t row = out.size();
+      for (long long x = std::max(0LL, cx - 1); x <= std::min(dims[0] - 1, cx + 1); ++x)
+        for (long long y = std::max(0LL, cy - 1); y <= std::min(dims[1] - 1, cy + 1); ++y)
+          for (long long z = std::max(0LL, cz - 1); z <= std::min(dims[2] - 1, cz + 1); ++z) {
+            const std::size_t c = static_cast<std::size_t>(index_of(x, y, z));
+            for (int e = start[c]; e < start[c + 1]; ++e) {
+              const int j = entries[static_cast<std::size_t>(e)];
+              if (j == i) continue;
+              const Vec3 d = positions[static_cast<std::size_t>(j)] - p;
+              const double d2 = d.squaredNorm();
+              if (d2 < below || (d2 < above && d.norm() < r)) out.push_back(j);
+            }
+          }
+      std::sort(out.begin() + static_cast<std::ptrdiff_t>(row), out.end());
+      g.offsets[i + 1] = static_cast<int>(out.size());  // within the block; shifted below
+    }
+  });
+  std::size_t total = 0;
+  for (const auto& a : adjacency) total += a.size();
+  g.adjacency.clear();
+  g.adjacency.reserve(total);
+  for (int b = 0; b < blocks; ++b) {
+    const int begin = static_cast<int>(static_cast<long long>(n) * b / blocks);
+    const int end = static_cast<int>(static_cast<long long>(n) * (b + 1) / blocks);
+    const int shift = static_cast<int>(g.adjacency.size());
+    for (int i = begin; i < end; ++i) g.offsets[i + 1] += shift;
+    g.adjacency.insert(g.adjacency.end(), adjacency[static_cast<std::size_t>(b)].begin(),
+                       adjacency[static_cast<std::size_t>(b)].end());
+  }
+  return true;
+}
+
 }  // namespace
 
 LinkGraph build_link_graph(const std::vector<Vec3>& positions, const LinkOptions& options) {
@@ -39,6 +124,8 @@ LinkGraph build_link_graph(const std::vector<Vec3>& positions, const LinkOptions
   LinkGraph g;
   g.offsets.assign(n + 1, 0);
   if (n == 0 || !(options.range > 0.0)) return g;
+
+  if (options.k_nearest == 0 && !is_periodic(options.box) && rows_by_cells(positions, options.range, threads, g)) return g;
 
   SpatialGrid grid;
   grid.build(positions, options.range, is_periodic(options.box) ? &options.box : nullptr);
