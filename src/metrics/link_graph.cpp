@@ -75,7 +75,9 @@ bool rows_by_cells(const std::vector<Vec3>& positions, double r, int threads, Li
   parallel_for(blocks, threads, [&](int b) {
     const int begin = static_cast<int>(static_cast<long long>(n) * b / blocks);
     const int end = static_cast<int>(static_cast<long long>(n) * (b + 1) / blocks);
-    std::vector<int>& out = adjacency[static_cast<std::size_t>(b)];
+    // One block writes G's own array; each row's links are appended in place (no copy).
+    std::vector<int>& out = blocks == 1 ? g.adjacency : adjacency[static_cast<std::size_t>(b)];
+    out.reserve(static_cast<std::size_t>(end - begin) * 32);
     for (int i = begin; i < end; ++i) {
       const Vec3& p = positions[static_cast<std::size_t>(i)];
       const long long cx = coord(p, 0), cy = coord(p, 1), cz = coord(p, 2);
@@ -96,9 +98,9 @@ bool rows_by_cells(const std::vector<Vec3>& positions, double r, int threads, Li
       g.offsets[i + 1] = static_cast<int>(out.size());  // within the block; shifted below
     }
   });
+  if (blocks == 1) return true;
   std::size_t total = 0;
   for (const auto& a : adjacency) total += a.size();
-  g.adjacency.clear();
   g.adjacency.reserve(total);
   for (int b = 0; b < blocks; ++b) {
     const int begin = static_cast<int>(static_cast<long long>(n) * b / blocks);
