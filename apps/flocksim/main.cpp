@@ -479,8 +479,8 @@ int cmd_compare(const std::string& path, const std::vector<ScenarioOverride>& ov
     if (fs::is_empty(fs::path(out) / m.name, ec)) fs::remove(fs::path(out) / m.name, ec);
   }
   // One line over every method's runs: each method's count, summed.
-  cli::Progress line(fmt::format("compare {}", world.model.name),
-                     static_cast<long long>(runs) * static_cast<long long>(entries.size()), "runs", !quiet);
+  const long long runnable = std::count_if(entries.begin(), entries.end(), [](const MethodOnWorld& e) { return e.scenario.has_value(); });
+  cli::Progress line(fmt::format("compare {}", world.model.name), static_cast<long long>(runs) * runnable, "runs", !quiet);
   std::mutex done_mutex;
   std::map<std::string, int> done_of;
   auto progress = [&](const std::string& method, int done, int) {
