@@ -78,10 +78,11 @@ class FiniteRows final : public TrajectoryWriter {
                     std::to_string(sim.step_index());
     }
   }
+  // A scheduled column (sparse) may be absent (kSeriesAbsent) at a step; the writers leave it out.
   void write_metrics(const Simulation& sim, const std::vector<std::string>& columns,
-                     const std::vector<double>& values) override {
+                     const std::vector<double>& values, const std::vector<char>& sparse) override {
     for (std::size_t c = 0; c < values.size() && violation.empty(); ++c)
-      if (!std::isfinite(values[c]))
+      if (!std::isfinite(values[c]) && !(c < sparse.size() && sparse[c] && std::isnan(values[c])))
         violation = "metrics column " + (c < columns.size() ? columns[c] : std::to_string(c)) +
                     " is non-finite at step " + std::to_string(sim.step_index());
   }

@@ -182,10 +182,6 @@ void TrajectoryWriter::write(const Simulation& sim, const std::vector<std::strin
     const std::vector<char> flags = sparse.empty() ? std::vector<char>(columns.size(), 0) : sparse;
     if (flags.size() != columns.size())
       throw std::logic_error(fmt::format("metrics row has {} sparse flags for {} columns", flags.size(), columns.size()));
-    // Only a sparse column may be absent; anything else non-finite is a probe's bug, never a file's NaN.
-    for (std::size_t k = 0; k < values.size(); ++k)
-      if (!std::isfinite(values[k]) && !(flags[k] && std::isnan(values[k])))
-        throw std::logic_error(fmt::format("metrics column {} is not finite at step {}", columns[k], sim.step_index()));
     write_metrics(sim, columns, values, flags);
   }
   write_step(sim);
@@ -267,7 +263,6 @@ CsvTrajectoryWriter::~CsvTrajectoryWriter() {
 
 void CsvTrajectoryWriter::write_metrics(const Simulation& sim, const std::vector<std::string>& columns,
                                         const std::vector<double>& values, const std::vector<char>& sparse) {
-  (void)sparse;  // an absent value is an empty cell whatever the column
   buffer_.clear();
   if (!metrics_file_) {
     metrics_file_ = std::fopen(metrics_partial_.c_str(), "wb");
@@ -278,9 +273,9 @@ void CsvTrajectoryWriter::write_metrics(const Simulation& sim, const std::vector
   }
   fmt::format_to(std::back_inserter(buffer_), "{},{:.3f}", sim.step_index(), sim.time());
   // Shortest round-trip form: exact, and 1 stays "1"; a metric not computed at this step is empty.
-  for (double v : values) {
+  for (std::size_t k = 0; k < values.size(); ++k) {
     buffer_ += ',';
-    if (std::isfinite(v)) fmt::format_to(std::back_inserter(buffer_), "{}", v);
+    if (!(sparse[k] && std::isnan(values[k]))) fmt::format_to(std::back_inserter(buffer_), "{}", values[k]);
   }
   buffer_ += '\n';
   if (std::fwrite(buffer_.data(), 1, buffer_.size(), metrics_file_) != buffer_.size())
