@@ -3,7 +3,11 @@
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
+#include <fmt/format.h>
+
 #include <cmath>
+#include <cstring>
+#include <random>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -11,6 +15,7 @@
 #include "flocksim/batch.hpp"
 #include "flocksim/output.hpp"
 #include "flocksim/trajectory_hdf5.hpp"
+#include "io/csv_number.hpp"
 #include "test_helpers.hpp"
 
 using namespace flocksim;
@@ -109,6 +114,47 @@ std::vector<std::string> read_strings(hid_t obj, const char* name) {
 }
 
 }  // namespace
+
+// trajectory.csv's numbers are written without fmt's format strings; the bytes
+// must be fmt's: random values over many magnitudes, exact ties of the 6th and
+// 3rd decimal (k + 1/2)·2⁻ᵐ, values a hair either side of a tie, signed zeros,
+// tiny and huge values, and the status columns' integers and fractions.
+TEST(Trajectory, CsvNumbersAreFmtsBytes) {
+  std::mt19937_64 gen(20261223);
+  std::vector<double> values = {0.0, -0.0, 1.0, -1.0, 0.5, 1e-7, -1e-7, 4e-7, -4e-7, 5e-7, -5e-7, 1e-300, -1e-300,
+                                5e-324, 0.0078125, -0.0078125, 0.0005, 0.0015, 2.5e-6, 999999999.9999995, 1e9,
+                                -1e9, 1.5e15, 123456.7890125, 0.1, 0.2, 0.3, 1.0 / 3.0, 2.0 / 3.0, 1e22, -1e22};
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::uniform_int_distribution<int> exponent(-30, 40);
+  for (int k = 0; k < 200000; ++k) values.push_back(std::ldexp(unit(gen), exponent(gen)));
+  // Exact ties: for odd m, (m / 2^7)·10^6 = 7812.5·m and (m / 2^4)·10^3 = 62.5·m; and their neighbours.
+  for (int m = 1; m < 4000; m += 2) {
+    const double tie = m / 128.0;
+    values.push_back(tie);
+    values.push_back(-tie);
+    values.push_back(std::nextafter(tie, 0.0));
+    values.push_back(std::nextafter(tie, 1.0));
+    values.push_back(m / 16.0);
+  }
+  for (double x : values) {
+    std::string a, b;
+    flocksim::csv::append_fixed<6>(a, x);
+    ASSERT_EQ(a, fmt::format("{:.6f}", x)) << std::hexfloat << x;
+    a.clear();
+    flocksim::csv::append_fixed<3>(a, x);
+    ASSERT_EQ(a, fmt::format("{:.3f}", x)) << std::hexfloat << x;
+    a.clear();
+    flocksim::csv::append_general(a, x);
+    ASSERT_EQ(a, fmt::format("{:g}", x)) << std::hexfloat << x;
+    flocksim::csv::append_general(b, std::round(x * 1000.0));
+    ASSERT_EQ(b, fmt::format("{:g}", std::round(x * 1000.0))) << std::hexfloat << x;
+  }
+  for (double x : {0.0, -0.0, 12.0, -12.0, 999999.0, -999999.0, 1e6, 1234567.0, 0.5}) {
+    std::string a;
+    flocksim::csv::append_general(a, x);
+    EXPECT_EQ(a, fmt::format("{:g}", x)) << x;
+  }
+}
 
 TEST(Trajectory, DecimationKeepsStepZeroEveryKthAndTheLast) {
   CsvTrajectoryWriter w((test_util::fresh_dir("traj_rule") / "t.csv").string(), 5);

@@ -63,6 +63,7 @@ class CsvTrajectoryWriter final : public TrajectoryWriter {
   std::FILE* file_ = nullptr;
   bool header_written_ = false;
   std::string buffer_;
+  std::string prefix_;  // write_step: "step,time," of the rows being written
   std::string metrics_path_, metrics_partial_;
   std::FILE* metrics_file_ = nullptr;
 };

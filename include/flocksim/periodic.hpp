@@ -27,12 +27,17 @@ struct PeriodicBox {
     return q;
   }
 
+  /// std::round(r), bit for bit, without libm's out-of-line call in the common case
+  /// |r| < 0.5 (a pair inside half a period): there the result is a signed zero.
+  /// The offset is on every neighbour test of a periodic world.
+  static double nearest_period(double r) { return std::abs(r) < 0.5 ? std::copysign(0.0, r) : std::round(r); }
+
   /// Minimum-image displacement to − from, m: every periodic component in
   /// [−L/2, L/2], so a point across the seam is at its short offset.
   Vec3 offset(const Vec3& from, const Vec3& to) const {
     Vec3 d = to - from;
     for (int k = 0; k < 3; ++k)
-      if (periodic(k)) d[k] -= size[k] * std::round(d[k] / size[k]);
+      if (periodic(k)) d[k] -= size[k] * nearest_period(d[k] / size[k]);
     return d;
   }
 };

@@ -25,6 +25,12 @@ void sense_neighbours(int i, double range, const std::vector<Vec3>& positions, c
                       const std::vector<double>* occluder_radii = nullptr, double max_occluder_radius = 0.0,
                       bool line_of_sight = true);
 
+/// sense_neighbours' readings from `candidates` (ascending ids, already within range:
+/// a grid query's result): every j ≠ i with a clear line of sight, in that order.
+void read_neighbours(int i, std::span<const int> candidates, const std::vector<Vec3>& positions, const World& world,
+                     std::vector<NeighbourReading>& out, const std::vector<Vec3>* velocities = nullptr,
+                     bool line_of_sight = true);
+
 /// sense_neighbours where robot j is also hidden when the segment from robot i to
 /// robot j passes through the body of a third robot m (a ball of radii[m], m, about
 /// its centre: a disc for planar robots), as ARGoS's omnidirectional camera rays are

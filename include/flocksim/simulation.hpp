@@ -161,6 +161,11 @@ class Simulation {
   std::vector<double> nearest_higher_;                // distance to the closest robot j > i in the grid cell, m
   std::vector<std::vector<int>> contacts_of_;         // robots j > i touching robot i, ascending
   mutable std::vector<std::vector<int>> links_of_;    // graph_connected: robots linked to robot i, ascending
+  // update_metrics' grid query of each robot (all j with ‖p_j − p_i‖ < near_reach_,
+  // ascending), kept for the next step's sensing: positions and grid do not change
+  // between the two, so sensing filters it instead of querying again. 0: none kept.
+  std::vector<std::vector<int>> near_of_;
+  double near_reach_ = 0.0;
 };
 
 }  // namespace flocksim

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "flocksim/registry.hpp"
+#include "io/csv_number.hpp"
 #include <stdexcept>
 
 namespace flocksim {
@@ -266,19 +267,31 @@ void CsvTrajectoryWriter::write_step(const Simulation& sim) {
   }
   const auto& robots = sim.model().robots;
   const auto& world = sim.model().world;
+  // Every row of the step starts with the same "step,time,".
+  std::string& step_prefix = prefix_;
+  step_prefix.clear();
+  csv::append_int(step_prefix, sim.step_index());
+  step_prefix += ',';
+  csv::append_fixed<3>(step_prefix, sim.time());
+  step_prefix += ',';
   for (std::size_t i = 0; i < sim.positions().size(); ++i) {
     const Vec3& p = sim.positions()[i];
     const Vec3& v = sim.velocities()[i];
     const double clearance = world.clearance(p) - robots[i].body_radius;
-    fmt::format_to(std::back_inserter(buffer_), "{},{:.3f},{},{},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},",
-                   sim.step_index(), sim.time(), i, robots[i].leader ? 1 : 0, p.x(), p.y(), p.z(), sim.headings()[i],
-                   v.x(), v.y(), v.z(), v.norm());
+    // "{},{:.3f},{},{},{:.6f}×8," (csv_number.hpp writes fmt's bytes without the format string).
+    buffer_ += step_prefix;
+    csv::append_int(buffer_, i);
+    buffer_ += robots[i].leader ? ",1," : ",0,";
+    for (const double value : {p.x(), p.y(), p.z(), sim.headings()[i], v.x(), v.y(), v.z(), v.norm()}) {
+      csv::append_fixed<6>(buffer_, value);
+      buffer_ += ',';
+    }
     // No obstacle at all: clearance is unbounded, logged as empty.
-    if (std::isfinite(clearance)) fmt::format_to(std::back_inserter(buffer_), "{:.6f}", clearance);
+    if (std::isfinite(clearance)) csv::append_fixed<6>(buffer_, clearance);
     // A non-finite status (a controller's diagnostic, not the state) is an empty cell, as clearance is.
     for (double s : sim.status(static_cast<int>(i))) {
       buffer_ += ',';
-      if (std::isfinite(s)) fmt::format_to(std::back_inserter(buffer_), "{:g}", s);
+      if (std::isfinite(s)) csv::append_general(buffer_, s);
     }
     buffer_ += '\n';
   }

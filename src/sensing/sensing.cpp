@@ -21,18 +21,26 @@ void sense_neighbours(int i, double range, const std::vector<Vec3>& positions, c
     return;
   }
   grid.query(self, range, scratch);
-  // scratch is ascending, so out inherits the ascending-id order controllers rely on.
-  for (int j : scratch) {
+  read_neighbours(i, scratch, positions, world, out, velocities, line_of_sight);
+}
+
+void read_neighbours(int i, std::span<const int> candidates, const std::vector<Vec3>& positions, const World& world,
+                     std::vector<NeighbourReading>& out, const std::vector<Vec3>* velocities, bool line_of_sight) {
+  out.clear();
+  const Vec3& self = positions[static_cast<std::size_t>(i)];
+  // Obstacles are the only thing a sight line can meet here; an empty world skips the test.
+  const bool test_sight = line_of_sight && world.obstacle_count() > 0;
+  // candidates are ascending, so out inherits the ascending-id order controllers rely on.
+  for (int j : candidates) {
     if (j == i) continue;
     const Vec3& other = positions[static_cast<std::size_t>(j)];
     // In a periodic world the reading is the minimum image (World::offset).
-    if (line_of_sight && world.sight_blocked(self, other)) continue;
-    NeighbourReading r;
+    if (test_sight && world.sight_blocked(self, other)) continue;
+    NeighbourReading& r = out.emplace_back();
     r.id = j;
     r.relative_position = world.offset(self, other);
     r.distance = r.relative_position.norm();
     if (velocities) r.velocity = (*velocities)[static_cast<std::size_t>(j)];
-    out.push_back(r);
   }
 }
 

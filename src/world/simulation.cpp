@@ -160,6 +160,7 @@ void Simulation::init(std::vector<Vec3> initial_positions) {
   if (model_.world.periodic())
     for (Vec3& p : positions_) p = model_.world.wrap(p);
   grid_.build(positions_, grid_cell_, model_.world.periodic());
+  near_reach_ = 0.0;
   step_ = 0;
   metrics_ = RunMetrics{};
   apply_faults();
@@ -195,8 +196,22 @@ void Simulation::sense(int i, Observation& obs) const {
                      ? std::optional<Vec3>(velocities_[i])
                      : std::nullopt;
   thread_local std::vector<int> scratch;  // sense() runs on several threads at once
-  sense_neighbours(i, spec.sensing_range, positions_, model_.world, grid_, scratch, obs.neighbours, &velocities_,
-                   spec.occluded_by_robots ? &body_radii_ : nullptr, max_body_radius_, spec.line_of_sight);
+  if (!spec.occluded_by_robots && near_reach_ >= spec.sensing_range) {
+    // The grid query update_metrics made on this same snapshot, filtered with the
+    // grid's own test: exactly the query to sensing_range (SpatialGrid::within).
+    const std::vector<int>& near = near_of_[static_cast<std::size_t>(i)];
+    if (near_reach_ == spec.sensing_range) {
+      read_neighbours(i, near, positions_, model_.world, obs.neighbours, &velocities_, spec.line_of_sight);
+    } else {
+      scratch.clear();
+      for (int j : near)
+        if (grid_.within(positions_[i], j, spec.sensing_range)) scratch.push_back(j);
+      read_neighbours(i, scratch, positions_, model_.world, obs.neighbours, &velocities_, spec.line_of_sight);
+    }
+  } else {
+    sense_neighbours(i, spec.sensing_range, positions_, model_.world, grid_, scratch, obs.neighbours, &velocities_,
+                     spec.occluded_by_robots ? &body_radii_ : nullptr, max_body_radius_, spec.line_of_sight);
+  }
   if (!active_cuts_.empty())
     std::erase_if(obs.neighbours, [&](const NeighbourReading& r) { return cut(i, r.id); });
   if (spec.use_sonar_ring && spec.sonar_ring.see_robots)
@@ -278,6 +293,7 @@ void Simulation::end_step() {
   if (finished()) return;
   if (!begun_) begin_step();
   begun_ = false;
+  near_reach_ = 0.0;  // the robots move below; update_metrics queries the new snapshot
   const int n = static_cast<int>(positions_.size());
 
   // 2. Decide: all controllers from the same snapshot. A controller holds only
@@ -605,12 +621,13 @@ void Simulation::update_metrics() {
   const bool share_links = step_ > 0 && std::isfinite(link) && link <= 2.0 * grid_cell_;
   const double reach = share_links ? std::max(grid_cell_, link) : grid_cell_;
   if (share_links) links_of_.resize(static_cast<std::size_t>(n));
+  near_of_.resize(static_cast<std::size_t>(n));
   parallel_for(n, bookkeeping_threads(n), [&](int i) {
     const std::size_t si = static_cast<std::size_t>(i);
     if (!disabled_[si]) clearance_[si] = model_.world.clearance(positions_[i]) - model_.robots[i].body_radius;
     // Closest pair and body contacts, via the grid (pairs farther than a cell
     // are never the minimum of interest, nor in contact).
-    thread_local std::vector<int> near;
+    std::vector<int>& near = near_of_[si];
     near.clear();
     grid_.query(positions_[i], reach, near);
     if (share_links) {
@@ -634,6 +651,7 @@ void Simulation::update_metrics() {
     }
     nearest_higher_[si] = nearest;
   });
+  near_reach_ = reach;
 
   // Clearance: robot surface to obstacle surface; a contact onset is a collision.
   double step_min = kInfinity;

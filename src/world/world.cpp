@@ -156,6 +156,9 @@ void World::set_periodic(std::optional<PeriodicBox> box) {
 }
 
 bool World::sight_blocked(const Vec3& a, const Vec3& b) const {
+  // Nothing can block an empty world: skips the minimum-image offset, which a
+  // sensing or link test would otherwise pay per candidate pair.
+  if (obstacles_.empty()) return false;
   // The short segment may leave the box; the images one period away cover it.
   return segment_blocked(a, periodic_ ? Vec3(a + periodic_->offset(a, b)) : b);
 }

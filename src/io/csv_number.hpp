@@ -1,0 +1,80 @@
+// The number forms of trajectory.csv, written straight into a reused buffer:
+// the bytes are exactly fmt's ("{:.6f}", "{:.3f}", "{:g}", "{}"), without a
+// format string parsed per value. A row of a cheap step (Vicsek) cost more to
+// format than to simulate.
+#pragma once
+
+#include <fmt/compile.h>
+#include <fmt/format.h>
+
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+namespace flocksim::csv {
+
+/// Appends the decimal form of the integer `v` (as fmt's "{}").
+template <class Int>
+inline void append_int(std::string& out, Int v) {
+  char buf[24];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, res.ptr);
+}
+
+/// Appends `x` with `Digits` (1..9) decimals, byte for byte as fmt's "{:.Nf}"
+/// (correctly rounded, ties to even on the exact binary value). The fast path
+/// rounds the exact product x·10^N (an fma gives its rounding error) when it is
+/// not within 10⁻⁹ of a tie; a tie, a huge or non-finite value and a negative
+/// value that rounds to zero go to fmt itself.
+template <int Digits>
+inline void append_fixed(std::string& out, double x) {
+  static_assert(Digits >= 1 && Digits <= 9);
+  constexpr double kScale = [] {
+    double s = 1.0;
+    for (int k = 0; k < Digits; ++k) s *= 10.0;
+    return s;
+  }();
+  constexpr auto kScaleInt = static_cast<std::uint64_t>(kScale);
+  const double ax = std::abs(x);
+  if (ax < 1e9) {
+    const double p = ax * kScale;             // < 1e18: n below is exact
+    const double e = std::fma(ax, kScale, -p);  // ax·10^N = p + e exactly
+    const double n = std::floor(p);
+    const double frac = (p - n) + e;  // p − n is exact (Sterbenz for n ≥ 1)
+    if (std::abs(frac - 0.5) > 1e-9) {
+      const std::uint64_t q = static_cast<std::uint64_t>(n) + (frac > 0.5 ? 1 : 0);
+      const bool negative = std::signbit(x);
+      if (!(negative && q == 0)) {
+        char buf[40];
+        char* w = buf;
+        if (negative) *w++ = '-';
+        w = std::to_chars(w, buf + 24, q / kScaleInt).ptr;
+        *w++ = '.';
+        std::uint64_t f = q % kScaleInt;
+        for (int k = Digits - 1; k >= 0; --k) {
+          w[k] = static_cast<char>('0' + f % 10);
+          f /= 10;
+        }
+        out.append(buf, w + Digits);
+        return;
+      }
+    }
+  }
+  if constexpr (Digits == 6)
+    fmt::format_to(std::back_inserter(out), FMT_COMPILE("{:.6f}"), x);
+  else
+    fmt::format_to(std::back_inserter(out), "{:.{}f}", x, Digits);
+}
+
+/// Appends `x` as fmt's "{:g}" (six significant digits); an integer of at most
+/// six digits (a count, a flag, an id: most status columns) is printed directly.
+inline void append_general(std::string& out, double x) {
+  if (std::abs(x) < 999999.5 && x == std::floor(x) && !(x == 0.0 && std::signbit(x))) {
+    append_int(out, static_cast<long long>(x));
+    return;
+  }
+  fmt::format_to(std::back_inserter(out), FMT_COMPILE("{:g}"), x);
+}
+
+}  // namespace flocksim::csv
