@@ -165,6 +165,9 @@ class Simulation {
   // ascending), kept for the next step's sensing: positions and grid do not change
   // between the two, so sensing filters it instead of querying again. 0: none kept.
   std::vector<std::vector<int>> near_of_;
+  // Parallel to near_of_: world.sight_blocked(p_i, p_j) where update_metrics
+  // tested it (1 blocked, 0 clear), −1 where it did not; sensing reuses it.
+  std::vector<std::vector<signed char>> sight_of_;
   double near_reach_ = 0.0;
 };
 

@@ -25,17 +25,19 @@ void sense_neighbours(int i, double range, const std::vector<Vec3>& positions, c
 }
 
 void read_neighbours(int i, std::span<const int> candidates, const std::vector<Vec3>& positions, const World& world,
-                     std::vector<NeighbourReading>& out, const std::vector<Vec3>* velocities, bool line_of_sight) {
+                     std::vector<NeighbourReading>& out, const std::vector<Vec3>* velocities, bool line_of_sight,
+                     const signed char* blocked) {
   out.clear();
   const Vec3& self = positions[static_cast<std::size_t>(i)];
   // Obstacles are the only thing a sight line can meet here; an empty world skips the test.
   const bool test_sight = line_of_sight && world.obstacle_count() > 0;
   // candidates are ascending, so out inherits the ascending-id order controllers rely on.
-  for (int j : candidates) {
+  for (std::size_t c = 0; c < candidates.size(); ++c) {
+    const int j = candidates[c];
     if (j == i) continue;
     const Vec3& other = positions[static_cast<std::size_t>(j)];
     // In a periodic world the reading is the minimum image (World::offset).
-    if (test_sight && world.sight_blocked(self, other)) continue;
+    if (test_sight && (blocked && blocked[c] >= 0 ? blocked[c] == 1 : world.sight_blocked(self, other))) continue;
     NeighbourReading& r = out.emplace_back();
     r.id = j;
     r.relative_position = world.offset(self, other);

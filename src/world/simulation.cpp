@@ -200,13 +200,20 @@ void Simulation::sense(int i, Observation& obs) const {
     // The grid query update_metrics made on this same snapshot, filtered with the
     // grid's own test: exactly the query to sensing_range (SpatialGrid::within).
     const std::vector<int>& near = near_of_[static_cast<std::size_t>(i)];
+    const std::vector<signed char>& sight = sight_of_[static_cast<std::size_t>(i)];
     if (near_reach_ == spec.sensing_range) {
-      read_neighbours(i, near, positions_, model_.world, obs.neighbours, &velocities_, spec.line_of_sight);
+      read_neighbours(i, near, positions_, model_.world, obs.neighbours, &velocities_, spec.line_of_sight, sight.data());
     } else {
+      thread_local std::vector<signed char> known;
       scratch.clear();
-      for (int j : near)
-        if (grid_.within(positions_[i], j, spec.sensing_range)) scratch.push_back(j);
-      read_neighbours(i, scratch, positions_, model_.world, obs.neighbours, &velocities_, spec.line_of_sight);
+      known.clear();
+      for (std::size_t c = 0; c < near.size(); ++c)
+        if (grid_.within(positions_[i], near[c], spec.sensing_range)) {
+          scratch.push_back(near[c]);
+          known.push_back(sight[c]);
+        }
+      read_neighbours(i, scratch, positions_, model_.world, obs.neighbours, &velocities_, spec.line_of_sight,
+                      known.data());
     }
   } else {
     sense_neighbours(i, spec.sensing_range, positions_, model_.world, grid_, scratch, obs.neighbours, &velocities_,
@@ -622,6 +629,7 @@ void Simulation::update_metrics() {
   const double reach = share_links ? std::max(grid_cell_, link) : grid_cell_;
   if (share_links) links_of_.resize(static_cast<std::size_t>(n));
   near_of_.resize(static_cast<std::size_t>(n));
+  sight_of_.resize(static_cast<std::size_t>(n));
   parallel_for(n, bookkeeping_threads(n), [&](int i) {
     const std::size_t si = static_cast<std::size_t>(i);
     if (!disabled_[si]) clearance_[si] = model_.world.clearance(positions_[i]) - model_.robots[i].body_radius;
@@ -630,15 +638,22 @@ void Simulation::update_metrics() {
     std::vector<int>& near = near_of_[si];
     near.clear();
     grid_.query(positions_[i], reach, near);
+    std::vector<signed char>& sight = sight_of_[si];
+    sight.assign(near.size(), -1);
     if (share_links) {
       // graph_connected's list: linked robots in range, as its own query would find them.
       std::vector<int>& links = links_of_[si];
       links.clear();
       if (!disabled_[si])
-        for (int v : near)
-          if (v != i && !disabled_[static_cast<std::size_t>(v)] && (reach == link || grid_.within(positions_[i], v, link)) &&
-              !cut(i, v) && !model_.world.sight_blocked(positions_[i], positions_[v]))
-            links.push_back(v);
+        for (std::size_t c = 0; c < near.size(); ++c) {
+          const int v = near[c];
+          if (v == i || disabled_[static_cast<std::size_t>(v)] || !(reach == link || grid_.within(positions_[i], v, link)) ||
+              cut(i, v))
+            continue;
+          const bool blocked = model_.world.sight_blocked(positions_[i], positions_[v]);
+          sight[c] = blocked ? 1 : 0;
+          if (!blocked) links.push_back(v);
+        }
     }
     double nearest = kInfinity;
     std::vector<int>& touching = contacts_of_[si];
