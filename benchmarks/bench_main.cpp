@@ -4,11 +4,13 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <string>
 #include <vector>
 
 #include "flocksim/batch.hpp"
+#include "flocksim/output.hpp"
 #include "flocksim/simulation.hpp"
 #include "flocksim/swarm_metrics.hpp"
 #include "methods/sa_flocking/params.hpp"
@@ -40,6 +42,33 @@ void BM_KimScenarioRun(benchmark::State& state) {
   state.counters["steps/run"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_KimScenarioRun)->DenseRange(1, 4)->Unit(benchmark::kMillisecond);
+
+// Vicsek N = 400 (scenarios/baselines/vicsek.yaml), 1,000 steps, one thread, a
+// fresh seed per run: Arg 0 the run alone (what run_once computes: the engine
+// and the per-step swarm metrics), Arg 1 with trajectory.csv and metrics.csv
+// written as `flocksim run` writes them by default (into the temp directory).
+// particle-steps/s is issue 22's figure (target >= 2.5 M with output).
+void BM_VicsekRun(benchmark::State& state) {
+  const flocksim::Scenario s = flocksim::load_scenario_file(
+      std::string(FLOCKSIM_SOURCE_DIR) + "/scenarios/baselines/vicsek.yaml",
+      {flocksim::parse_override("time.max_steps=1000")});
+  const std::string dir = (std::filesystem::temp_directory_path() / "flocksim_bench_vicsek").string();
+  std::filesystem::create_directories(dir);
+  std::uint64_t seed = 1;
+  long long particle_steps = 0;
+  for (auto _ : state) {
+    std::unique_ptr<flocksim::TrajectoryWriter> log;
+    if (state.range(0) == 1)
+      log = flocksim::make_trajectory_writer(flocksim::TrajectoryFormat::Csv, dir, 1, s.model.max_steps, 0);
+    const auto r = flocksim::run_once(s, seed++, log.get());
+    if (log) log->commit();
+    particle_steps += static_cast<long long>(r.steps) * 400;
+    benchmark::DoNotOptimize(r.success);
+  }
+  std::filesystem::remove_all(dir);
+  state.counters["particle-steps/s"] = benchmark::Counter(static_cast<double>(particle_steps), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_VicsekRun)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 // The 20-run Monte-Carlo batch of the README's main job.
 void BM_KimBatch20(benchmark::State& state) {
