@@ -8,9 +8,10 @@ then runs the jobs asked for (--jobs, default all of CI's) and stops the
 cluster however it ends (normal exit, exception, SIGTERM/SIGINT, its own
 --timeout). Each job is one function in JOBS: adding a job is one function.
 
-The batch script is the fenced block under "### Slurm" in docs/cluster.md,
-submitted as it stands with `sbatch`; only sbatch options (which override its
-#SBATCH lines) and the environment (SWEEP, OUT, PATH) differ from the doc.
+The batch scripts are the fenced blocks after "### Slurm" in docs/cluster.md
+(the sweep's and the tune's), submitted as they stand with `sbatch`; only
+sbatch options (which override their #SBATCH lines) and the environment
+(SWEEP or TUNE, OUT, PATH) differ from the doc.
 
 Jobs:
   sweep      the script's sweep on 2 nodes equals the threaded `flocksim sweep`
@@ -20,12 +21,16 @@ Jobs:
              from the cell store to the same table
   lock       a second job into the DIR of a running one is refused naming it;
              the first is cancelled (scancel) and leaves no stale lock
+  tune       the tune script's tune on 2 nodes equals the threaded `flocksim tune`
+             (trials.csv, best_set.txt and best.yaml but its command line)
+  tune-lost-node  node n2 dies once the first batch is in DIR/evals: the job
+             fails, no best.yaml; resubmitted, it resumes to the same files
   scaling    (not in CI) one sweep on 1 node and on 2: wall times, for docs/cluster.md
 
 Needs root (slurmd runs jobs as their user through setuid); exits 77 (skipped)
 otherwise or when Slurm/munge/mpirun are not installed, or 1 with CI=true
 (CI must run it). Usage:
-  slurm_test.py --build BUILD_DIR --source SOURCE_DIR [--jobs sweep,lost-node,lock] [--timeout S]
+  slurm_test.py --build BUILD_DIR --source SOURCE_DIR [--jobs sweep,lost-node,lock,...] [--timeout S]
 """
 import argparse
 import ctypes
@@ -53,6 +58,12 @@ SMALL_SWEEP = ("--set time.max_steps=400 --param swarm.count=10,40 "
 LONG_SWEEP = ("--param swarm.count=40,80 --param swarm.process_noise_sigma=0.1,0.3,0.5 --runs 40")
 # docs/cluster.md's measured scaling: that of scripts/mpi_scaling.sh.
 SCALING_SWEEP = ("--param swarm.count=5,10,20,40,80 --param swarm.process_noise_sigma=0.1,0.5 --runs 12")
+# The test's tune (TUNE): docs/tune.md's open-migration world, two keys, 8
+# trials of 3 runs and 2 held-out runs: 10 batches, about a second of CPU,
+# long enough that a node can be killed after the first batch is saved.
+SMALL_TUNE = ("scenarios/baselines/compare/open_migration.yaml --method vasarhelyi "
+              "--param vasarhelyi.p_rep=0.005:2:log --param vasarhelyi.r0_rep=0.5:6 "
+              "--budget 8 --runs 3 --holdout 2")
 
 
 class Failure(Exception):
@@ -72,16 +83,18 @@ def die_with_parent():
     libc().prctl(PR_SET_PDEATHSIG, signal.SIGKILL)
 
 
-def batch_script(source):
-    """The first ```sh block of docs/cluster.md's "### Slurm" section that is a batch script."""
+def batch_script(source, command):
+    """The first ```sh block from docs/cluster.md's "### Slurm" on that is a batch script running
+    `flocksim-mpi COMMAND`."""
     text = (source / "docs" / "cluster.md").read_text()
     section = text.split("\n### Slurm\n", 1)
     if len(section) != 2:
         raise Failure("docs/cluster.md has no '### Slurm' section")
     for block in re.findall(r"```sh\n(.*?)```", section[1], re.S):
-        if block.startswith("#!/bin/bash\n#SBATCH"):
+        if block.startswith("#!/bin/bash\n#SBATCH") and f"flocksim-mpi {command} " in block:
             return block
-    raise Failure("docs/cluster.md's Slurm section has no ```sh block starting with #!/bin/bash and #SBATCH")
+    raise Failure(f"docs/cluster.md has no ```sh block after '### Slurm' starting with #!/bin/bash and #SBATCH "
+                  f"that runs flocksim-mpi {command}")
 
 
 def free_ports(count):
@@ -287,29 +300,34 @@ class Context:
         self.tmp = tmp
         self.build = args.build.resolve()
         self.source = args.source.resolve()
-        self.script = tmp / "study.sh"
-        self.script.write_text(batch_script(self.source))
-        self.script.chmod(0o755)
+        self.scripts = {}  # command -> the batch script of docs/cluster.md that runs it
+        for command, name in (("sweep", "study.sh"), ("tune", "tune.sh")):
+            self.scripts[command] = tmp / name
+            self.scripts[command].write_text(batch_script(self.source, command))
+            self.scripts[command].chmod(0o755)
         # The submit directory: a user's checkout, i.e. one that holds scenarios/.
         self.submit = tmp / "submit"
         self.submit.mkdir()
         (self.submit / "scenarios").symlink_to(self.source / "scenarios")
         self.references = {}
+        self.tune_references = {}
 
-    def job_env(self, sweep, out):
-        env = dict(self.cluster.env, SWEEP=sweep, OUT=str(out), PATH=f"{self.build}:{os.environ['PATH']}",
+    def job_env(self, sweep, out, command="sweep"):
+        env = dict(self.cluster.env, OUT=str(out), PATH=f"{self.build}:{os.environ['PATH']}",
                    # mpirun's daemons and the ranks talk over loopback only (by default
                    # Open MPI prefers any other interface the host has).
                    OMPI_MCA_oob_tcp_if_include="lo", OMPI_MCA_btl_tcp_if_include="lo")
+        env[command.upper()] = sweep  # SWEEP or TUNE: the script's arguments
         if os.geteuid() == 0:
             env.update(OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
         return env
 
-    def submit_job(self, sweep, out, nodes, extra=()):
+    def submit_job(self, sweep, out, nodes, extra=(), command="sweep"):
         r = self.cluster.run(["sbatch", "--parsable", f"--nodes={nodes}", "--cpus-per-task=1", "--time=00:10:00",
-                              *extra, str(self.script)], env=self.job_env(sweep, out), cwd=self.submit)
+                              *extra, str(self.scripts[command])], env=self.job_env(sweep, out, command),
+                             cwd=self.submit)
         job = r.stdout.strip().split(";")[0]
-        log(f"submitted job {job}: {nodes} node(s), OUT={out.name}")
+        log(f"submitted job {job} ({command}): {nodes} node(s), OUT={out.name}")
         return job
 
     def job_state(self, job):
@@ -339,8 +357,9 @@ class Context:
         raise Failure(f"job {job} did not start within {timeout} s\n{self.cluster.logs()}")
 
     def job_log(self, job):
-        f = self.submit / f"study-{job}.log"
-        return f.read_text(errors="replace") if f.exists() else f"(no {f.name})"
+        # study-JOB.log or tune-JOB.log: each script's #SBATCH --output.
+        logs = list(self.submit.glob(f"*-{job}.log"))
+        return logs[0].read_text(errors="replace") if logs else f"(no log of job {job} in {self.submit})"
 
     def reference(self, sweep):
         """The threaded `flocksim sweep` of `sweep` (computed once per sweep)."""
@@ -366,6 +385,43 @@ class Context:
                 raise Failure(f"{out / name} differs from the threaded sweep's {ref / name}")
         log(f"{out.name}: sweep.csv, sweep.json and {len(names) - 2} cell files equal the threaded sweep's "
             "(all but wall_time_s)")
+
+
+    def tune_reference(self, tune):
+        """The threaded `flocksim tune` of `tune` (the script's --seed 1), and how many batches it computed."""
+        if tune not in self.tune_references:
+            out = self.tmp / f"tune-reference-{len(self.tune_references)}"
+            r = self.cluster.run([str(self.build / "flocksim"), "tune", *tune.split(), "--seed", "1",
+                                  "--threads", "2", "--out", str(out)], cwd=self.submit, check=False)
+            if r.returncode != 0:
+                raise Failure(f"the threaded reference tune failed ({r.returncode}):\n{r.stdout}{r.stderr}")
+            self.tune_references[tune] = (out, computed_now(r.stdout))
+        return self.tune_references[tune]
+
+    def expect_same_as_tune_reference(self, tune, out):
+        ref, batches = self.tune_reference(tune)
+        for name in ("trials.csv", "best_set.txt"):
+            expect((out / name).exists(), f"{out / name} is missing")
+            expect((out / name).read_bytes() == (ref / name).read_bytes(),
+                   f"{out / name} differs from the threaded tune's {ref / name}")
+        # best.yaml's comment line "# flocksim tune ARGS" records the command: the
+        # job's --threads and --out differ from the reference's; every other byte is the same.
+        a, b = (ref / "best.yaml").read_text().splitlines(), (out / "best.yaml").read_text().splitlines()
+        differ = [i for i, (x, y) in enumerate(zip(a, b)) if x != y]
+        expect(len(a) == len(b) and len(differ) == 1 and a[differ[0]].startswith("# flocksim tune ")
+               and b[differ[0]].endswith(f"--threads 1 --out {out}"),
+               f"{out}/best.yaml differs from the threaded tune's {ref}/best.yaml beyond the command line "
+               f"(lines {[i + 1 for i in differ]})")
+        log(f"{out.name}: trials.csv, best_set.txt and best.yaml equal the threaded tune's "
+            f"({batches} batches; best.yaml but its command line)")
+
+
+def computed_now(text):
+    """N of tune's summary line '... (N computed now) ...'."""
+    m = re.search(r"\((\d+) computed now\)", text)
+    if not m:
+        raise Failure(f"no '(N computed now)' in tune's output:\n{text[-2000:]}")
+    return int(m.group(1))
 
 
 def without_wall_time(path):
@@ -465,6 +521,59 @@ def job_lock(ctx):
     log(f"job {first}: cancelled with {cell_count(out)} cells; {lock.name} free again, still in place")
 
 
+def job_tune(ctx):
+    """docs/cluster.md's tune script on every node equals the threaded `flocksim tune`."""
+    out = ctx.tmp / "runs-tune"
+    job = ctx.submit_job(SMALL_TUNE, out, nodes=len(ctx.cluster.nodes), command="tune")
+    state, code = ctx.wait_job(job)
+    expect(state == "COMPLETED", f"job {job} ended {state} (exit {code})", ctx, job)
+    ranks = (out / "mpi_ranks.json").read_text()
+    expect(f'"ranks": {len(ctx.cluster.nodes)}' in ranks, f"mpi_ranks.json: {ranks}")
+    ctx.expect_same_as_tune_reference(SMALL_TUNE, out)
+
+
+def eval_count(out):
+    return len(list((out / "evals").glob("*.json"))) if (out / "evals").exists() else 0
+
+
+def job_tune_lost_node(ctx):
+    """A node dies after the first saved batch: the job fails with no best.yaml; resubmitted, it
+    resumes from DIR/evals to the threaded tune's files."""
+    out = ctx.tmp / "runs-tune-lost-node"
+    cl = ctx.cluster
+    node = cl.nodes[-1]
+    _, total = ctx.tune_reference(SMALL_TUNE)  # before the job: the reference's CPU is not the job's
+    job = ctx.submit_job(SMALL_TUNE, out, nodes=len(cl.nodes), command="tune")
+    ctx.wait_running(job)
+    deadline = time.monotonic() + ctx.args.job_timeout
+    while eval_count(out) == 0:
+        expect(time.monotonic() < deadline, f"no batch in {out}/evals after {ctx.args.job_timeout} s", ctx, job)
+        expect(ctx.job_state(job)[0] == "RUNNING", f"job {job} ended before its first batch", ctx, job)
+        time.sleep(0.02)
+    victims = cl.kill_node(node, job)
+    log(f"job {job}: {eval_count(out)} of {total} batches saved; killed node {node} (pids {victims})")
+    expect(len(victims) >= 2, f"no process of job {job} was found on {node}: the rank ran elsewhere?", ctx, job)
+    cl.start_slurmd(node)
+    state, code = ctx.wait_job(job)
+    expect(state == "FAILED", f"job {job} with a lost node ended {state} (exit {code})", ctx, job)
+    expect(not (out / "best.yaml").exists() and not (out / "best_set.txt").exists(),
+           f"job {job} failed but left a best.yaml in {out}", ctx, job)
+    kept = eval_count(out)
+    expect(1 <= kept < total, f"{kept} of {total} batches after the failure: the node was not lost mid-job",
+           ctx, job)
+    log(f"job {job}: {state}, exit {code}, no best.yaml, {kept} whole batches in evals/")
+    cl.wait_idle()
+
+    again = ctx.submit_job(SMALL_TUNE, out, nodes=len(cl.nodes), command="tune")
+    state, code = ctx.wait_job(again)
+    expect(state == "COMPLETED", f"the resubmitted job {again} ended {state} (exit {code})", ctx, again)
+    now = computed_now(ctx.job_log(again))
+    expect(now == total - kept, f"the resubmitted job computed {now} batches, not the {total - kept} missing",
+           ctx, again)
+    log(f"job {again}: resumed, computed {now} of {total} batches")
+    ctx.expect_same_as_tune_reference(SMALL_TUNE, out)
+
+
 def job_scaling(ctx):
     """The same sweep on 1 node and on 2 (one thread each): wall and CPU times, for docs/cluster.md."""
     import json
@@ -489,8 +598,9 @@ def job_scaling(ctx):
               f"{' / '.join(map(str, runs))} | {l1}, {l2} |")
 
 
-JOBS = {"sweep": job_sweep, "lost-node": job_lost_node, "lock": job_lock, "scaling": job_scaling}
-CI_JOBS = ["sweep", "lost-node", "lock"]
+JOBS = {"sweep": job_sweep, "lost-node": job_lost_node, "lock": job_lock, "tune": job_tune,
+        "tune-lost-node": job_tune_lost_node, "scaling": job_scaling}
+CI_JOBS = ["sweep", "lost-node", "lock", "tune", "tune-lost-node"]
 
 
 def main():
