@@ -138,9 +138,9 @@ elseif(TARGET flocksim_mpi)
   add_dependencies(test_mpi flocksim_cli flocksim_mpi)
   gtest_discover_tests(test_mpi DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS mpi)
 endif()
-# docs/cluster.md's batch script on a real one-host Slurm cluster (munge,
+# docs/cluster.md's batch scripts on a real one-host Slurm cluster (munge,
 # slurmctld, two slurmd, all in a temporary directory; tests/cluster/slurm_test.py):
-# a sweep, a lost node and resume, two jobs on one DIR. Needs root, slurm-wlm and
+# a sweep, a lost node and resume, two jobs on one DIR, a tune and its lost node. Needs root, slurm-wlm and
 # munge (scripts/deps.sh --test); reports itself skipped otherwise, except in CI
 # mode (CI=true), where it fails. Label `slurm`: `ctest -LE slurm` leaves it out.
 if(TARGET flocksim_mpi AND MPIEXEC_EXECUTABLE)

@@ -58,7 +58,7 @@ SMALL_SWEEP = ("--set time.max_steps=400 --param swarm.count=10,40 "
 LONG_SWEEP = ("--param swarm.count=40,80 --param swarm.process_noise_sigma=0.1,0.3,0.5 --runs 40")
 # docs/cluster.md's measured scaling: that of scripts/mpi_scaling.sh.
 SCALING_SWEEP = ("--param swarm.count=5,10,20,40,80 --param swarm.process_noise_sigma=0.1,0.5 --runs 12")
-# The test's tune (TUNE): docs/tune.md's open-migration world, two keys, 8
+# The test's tune (TUNE): the open-migration compare world, two keys, 8
 # trials of 3 runs and 2 held-out runs: 10 batches, about a second of CPU,
 # long enough that a node can be killed after the first batch is saved.
 SMALL_TUNE = ("scenarios/baselines/compare/open_migration.yaml --method vasarhelyi "
