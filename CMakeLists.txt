@@ -34,6 +34,17 @@ find_package(Spectra REQUIRED)
 # FindHDF5 probes the HDF5 compiler wrapper with a C test program.
 enable_language(C)
 find_package(HDF5 REQUIRED COMPONENTS C)
+# world.physics: rigid (src/world/rigid_world.cpp) steps Chipmunk 7, the 2D engine
+# of ARGoS's dynamics2d. Debian's libchipmunk-dev ships neither a CMake nor a
+# pkg-config file, so the header and library are found directly.
+find_path(CHIPMUNK_INCLUDE_DIR chipmunk/chipmunk.h REQUIRED)
+find_library(CHIPMUNK_LIBRARY chipmunk REQUIRED)
+file(STRINGS ${CHIPMUNK_INCLUDE_DIR}/chipmunk/chipmunk.h _cp_version REGEX "#define CP_VERSION_(MAJOR|MINOR|RELEASE) ")
+string(REGEX REPLACE "[^0-9;]" "" _cp_version "${_cp_version}")
+string(REPLACE ";" "." CHIPMUNK_VERSION "${_cp_version}")
+add_library(Chipmunk::Chipmunk UNKNOWN IMPORTED)
+set_target_properties(Chipmunk::Chipmunk PROPERTIES IMPORTED_LOCATION ${CHIPMUNK_LIBRARY}
+  INTERFACE_INCLUDE_DIRECTORIES ${CHIPMUNK_INCLUDE_DIR})
 
 # The install layout (docs/architecture.md#install-layout). Installed programs
 # find their data relative to their own directory, so a prefix can be moved.
@@ -97,6 +108,7 @@ add_library(flocksim
   src/core/params.cpp
   src/core/suggest.cpp
   src/world/unicycle.cpp
+  src/world/rigid_world.cpp
   src/scenario/scenario.cpp
   src/scenario/yaml_fields.cpp
   src/scenario/schema.cpp
@@ -163,7 +175,8 @@ target_include_directories(flocksim PUBLIC
   $<INSTALL_INTERFACE:include/flocksim>)
 target_link_libraries(flocksim
   PUBLIC Eigen3::Eigen
-  PRIVATE yaml-cpp nlohmann_json::nlohmann_json fmt::fmt Threads::Threads Spectra::Spectra HDF5::HDF5)
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json fmt::fmt Threads::Threads Spectra::Spectra HDF5::HDF5
+    Chipmunk::Chipmunk)
 # Designated initialisers that leave defaulted members out (ParamDoc, FigureInfo)
 # are the idiom here; GCC 12's -Wextra still reports them (fixed in GCC 13). GCC
 # 12's -Wrestrict reports std::string concatenation inside libstdc++ (GCC PR 105329).

@@ -44,6 +44,8 @@ endif()
 
 # HDF5 is not optional (trajectory.h5): find_package(HDF5 REQUIRED) above.
 _part(hdf5 TRUE "required: trajectory.h5 through the HDF5 C API (HDF5 ${HDF5_VERSION})")
+# Chipmunk is not optional either (world.physics: rigid): find_library(chipmunk REQUIRED).
+_part(chipmunk TRUE "required: world.physics: rigid through Chipmunk ${CHIPMUNK_VERSION} (${CHIPMUNK_LIBRARY})")
 
 # The viewer bundle is built by viewer/build.sh (Node.js), not by CMake.
 find_program(FLOCKSIM_NODE node)

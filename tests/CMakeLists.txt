@@ -41,6 +41,7 @@ set(FLOCKSIM_TEST_SUITES
   test_compare
   test_run_metrics
   test_swarmlab_peer
+  test_rigid_physics
 )
 # Suites whose paper-claim tests (gtest suites named *Claims) are discovered
 # apart, labelled `claims`: Release-only, test.sh's ASan pass skips them. Each

@@ -108,7 +108,7 @@ TEST(ParamDocs, UnknownMethodSuggestsTheClosest) {
 TEST(ParamDocs, EveryNumericEngineKeyDeclaresABoundedRange) {
   // Strings, choices and flags; `seed` has its own range, 0 ... 2^64 - 1 (beyond a double's exact integers).
   const std::set<std::string> not_numbers = {
-      "name", "description", "controller", "seed", "compare", "world.contact", "world.robot_collisions",
+      "name", "description", "controller", "seed", "compare", "world.contact", "world.robot_collisions", "world.physics",
       "swarm.kinematics", "swarm.obstacle_sensor", "swarm.planar", "swarm.occlusion", "swarm.line_of_sight", "swarm.sonar_ring.see_robots",
       "swarm.deployment.region", "swarm.deployment.random_headings", "comms.line_of_sight", "metrics.enabled"};
   int declared = 0;

@@ -176,6 +176,21 @@ struct MetricsConfig {
   int every = 1;                    ///< λ₂ is recomputed at steps 0, k, 2k, ... and the last, carried in between; >= 1
 };
 
+/// How robot bodies move and touch (world.physics).
+enum class Physics {
+  Kinematic,  ///< each robot's own kinematics, contacts as position corrections (world.robot_collisions, world.contact)
+  Rigid,      ///< differential-drive robots as rigid discs in a 2D physics engine (Chipmunk), as ARGoS's dynamics2d
+};
+
+/// world.rigid: the rigid-body engine's settings; the defaults are ARGoS's
+/// dynamics2d foot-bot (docs/architecture.md "Rigid-body physics").
+struct RigidPhysics {
+  int iterations = 10;      ///< physics sub-steps per control step, and solver iterations per sub-step (ARGoS's `iterations`), >= 1
+  double mass = 1.6;        ///< robot base mass, kg, > 0 (the folded gripper adds 1/20 of it)
+  double max_force = 15.0;  ///< force limit of the drive's velocity constraint, N, > 0
+  double max_torque = 150.0;  ///< torque limit of the drive's angular constraint, N·m, > 0
+};
+
 /// The compiled, immutable description of a run (MuJoCo's mjModel in spirit).
 struct Model {
   std::string name;                    ///< scenario name
@@ -189,6 +204,8 @@ struct Model {
   /// pairwise positional projection (docs/baseline-models.md §C.5); false keeps bodies interpenetrable
   bool resolve_robot_collisions = false;
   int robot_collision_iterations = 10;  ///< projection passes per step, >= 1
+  Physics physics = Physics::Kinematic;  ///< world.physics
+  RigidPhysics rigid;                    ///< world.rigid (used when physics is Rigid)
   World world;
   std::vector<RobotSpec> robots;       ///< N >= 2 robots
   CommsConfig comms;

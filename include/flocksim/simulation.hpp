@@ -14,6 +14,7 @@
 namespace flocksim {
 
 class Medium;
+class RigidWorld;
 
 /// Why a run ended. Diverged: a robot's state or command became non-finite or
 /// implausible (kMaxPlausible*), and the run stopped at that step (docs/architecture.md#divergence).
@@ -118,6 +119,7 @@ class Simulation {
   void add_sensor_noise(int i, Observation& obs);
   void resolve_contacts();
   void resolve_robot_collisions();  // world.robot_collisions: resolve (Model::resolve_robot_collisions)
+  void step_rigid();                // world.physics: rigid — one control step of the physics engine
   bool cut(int a, int b) const;
 
   const Model& model_;
@@ -136,6 +138,12 @@ class Simulation {
   std::vector<double> diverged_value_;
   std::vector<std::pair<int, int>> active_cuts_;  // sorted (a < b)
   std::unique_ptr<Medium> medium_;
+  std::unique_ptr<RigidWorld> rigid_;  // world.physics: rigid, else null
+  struct RigidDrive {
+    double v = 0.0, omega = 0.0;                    // wheel-derived forward speed, m/s, and turn rate, rad/s
+    Eigen::Vector2d extra = Eigen::Vector2d::Zero();  // drift and process noise as a velocity, m/s
+  };
+  std::vector<RigidDrive> rigid_drives_;  // this step's drives, set per robot on the threads, applied serially
   SpatialGrid grid_;
   double grid_cell_ = 1.0;
   std::vector<double> body_radii_;  // per robot, for robots as sonar targets

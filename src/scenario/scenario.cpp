@@ -28,6 +28,7 @@
 #include "flocksim/registry.hpp"
 #include "loader.hpp"
 #include "loader_impl.hpp"
+#include "world/rigid_world.hpp"
 
 namespace flocksim {
 
@@ -146,6 +147,9 @@ void Loader::load(const YAML::Node& root) {
   model.process_noise_sigma = sigma.value;
 
   load_hardware(swarm, static_cast<int>(count.value), count.ok, needs);
+  if (model.physics == Physics::Rigid && count.ok)
+    if (const std::string problem = rigid_physics_problem(model); !problem.empty())
+      add_at("world.physics", "rigid " + problem);
 
   // --- deployment ----------------------------------------------------------
   const Section deployment = open(swarm, "deployment", keys_of("swarm.deployment"));

@@ -28,6 +28,25 @@ void Loader::load_world(const Section& top) {
       choice(world, "robot_collisions", "off", {"off", "resolve"},
              " (resolve: robots are solid discs, pushed apart after every step; off: bodies may overlap)")
           .value == "resolve";
+  Field<std::string> physics =
+      choice(world, "physics", "kinematic", {"kinematic", "rigid"},
+             " (kinematic: each robot's own kinematics, contacts as position corrections; rigid: differential-drive "
+             "robots as rigid discs in a 2D physics engine, as ARGoS's dynamics2d)");
+  scenario_.model.physics = physics.value == "rigid" ? Physics::Rigid : Physics::Kinematic;
+  if (scenario_.model.physics == Physics::Rigid && scenario_.model.resolve_robot_collisions)
+    fail(physics, "cannot go with world.robot_collisions: resolve (the rigid bodies keep themselves apart; leave "
+                  "robot_collisions out)");
+  {
+    const Section rigid = open(world, "rigid", keys_of("world.rigid"));
+    RigidPhysics& rp = scenario_.model.rigid;
+    const RigidPhysics defaults;
+    rp.iterations = static_cast<int>(integer(rigid, "iterations", defaults.iterations, 1, 1000).value);
+    rp.mass = number(rigid, "mass", defaults.mass).value;
+    rp.max_force = number(rigid, "max_force", defaults.max_force).value;
+    rp.max_torque = number(rigid, "max_torque", defaults.max_torque).value;
+    if (rigid.find("iterations") || rigid.find("mass") || rigid.find("max_force") || rigid.find("max_torque"))
+      check(physics, scenario_.model.physics == Physics::Rigid, "must be rigid when world.rigid is written");
+  }
   const Section::Entry* list = world.find("obstacles");
   std::vector<Sphere> spheres;
   std::vector<Box> boxes;

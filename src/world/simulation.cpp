@@ -13,6 +13,7 @@
 #include "flocksim/sensing.hpp"
 #include "flocksim/unicycle.hpp"
 #include "world/parallel_for.hpp"
+#include "world/rigid_world.hpp"
 
 namespace flocksim {
 
@@ -160,6 +161,11 @@ void Simulation::init(std::vector<Vec3> initial_positions) {
   if (model_.world.periodic())
     for (Vec3& p : positions_) p = model_.world.wrap(p);
   grid_.build(positions_, grid_cell_, model_.world.periodic());
+  rigid_.reset();
+  if (model_.physics == Physics::Rigid) {
+    rigid_ = std::make_unique<RigidWorld>(model_, positions_, headings_);
+    rigid_drives_.assign(n, RigidDrive{});
+  }
   step_ = 0;
   metrics_ = RunMetrics{};
   apply_faults();
@@ -322,6 +328,29 @@ void Simulation::end_step() {
     };
     Vec3 carried = drift ? Vec3(model_.dt * model_.faults.drift(positions_[i])) : Vec3::Zero();
     if (planar) carried.z() = 0.0;
+    if (rigid_) {
+      // The engine moves the robot after this loop; here only its drive is
+      // set: the wheels (saturated as below) and, as a velocity held over the
+      // step, what the drift and the process noise would have moved it by.
+      RigidDrive& d = rigid_drives_[static_cast<std::size_t>(i)];
+      Vec3 moved = carried;
+      if (!disabled_[static_cast<std::size_t>(i)] && sigma > 0.0) {
+        Rng& rng = noise_rngs_[i];
+        const double nx = rng.normal(), ny = rng.normal(), nz = rng.normal();
+        moved += sigma * Vec3(nx, ny, nz);
+      }
+      d = RigidDrive{0.0, 0.0, moved.head<2>() / model_.dt};
+      if (disabled_[static_cast<std::size_t>(i)]) return;
+      if (const auto bad = outside(Vec3(cmd.forward_speed, cmd.turn_rate, 0.0), kMaxPlausibleCommand))
+        return diverge(kDivergedCommand, *bad);
+      const UnicycleParams wheels{spec.wheel_base, spec.wheel_max_speed, spec.body_radius};
+      const WheelCommand w = saturate_wheels(std::clamp(cmd.forward_speed, -spec.max_speed, spec.max_speed),
+                                             cmd.turn_rate, wheels);
+      d.v = w.v;
+      d.omega = w.omega;
+      controllers_[i]->status(std::span<double>(status_).subspan(i * status_columns_.size(), status_columns_.size()));
+      return;
+    }
     if (disabled_[static_cast<std::size_t>(i)]) {
       positions_[i] += carried;
       velocities_[i] = Vec3::Zero();
@@ -381,6 +410,7 @@ void Simulation::end_step() {
     check_state();
     controllers_[i]->status(std::span<double>(status_).subspan(i * status_columns_.size(), status_columns_.size()));
   });
+  if (rigid_) step_rigid();
   // Serial, in id order, so the robot reported does not depend on the threads.
   int diverged = -1;
   for (int i = 0; i < n && diverged < 0; ++i)
@@ -392,8 +422,8 @@ void Simulation::end_step() {
   if (model_.world.periodic())
     for (Vec3& p : positions_) p = model_.world.wrap(p);
   grid_.build(positions_, grid_cell_, model_.world.periodic());
-  if (model_.resolve_robot_collisions) resolve_robot_collisions();
-  if (model_.contact == ContactPolicy::Resolve) resolve_contacts();
+  if (model_.resolve_robot_collisions && !rigid_) resolve_robot_collisions();
+  if (model_.contact == ContactPolicy::Resolve && !rigid_) resolve_contacts();
   apply_faults();
   update_metrics();
   if (diverged >= 0) {
@@ -518,6 +548,43 @@ void Simulation::resolve_robot_collisions() {
   if (model_.world.periodic())
     for (Vec3& p : positions_) p = model_.world.wrap(p);
   grid_.build(positions_, grid_cell_, model_.world.periodic());
+}
+
+void Simulation::step_rigid() {
+  // One thread, in id order: Chipmunk's space is not shared, and the same
+  // sequence of calls gives the same result at any thread count.
+  const int n = static_cast<int>(positions_.size());
+  for (int i = 0; i < n; ++i) {
+    const RigidDrive& d = rigid_drives_[static_cast<std::size_t>(i)];
+    if (diverged_[static_cast<std::size_t>(i)]) {
+      rigid_->drive(i, 0.0, 0.0, Eigen::Vector2d::Zero());
+      continue;
+    }
+    rigid_->drive(i, d.v, d.omega, d.extra);
+  }
+  rigid_->step(model_.dt);
+  for (int i = 0; i < n; ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    if (diverged_[k]) continue;
+    const Eigen::Vector2d p = rigid_->position(i), v = rigid_->velocity(i);
+    const double a = rigid_->angle(i);
+    const Vec3 position(p.x(), p.y(), positions_[k].z()), velocity(v.x(), v.y(), 0.0);
+    // The guard of the kinematic path: an implausible new state is not taken,
+    // and the body is put back where it was.
+    const auto bad_p = outside(position, kMaxPlausiblePosition);
+    const auto bad_v = bad_p ? std::nullopt : outside(velocity, kMaxPlausibleVelocity);
+    if (bad_p || bad_v || !std::isfinite(a)) {
+      diverged_[k] = bad_p ? kDivergedPosition : kDivergedVelocity;
+      diverged_value_[k] = bad_p ? *bad_p : bad_v ? *bad_v : a;
+      rigid_->reset_body(i, positions_[k].head<2>(), headings_[k]);
+      continue;
+    }
+    positions_[k] = position;
+    velocities_[k] = velocity;
+    headings_[k] = wrap_angle(a);
+    // Odometry: the body's speed along its heading (a pushed robot may move sideways).
+    speeds_[k] = disabled_[k] ? 0.0 : velocity.x() * std::cos(a) + velocity.y() * std::sin(a);
+  }
 }
 
 void Simulation::run() {
