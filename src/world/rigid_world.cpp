@@ -148,7 +148,11 @@ RigidWorld::RigidWorld(const Model& model, const std::vector<Vec3>& positions, c
   w.space = cpSpaceNew();
   // ARGoS sets the solver's iterations to its own `iterations` (10), the same
   // number as its sub-steps per tick; Chipmunk's other defaults (collision slop
-  // 0.1 m, bias, persistence, the bounding-box tree) are ARGoS's too.
+  // 0.1 m, bias, persistence, the bounding-box tree) are ARGoS's too. The tree
+  // stays: Chipmunk's spatial hash (cpSpaceUseSpatialHash, cells 0.17–0.5 m,
+  // 10⁴–4·10⁴ of them) ran 10⁴ foot-bots no faster (5.00 s against 5.01 s of
+  // CPU for 20 steps), changes the contact order and so the trajectory, and
+  // would put a half-plane wall's rectangle into every cell it spans.
   cpSpaceSetIterations(w.space, w.iterations);
 
   cpBody* ground = cpSpaceGetStaticBody(w.space);
