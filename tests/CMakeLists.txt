@@ -43,6 +43,7 @@ set(FLOCKSIM_TEST_SUITES
   test_swarmlab_peer
   test_tune
   test_argos_peer
+  test_rigid_physics
 )
 # Suites whose paper-claim tests (gtest suites named *Claims) are discovered
 # apart, labelled `claims`: Release-only, test.sh's ASan pass skips them. Each
