@@ -79,6 +79,8 @@ void apply_leader_flocking_mode(LeaderFlockingParams& p, LeaderFlockingMode mode
   p.cohere_when_leader_silent = on;    // paper: stop (the plain reading of eq. 26)
   p.circling_plane = on ? CirclingPlane::Fixed : CirclingPlane::Paper;  // paper livelocks in a goal's vertical shadow
   p.clear_line = on ? ClearLineTest::TangentPlanes : ClearLineTest::EchoPoints;
+  p.separation = on;       // Kim's agents are points: they pass through each other
+  p.leader_lockstep = on;  // paper: the leader moves at once, the followers a step later (eq. (26))
 }
 
 // ---------------------------------------------------------------------------
@@ -378,8 +380,16 @@ Decision KimLeader::decide(const Observation& obs) {
 
   if (!gathering_ && obs.position) velocity = guidance_.update(*obs.position, goal_, obs.obstacle_echoes);
 
-  // Velocity matching: broadcast this step's own command (eq. (26)).
-  out.command.velocity = velocity;
+  // Velocity matching: broadcast this step's own command (eq. (26)). The
+  // followers apply it one step late; in lockstep the leader does too, so a
+  // stop or a start no longer shifts the formation by S_N·dt toward the
+  // leader (docs/method-b.md §11).
+  if (p_.leader_lockstep) {
+    out.command.velocity = planned_;
+    planned_ = velocity;
+  } else {
+    out.command.velocity = velocity;
+  }
   out.outbox.push_back(broadcast(LeaderCommandMsg{step, velocity, gathering_, epoch_}));
   return out;
 }
@@ -412,7 +422,8 @@ KimFollower::KimFollower(const LeaderFlockingParams& params, const RobotSpec& se
       self_(self),
       leader_id_(leader_id),
       dt_(dt),
-      meeting_distance_(params.meeting_distance > 0.0 ? params.meeting_distance : self.max_speed * dt) {}
+      meeting_distance_((params.meeting_distance > 0.0 ? params.meeting_distance : self.max_speed * dt) +
+                        (params.separation ? params.separation_distance : 0.0)) {}
 
 std::vector<int> KimFollower::children() const { return {children_.begin(), children_.end()}; }
 
@@ -557,7 +568,50 @@ Vec3 KimFollower::approach(const Vec3& relative) const {
   // docs/method-b.md §B.5: c = rel/‖rel‖, s = min(S_i, ‖rel‖/dt) — arrive exactly when close.
   const double dist = relative.norm();
   if (!(dist > 1e-12)) return Vec3::Zero();
-  return std::min(self_.max_speed, dist / dt_) * (relative / dist);
+  // With bodies kept apart the robot stops d_s short of the one it goes to
+  // (the meeting radius grows by d_s to match).
+  const double travel = p_.separation ? std::max(0.0, dist - p_.separation_distance) : dist;
+  return std::min(self_.max_speed, travel / dt_) * (relative / dist);
+}
+
+Vec3 KimFollower::separate(const Observation& obs, const Vec3& task) const {
+  // docs/method-b.md §11. Each sensed robot's position after this step is
+  // predicted from what the follower knows: in flocking every robot moves
+  // with the same leader command (the leader too, in lockstep), otherwise
+  // with the velocity seen over the last step (two position fixes and our own
+  // command). Where a prediction comes closer than d_s, the command is moved
+  // away along the predicted offset by the missing distance: half of it for a
+  // follower, which does the same for us (reciprocity, as in ORCA), all of it
+  // for the leader, which does not avoid. One Jacobi pass over the neighbours.
+  const double ds = p_.separation_distance;
+  const bool lockstep = mode_ == FollowerMode::Flocking;
+  Vec3 correction = Vec3::Zero();
+  for (const NeighbourReading& n : obs.neighbours) {
+    Vec3 velocity = task;  // flocking: the same command as ours
+    if (!lockstep) {
+      velocity = Vec3::Zero();
+      const auto it = std::lower_bound(previous_neighbours_.begin(), previous_neighbours_.end(), n.id,
+                                       [](const auto& e, int id) { return e.first < id; });
+      if (it != previous_neighbours_.end() && it->first == n.id)
+        velocity = (n.relative_position - it->second) / dt_ + last_velocity_;
+    }
+    const Vec3 predicted = n.relative_position + (velocity - task) * dt_;
+    const double d = predicted.norm();
+    if (!(d < ds)) continue;
+    Vec3 away = d > 1e-9 ? Vec3(predicted / d) : Vec3(n.distance > 1e-9 ? Vec3(n.relative_position / n.distance) : kUp);
+    const double share = n.id == leader_id_ ? 1.0 : 0.5;
+    correction -= share * (ds - d) / dt_ * away;
+  }
+  // Keeping apart comes first: the task velocity is scaled down, not the
+  // correction, when the sum exceeds S_i (the engine would scale both).
+  const double s = self_.max_speed;
+  const double c = correction.norm();
+  if (c >= s) return correction * (s / c);
+  Vec3 v = correction + task;
+  if (v.norm() <= s) return v;
+  const double a = task.squaredNorm(), b = 2.0 * correction.dot(task), k = correction.squaredNorm() - s * s;
+  const double alpha = (-b + std::sqrt(std::max(0.0, b * b - 4.0 * a * k))) / (2.0 * a);
+  return correction + std::clamp(alpha, 0.0, 1.0) * task;
 }
 
 Vec3 KimFollower::travel_velocity(const Observation& obs, bool& link_lost) {
@@ -820,6 +874,11 @@ Decision KimFollower::decide(const Observation& obs) {
                                                                     : Vec3::Zero();
   } else {
     out.command.velocity = gathering_velocity(obs, out);
+  }
+  if (p_.separation) {
+    out.command.velocity = separate(obs, out.command.velocity);
+    previous_neighbours_.clear();
+    for (const NeighbourReading& n : obs.neighbours) previous_neighbours_.emplace_back(n.id, n.relative_position);
   }
   last_velocity_ = out.command.velocity;
   return out;

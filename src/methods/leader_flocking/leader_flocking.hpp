@@ -4,6 +4,7 @@
 #include <map>
 #include <memory>
 #include <set>
+#include <utility>
 #include <vector>
 
 #include "flocksim/controller.hpp"
@@ -111,6 +112,7 @@ class KimLeader final : public Controller {
   std::map<int, Heard> announces_;  // latest tree heartbeat per follower, this epoch
   std::set<int> descendants_;
   std::vector<int> unheard_steps_;  // per robot: consecutive gathering steps without news of it
+  Vec3 planned_ = Vec3::Zero();     // leader_lockstep: the command broadcast last step, applied now
 
   /// True unless roster_timeout_steps is set and robot i has been silent that long while gathering.
   bool in_roster(int i) const;
@@ -196,6 +198,9 @@ class KimFollower final : public Controller {
   Vec3 approach(const Vec3& relative) const;
   bool parent_silent(const Observation& obs) const;
   Vec3 cohesion_velocity(const Observation& obs) const;
+  /// separation: `task` moved so that no sensed robot is predicted within d_s after the step, m/s.
+  Vec3 separate(const Observation& obs, const Vec3& task) const;
+  std::vector<std::pair<int, Vec3>> previous_neighbours_;  // separation: last step's fixes (id, relative m), by id
 };
 
 }  // namespace flocksim

@@ -62,6 +62,10 @@ void check(const Model& model, const IssueSink& issue) {
   if (!(p.sonar_range > threshold))
     issue("leader_flocking.sonar_range",
           fmt::format("must be > leader_range + epsilon + leader_max_speed*dt = {} (got {})", threshold, p.sonar_range));
+  // A robot kept d_s away must still be sensed (and be a G-neighbour) to be met.
+  if (p.separation && !(p.separation_distance < p.follower_range))
+    issue("leader_flocking.separation.distance",
+          fmt::format("must be < follower_range = {} (got {})", p.follower_range, p.separation_distance));
   if (!(p.meeting_distance > 0.0))
     issue("leader_flocking.meeting_distance", fmt::format("must be > 0 (got {})", p.meeting_distance));
   if (!(p.circling_speed > 0.0))
