@@ -580,9 +580,12 @@ Vec3 KimFollower::separate(const Observation& obs, const Vec3& task) const {
   // with the same leader command (the leader too, in lockstep), otherwise
   // with the velocity seen over the last step (two position fixes and our own
   // command). Where a prediction comes closer than d_s, the command is moved
-  // away along the predicted offset by the missing distance: half of it for a
-  // follower, which does the same for us (reciprocity, as in ORCA), all of it
-  // for the leader, which does not avoid. One Jacobi pass over the neighbours.
+  // away along the predicted offset by the missing distance. In flocking, where
+  // only the noise moves robots relative to each other, half of it for a
+  // follower, which does the same for us (reciprocity, as in ORCA); all of it
+  // for the leader, which does not avoid, and while gathering, where the
+  // other's motion is only estimated (a robot that has just set off looks
+  // still). One Jacobi pass over the neighbours.
   const double ds = p_.separation_distance;
   const bool lockstep = mode_ == FollowerMode::Flocking;
   Vec3 correction = Vec3::Zero();
@@ -599,7 +602,7 @@ Vec3 KimFollower::separate(const Observation& obs, const Vec3& task) const {
     const double d = predicted.norm();
     if (!(d < ds)) continue;
     Vec3 away = d > 1e-9 ? Vec3(predicted / d) : Vec3(n.distance > 1e-9 ? Vec3(n.relative_position / n.distance) : kUp);
-    const double share = n.id == leader_id_ ? 1.0 : 0.5;
+    const double share = lockstep && n.id != leader_id_ ? 0.5 : 1.0;
     correction -= share * (ds - d) / dt_ * away;
   }
   // Keeping apart comes first: the task velocity is scaled down, not the
@@ -872,6 +875,12 @@ Decision KimFollower::decide(const Observation& obs) {
     out.command.velocity = recent                                 ? last_leader_velocity_
                            : (p_.cohere_when_leader_silent && lost) ? cohesion_velocity(obs)
                                                                     : Vec3::Zero();
+    // Separation pushes outward only; without a pull the formation spreads
+    // past η·F_R and eq. (3) calls gathering after gathering (docs/method-b.md §11).
+    const NeighbourReading* leader = find_neighbour(obs.neighbours, leader_id_);
+    const double keep = p_.separation_leader_radius;
+    if (p_.separation && recent && keep > 0.0 && leader && leader->distance > keep)
+      out.command.velocity += 0.5 * (leader->distance - keep) / dt_ * (leader->relative_position / leader->distance);
   } else {
     out.command.velocity = gathering_velocity(obs, out);
   }

@@ -42,6 +42,8 @@ void resolve(Model& model, const std::vector<std::string>& keys) {
   const double leader_speed = leader >= 0 ? model.robots[static_cast<std::size_t>(leader)].max_speed : follower_speed;
   if (!written(keys, "meeting_distance")) p.meeting_distance = follower_speed * model.dt;
   if (!written(keys, "circling_speed")) p.circling_speed = leader_speed;
+  // Bodies that keep apart cannot start inside each other (docs/method-b.md §11).
+  model.deployment.bodies_apart = p.separation;
   for (RobotSpec& r : model.robots) {
     r.sensing_range = r.comm_range = r.leader ? p.leader_range : p.follower_range;
     r.sonar_range = r.leader ? p.sonar_range : 0.0;
