@@ -574,12 +574,13 @@ Vec3 KimFollower::approach(const Vec3& relative) const {
   return std::min(self_.max_speed, travel / dt_) * (relative / dist);
 }
 
-Vec3 KimFollower::separate(const Observation& obs, const Vec3& task) const {
+Vec3 KimFollower::separate(const Observation& obs, const Vec3& task, const Vec3& shared) const {
   // docs/method-b.md §11. Each sensed robot's position after this step is
-  // predicted from what the follower knows: in flocking every robot moves
-  // with the same leader command (the leader too, in lockstep), otherwise
-  // with the velocity seen over the last step (two position fixes and our own
-  // command). Where a prediction comes closer than d_s, the command is moved
+  // predicted from its tracked velocity of the last step, with the part every
+  // robot shares swapped for this step's: the leader command all of them
+  // apply in flocking (the leader too, in lockstep), nothing while gathering.
+  // So a stop or a start of the whole swarm is foreseen, and a traveller
+  // keeps its own motion. Where a prediction comes closer than d_s, the command is moved
   // away along the predicted offset by the missing distance. In flocking, where
   // only the noise moves robots relative to each other, half of it for a
   // follower, which does the same for us (reciprocity, as in ORCA); all of it
@@ -590,14 +591,7 @@ Vec3 KimFollower::separate(const Observation& obs, const Vec3& task) const {
   const bool lockstep = mode_ == FollowerMode::Flocking;
   Vec3 correction = Vec3::Zero();
   for (const NeighbourReading& n : obs.neighbours) {
-    Vec3 velocity = task;  // flocking: the same command as ours
-    if (!lockstep) {
-      velocity = Vec3::Zero();
-      const auto it = std::lower_bound(previous_neighbours_.begin(), previous_neighbours_.end(), n.id,
-                                       [](const auto& e, int id) { return e.first < id; });
-      if (it != previous_neighbours_.end() && it->first == n.id)
-        velocity = (n.relative_position - it->second) / dt_ + last_velocity_;
-    }
+    const Vec3 velocity = n.velocity - last_shared_ + shared;
     const Vec3 predicted = n.relative_position + (velocity - task) * dt_;
     const double d = predicted.norm();
     if (!(d < ds)) continue;
@@ -861,6 +855,7 @@ Decision KimFollower::decide(const Observation& obs) {
   if (first_step_ < 0) first_step_ = obs.step;
   process_inbox(obs, out);
   update_leader_estimate(obs);
+  bool flocking_command = false;  // this step's command is the leader's (eq. 26)
   if (mode_ == FollowerMode::Flocking) {
     // eq. (26): apply the leader's command of step k − 1 (read now); keep the
     // last one through short outages, then stop rather than run away blind
@@ -872,6 +867,7 @@ Decision KimFollower::decide(const Observation& obs) {
     const long long since = p_.leader_lost_steps > 0 ? std::max(last_command_step_, first_step_) : last_command_step_;
     const int lost_after = p_.leader_lost_steps > 0 ? p_.leader_lost_steps : p_.command_timeout_steps;
     const bool lost = obs.step - since - 1 >= static_cast<long long>(lost_after) && !recent;
+    flocking_command = recent;
     out.command.velocity = recent                                 ? last_leader_velocity_
                            : (p_.cohere_when_leader_silent && lost) ? cohesion_velocity(obs)
                                                                     : Vec3::Zero();
@@ -885,9 +881,19 @@ Decision KimFollower::decide(const Observation& obs) {
     out.command.velocity = gathering_velocity(obs, out);
   }
   if (p_.separation) {
-    out.command.velocity = separate(obs, out.command.velocity);
-    previous_neighbours_.clear();
-    for (const NeighbourReading& n : obs.neighbours) previous_neighbours_.emplace_back(n.id, n.relative_position);
+    const Vec3 shared = mode_ == FollowerMode::Flocking && flocking_command ? last_leader_velocity_ : Vec3::Zero();
+    Vec3 v = separate(obs, out.command.velocity, shared);
+    // Neighbours predict us from our last velocity with the shared part
+    // swapped (separate above); what is our own must therefore change slowly.
+    // (Limiting only the task, before the avoidance, was measured worse:
+    // slower gathering and more failures, docs/method-b.md §11.)
+    const double max_change = p_.separation_max_change * dt_;
+    const Vec3 change = (v - shared) - (last_velocity_ - last_shared_);
+    if (max_change > 0.0 && change.norm() > max_change) v -= change * (1.0 - max_change / change.norm());
+    const double speed = v.norm();
+    if (speed > self_.max_speed) v *= self_.max_speed / speed;
+    out.command.velocity = v;
+    last_shared_ = shared;
   }
   last_velocity_ = out.command.velocity;
   return out;

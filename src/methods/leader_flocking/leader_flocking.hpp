@@ -198,9 +198,10 @@ class KimFollower final : public Controller {
   Vec3 approach(const Vec3& relative) const;
   bool parent_silent(const Observation& obs) const;
   Vec3 cohesion_velocity(const Observation& obs) const;
-  /// separation: `task` moved so that no sensed robot is predicted within d_s after the step, m/s.
-  Vec3 separate(const Observation& obs, const Vec3& task) const;
-  std::vector<std::pair<int, Vec3>> previous_neighbours_;  // separation: last step's fixes (id, relative m), by id
+  /// separation: `task` moved so that no sensed robot is predicted within d_s after the step, m/s;
+  /// `shared` is the part of this step's command every robot applies (the leader's, in flocking).
+  Vec3 separate(const Observation& obs, const Vec3& task, const Vec3& shared) const;
+  Vec3 last_shared_{0, 0, 0};  // separation: the shared part of last step's command, m/s
 };
 
 }  // namespace flocksim
