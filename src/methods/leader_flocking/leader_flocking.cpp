@@ -888,8 +888,11 @@ Decision KimFollower::decide(const Observation& obs) {
     // (Limiting only the task, before the avoidance, was measured worse:
     // slower gathering and more failures, docs/method-b.md §11.)
     const double max_change = p_.separation_max_change * dt_;
-    const Vec3 change = (v - shared) - (last_velocity_ - last_shared_);
-    if (max_change > 0.0 && change.norm() > max_change) v -= change * (1.0 - max_change / change.norm());
+    const Vec3 own = v - shared, last_own = last_velocity_ - last_shared_;
+    const Vec3 change = own - last_own;
+    // Braking stays free: a robot that must stop short of another cannot wait.
+    if (max_change > 0.0 && change.norm() > max_change && own.norm() > last_own.norm())
+      v -= change * (1.0 - max_change / change.norm());
     const double speed = v.norm();
     if (speed > self_.max_speed) v *= self_.max_speed / speed;
     out.command.velocity = v;
