@@ -34,6 +34,8 @@ find_package(Spectra REQUIRED)
 # FindHDF5 probes the HDF5 compiler wrapper with a C test program.
 enable_language(C)
 find_package(HDF5 REQUIRED COMPONENTS C)
+# CRC-32 of the finished trajectory.h5, its checksum record (Debian: zlib1g-dev, which libhdf5-dev needs).
+find_package(ZLIB REQUIRED)
 
 # The install layout (docs/architecture.md#install-layout). Installed programs
 # find their data relative to their own directory, so a prefix can be moved.
@@ -163,7 +165,7 @@ target_include_directories(flocksim PUBLIC
   $<INSTALL_INTERFACE:include/flocksim>)
 target_link_libraries(flocksim
   PUBLIC Eigen3::Eigen
-  PRIVATE yaml-cpp nlohmann_json::nlohmann_json fmt::fmt Threads::Threads Spectra::Spectra HDF5::HDF5)
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json fmt::fmt Threads::Threads Spectra::Spectra HDF5::HDF5 ZLIB::ZLIB)
 # Designated initialisers that leave defaulted members out (ParamDoc, FigureInfo)
 # are the idiom here; GCC 12's -Wextra still reports them (fixed in GCC 13). GCC
 # 12's -Wrestrict reports std::string concatenation inside libstdc++ (GCC PR 105329).

@@ -31,6 +31,23 @@ inline const std::vector<std::pair<std::string, std::string>>& shipped_texts() {
   return texts;
 }
 
+/// Robots of a model whose specs the round-trip check compares one by one, at most.
+inline constexpr std::size_t kComparedRobots = 64;
+
+/// model_json(model), but of a swarm over kComparedRobots only the first
+/// kComparedRobots - 1 robots and the last (the leader) are written, after
+/// their count. The loader fills every robot from the same swarm-level values
+/// (and the leader from its own), which the rest of the JSON holds, so the
+/// others add nothing to the comparison but its cost: the JSON of the 10^5
+/// robots of stress/argos_100000.yaml, twice an input, held fuzz_overrides to
+/// a few inputs a second whenever it picked that scenario.
+inline std::string compared_model_json(const Model& model) {
+  if (model.robots.size() <= kComparedRobots) return model_json(model);
+  Model head = model;
+  head.robots.erase(head.robots.begin() + static_cast<std::ptrdiff_t>(kComparedRobots - 1), head.robots.end() - 1);
+  return std::to_string(model.robots.size()) + " robots\n" + model_json(head);
+}
+
 /// Applies the input's overrides to its scenario; a rejection (a malformed
 /// KEY=VALUE, or a ScenarioError whose every issue names a key) is expected.
 /// Beyond exercise_loaded()'s invariants: the effective scenario the CLI
@@ -87,7 +104,7 @@ inline Outcome exercise_overrides(std::string_view data) {
   }
   try {
     const Scenario again = load_scenario_text(effective, name);
-    if (again.seed != scenario.seed || model_json(again.model) != model_json(scenario.model))
+    if (again.seed != scenario.seed || compared_model_json(again.model) != compared_model_json(scenario.model))
       out.violation = "the effective scenario (scenario.yaml) loads to another model than the overridden one";
   } catch (const ScenarioError& e) {
     out.violation = std::string("the effective scenario (scenario.yaml) does not load: ") + e.what();

@@ -139,10 +139,12 @@ inline Outcome exercise_scenario(std::string_view text) {
 /// Runs a scenario that loaded as exercise_scenario() does (fuzz_overrides.cpp
 /// too): `out` is its outcome so far.
 inline Outcome exercise_loaded(const Scenario& scenario, Outcome out) {
-  Model model = scenario.model;
-  if (model.robots.size() > kMaxSimulatedRobots || model.world.obstacle_count() > kMaxSimulatedObstacles ||
-      !(step_work(model) <= kMaxStepWork))
+  // Sized before the copy: a model the engine does not run may hold 10^6
+  // robots (swarm.count's bound), about 200 MB to copy for nothing.
+  if (scenario.model.robots.size() > kMaxSimulatedRobots ||
+      scenario.model.world.obstacle_count() > kMaxSimulatedObstacles || !(step_work(scenario.model) <= kMaxStepWork))
     return out;
+  Model model = scenario.model;
   // The default of 1000 redraws of 64 robots would dominate the run time; fewer
   // still exercise both outcomes of the draw.
   model.deployment.max_redraws = std::min(model.deployment.max_redraws, kMaxSimulatedRedraws);

@@ -7,7 +7,10 @@ expected outcomes are success or the package's own RunDirError with a
 message naming the file's path; anything else is a bug, returned as text.
 
 Input layout: byte 0 picks the file (FILES[b % len]) and the template
-(csv for an even b // len, h5 for an odd one); the rest is the file's content.
+(csv for an even b // len, h5 for an odd one, and always h5 for the files
+only it has: trajectory.h5 and its checksum record); the rest is the file's
+content. A changed trajectory.h5 no longer matches its checksum record, so
+the readers refuse it before libhdf5 sees it (docs/fuzzing.md#corrupted-trajectoryh5).
 """
 
 from __future__ import annotations
@@ -17,7 +20,10 @@ import sys
 import tempfile
 import traceback
 
-FILES = ("trajectory.csv", "trajectory.h5", "model.json", "summary.json", "scenario.yaml", "metrics.csv")
+FILES = ("trajectory.csv", "trajectory.h5", "model.json", "summary.json", "scenario.yaml", "metrics.csv",
+         "trajectory.h5.sum")
+#: Files only the h5 template has: they pick it whatever byte 0 says.
+H5_ONLY = ("trajectory.h5", "trajectory.h5.sum")
 
 _templates: dict[str, dict[str, bytes]] = {}
 _work = ""
@@ -52,7 +58,7 @@ def layout(data: bytes) -> tuple[str, str, bytes]:
     if not data:
         return "csv", FILES[0], b""
     name = FILES[data[0] % len(FILES)]
-    kind = "h5" if (data[0] // len(FILES)) % 2 or name == "trajectory.h5" else "csv"
+    kind = "h5" if (data[0] // len(FILES)) % 2 or name in H5_ONLY else "csv"
     return kind, name, data[1:]
 
 
@@ -113,10 +119,6 @@ def check(data: bytes) -> str | None:
     import flocksim_common
 
     kind, name, content = layout(data)
-    # libhdf5 1.10.8 can hang on a corrupted trajectory.h5 (docs/fuzzing.md,
-    # "Known limits"): scripts/fuzz.sh leaves that case out unless asked.
-    if name == "trajectory.h5" and os.environ.get("FLOCKSIM_FUZZ_CORRUPT_H5", "1") == "0":
-        return None
     run_dir = make_run_dir(kind, name, content)
     last_errors.clear()
     try:

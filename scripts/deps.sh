@@ -13,7 +13,7 @@ packages=(
   cmake g++ make pkg-config
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libspectra-dev libhdf5-dev
+  libspectra-dev libhdf5-dev zlib1g-dev
   python3-matplotlib python3-numpy python3-scipy python3-yaml python3-h5py python3-pandas
   pybind11-dev python3-dev
 )

@@ -47,9 +47,6 @@ for target in "${targets[@]}"; do
       done < <(find fuzz/seeds/overrides tests/data/fuzz_overrides -type f -print0 2>/dev/null)
       ;;
     fuzz_rundir)
-      # A corrupted trajectory.h5 can hang libhdf5 1.10.8 (an open finding,
-      # docs/fuzzing.md "Known limits"): left out unless FLOCKSIM_FUZZ_CORRUPT_H5=1.
-      export FLOCKSIM_FUZZ_CORRUPT_H5="${FLOCKSIM_FUZZ_CORRUPT_H5:-0}"
       # The interpreter keeps its own allocations to the end: not leaks of the readers.
       export ASAN_OPTIONS="detect_leaks=0:abort_on_error=1:symbolize=1"
       # trajectory.h5 of the smallest run is about 65 KB (HDF5's metadata): room for it.
@@ -67,7 +64,7 @@ for kind_index, kind in enumerate(("csv", "h5")):
         with open(os.path.join(d, name), "rb") as f, open(os.path.join(corpus, f"seed-{kind}-{name}"), "wb") as out:
             out.write(bytes([index]) + f.read())
 PY
-      # Saved inputs (not open/: those still hang libhdf5, docs/fuzzing.md "Known limits").
+      # Saved inputs.
       find tests/data/fuzz_rundir -maxdepth 1 -type f -exec cp {} "$corpus/" \; 2>/dev/null || true
       ;;
   esac

@@ -85,7 +85,7 @@ if(TARGET test_swarmlab_peer)
   target_link_libraries(test_swarmlab_peer PRIVATE ZLIB::ZLIB nlohmann_json::nlohmann_json)
 endif()
 # Reads trajectory.h5 back through the HDF5 C API.
-target_link_libraries(test_trajectory PRIVATE HDF5::HDF5)
+target_link_libraries(test_trajectory PRIVATE HDF5::HDF5 ZLIB::ZLIB nlohmann_json::nlohmann_json fmt::fmt)
 target_link_libraries(test_run_metrics PRIVATE HDF5::HDF5 nlohmann_json::nlohmann_json)
 # A method defined in the test sources (tests/extra_method/), linked into its
 # suite and into flocksim-extra, the CLI with that method registered.

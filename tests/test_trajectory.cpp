@@ -2,9 +2,15 @@
 // decimation rule of --log-every, the format choice of --format auto.
 #include <gtest/gtest.h>
 #include <hdf5.h>
+#include <zlib.h>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -210,6 +216,34 @@ TEST(Trajectory, Hdf5WithoutCommitLeavesNoFile) {
   }
   EXPECT_FALSE(fs::exists(path));
   EXPECT_FALSE(fs::exists(path + ".partial"));
+  EXPECT_FALSE(fs::exists(hdf5_checksum_path(path)));
+  EXPECT_FALSE(fs::exists(hdf5_checksum_path(path) + ".partial"));
+}
+
+// The checksum record the readers verify before libhdf5 opens the file
+// (python/flocksim_common/trajectory_h5.py; docs/fuzzing.md#corrupted-trajectoryh5).
+TEST(Trajectory, Hdf5CommitWritesTheFilesSizeAndCrc32Beside) {
+  const fs::path dir = test_util::fresh_dir("traj_h5_sum");
+  const std::string path = (dir / "trajectory.h5").string();
+  const std::string record = hdf5_checksum_path(path);
+  EXPECT_EQ(record, path + ".sum");
+  {
+    Hdf5TrajectoryWriter log(path);
+    run_recorded(load_scenario_text(kSmallRun), &log);
+    EXPECT_FALSE(fs::exists(record));
+    log.commit();
+  }
+  EXPECT_FALSE(fs::exists(record + ".partial"));
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const uLong crc = crc32(0L, reinterpret_cast<const Bytef*>(bytes.data()), static_cast<uInt>(bytes.size()));
+  std::ifstream r(record);
+  const nlohmann::json j = nlohmann::json::parse(r);
+  EXPECT_EQ(j.at("format"), "flocksim-trajectory-checksum/1");
+  EXPECT_EQ(j.at("file"), "trajectory.h5");
+  EXPECT_EQ(j.at("bytes").get<std::uint64_t>(), bytes.size());
+  EXPECT_GT(bytes.size(), 1000u);
+  EXPECT_EQ(j.at("crc32"), fmt::format("{:08x}", static_cast<std::uint32_t>(crc)));
 }
 
 TEST(Trajectory, CliRejectsBadFormatAndLogEvery) {

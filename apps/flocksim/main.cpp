@@ -125,7 +125,7 @@ std::string default_out(const Scenario& s, const std::string& suffix, const std:
 // so that figures, a replay or a trajectory of an earlier run are never left
 // beside the new results; figures/ loses only its PNG and SVG files.
 void clear_previous_outputs(const fs::path& dir) {
-  static const char* const kFiles[] = {"trajectory.csv", "trajectory.h5",   "metrics.csv",     "summary.json",
+  static const char* const kFiles[] = {"trajectory.csv", "trajectory.h5",   "trajectory.h5.sum", "metrics.csv",     "summary.json",
                                        "scenario.yaml",  "model.json",      "mc_summary.json", "comparison.csv",
                                        "comparison.json", "comparison.png", "comparison.svg",  "replay.html"};
   std::error_code ec;

@@ -19,7 +19,8 @@ struct Hdf5TrajectoryOptions {
 /// Writes trajectory.h5 to `path.partial` a block of steps at a time (datasets
 /// `step`, `time`, `position`, `velocity`, `heading`, `clearance`, `status`,
 /// `leader`, all extensible along T; the metrics row, if any, as group `metrics/`
-/// with one dataset per column, attribute `columns`), renamed to `path` by commit().
+/// with one dataset per column, attribute `columns`), renamed to `path` by commit(),
+/// which then writes the file's checksum record beside it (hdf5_checksum_path).
 class Hdf5TrajectoryWriter final : public TrajectoryWriter {
  public:
   explicit Hdf5TrajectoryWriter(std::string path, Hdf5TrajectoryOptions options = {});
@@ -34,5 +35,10 @@ class Hdf5TrajectoryWriter final : public TrajectoryWriter {
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+/// The checksum record of trajectory.h5 `h5_path` (`h5_path + ".sum"`): JSON with
+/// the file's size in bytes and CRC-32, which the readers verify before opening
+/// the file with libhdf5 (docs/architecture.md#run-directory).
+std::string hdf5_checksum_path(const std::string& h5_path);
 
 }  // namespace flocksim

@@ -9,6 +9,9 @@ read: a CSV run directory needs neither.
 
 from __future__ import annotations
 
+import json
+import os
+import zlib
 from dataclasses import dataclass
 
 from flocksim_common import ErrorType, RunDirError
@@ -16,6 +19,9 @@ from flocksim_common import ErrorType, RunDirError
 TRAJECTORY_H5 = "trajectory.h5"
 FORMAT = "flocksim-trajectory/1"
 INSTALL_HINT = "apt-get install python3-h5py"
+#: The checksum record beside trajectory.h5 (src/io/trajectory_hdf5.cpp, write_checksum_record).
+CHECKSUM_SUFFIX = ".sum"
+CHECKSUM_FORMAT = "flocksim-trajectory-checksum/1"
 
 #: trajectory.csv columns after step and robot, as (dataset, component) of trajectory.h5;
 #: speed is |velocity| and leader one flag per robot.
@@ -40,6 +46,62 @@ def _text(v) -> str:
     return v.decode("utf-8") if isinstance(v, bytes) else str(v)
 
 
+def checksum_record(path: str) -> dict:
+    """The checksum record of the file ``path`` as the writer makes it (size and CRC-32)."""
+    crc, size = 0, 0
+    with open(path, "rb") as f:
+        while block := f.read(1 << 20):
+            crc = zlib.crc32(block, crc)
+            size += len(block)
+    return {"format": CHECKSUM_FORMAT, "file": os.path.basename(path), "bytes": size, "crc32": f"{crc:08x}"}
+
+
+#: Files verify() has passed, by (device, inode, size, mtime): `view` opens a file twice.
+_verified: set = set()
+
+
+def verify(path: str, error: ErrorType = RunDirError) -> None:
+    """Raises ``error`` unless ``path`` has the size and CRC-32 its checksum record
+    (``path + CHECKSUM_SUFFIX``) says. libhdf5 1.10.8 can hang on a corrupted
+    file (docs/fuzzing.md#corrupted-trajectoryh5), so no file reaches h5py
+    before this has passed; a file without a record is refused too."""
+    record_path = path + CHECKSUM_SUFFIX
+    try:
+        st = os.stat(path)
+    except OSError as e:
+        raise error(f"{path}: cannot read the HDF5 trajectory ({e})") from e
+    key = (st.st_dev, st.st_ino, st.st_size, st.st_mtime_ns)
+    if key in _verified:
+        return
+    try:
+        with open(record_path, "rb") as f:
+            text = f.read(4096)
+    except FileNotFoundError as e:
+        raise error(f"{path}: no checksum record {record_path} beside it (flocksim run writes one with every "
+                    "trajectory.h5; a file without it is not opened, as libhdf5 can hang on a corrupted file)") from e
+    except OSError as e:
+        raise error(f"{path}: cannot read its checksum record {record_path} ({e})") from e
+    try:
+        record = json.loads(text)
+    except (ValueError, RecursionError) as e:
+        raise error(f"{path}: its checksum record {record_path} is not JSON ({e})") from e
+    if (not isinstance(record, dict) or record.get("format") != CHECKSUM_FORMAT
+            or type(record.get("bytes")) is not int or not isinstance(record.get("crc32"), str)):
+        raise error(f"{path}: its checksum record {record_path} is not a {CHECKSUM_FORMAT} record "
+                    "(expected {\"format\", \"bytes\": integer, \"crc32\": 8 hex digits})")
+    if record["bytes"] != st.st_size:
+        raise error(f"{path}: the file has {st.st_size} bytes, its checksum record {record_path} says "
+                    f"{record['bytes']}: truncated or changed since flocksim wrote it")
+    try:
+        actual = checksum_record(path)["crc32"]
+    except OSError as e:
+        raise error(f"{path}: cannot read the HDF5 trajectory ({e})") from e
+    if actual != record["crc32"].lower():
+        raise error(f"{path}: CRC-32 {actual} differs from {record['crc32']!r} in its checksum record "
+                    f"{record_path}: corrupted or changed since flocksim wrote it")
+    _verified.add(key)
+
+
 #: What h5py and numpy raise on a corrupted file, past the first open (found by
 #: fuzz/fuzz_rundir.cpp: a flipped byte made `name in file` a RuntimeError).
 _CORRUPT = (OSError, RuntimeError, KeyError, ValueError, TypeError, IndexError, AttributeError)
@@ -54,6 +116,7 @@ def load(path: str, error: ErrorType = RunDirError, wanted: tuple | None = None,
         import numpy as np
     except ImportError as e:
         raise error(f"{path}: reading an HDF5 trajectory needs h5py and numpy ({e}; {INSTALL_HINT})") from e
+    verify(path, error)
     try:
         f = h5py.File(path, "r")
     except _CORRUPT as e:
@@ -118,6 +181,7 @@ def step_count(path: str, error: ErrorType = RunDirError) -> tuple[int, int]:
         import h5py
     except ImportError as e:
         raise error(f"{path}: reading an HDF5 trajectory needs h5py ({e}; {INSTALL_HINT})") from e
+    verify(path, error)
     try:
         with h5py.File(path, "r") as f:
             return int(f["step"].shape[0]), int(f["leader"].shape[0])
@@ -134,6 +198,7 @@ def load_metrics(path: str, error: ErrorType = RunDirError) -> dict | None:
         import numpy as np
     except ImportError as e:
         raise error(f"{path}: reading an HDF5 trajectory needs h5py and numpy ({e}; {INSTALL_HINT})") from e
+    verify(path, error)
     try:
         with h5py.File(path, "r") as f:
             if "metrics" not in f:

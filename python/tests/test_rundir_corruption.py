@@ -79,11 +79,44 @@ class CorruptedRunFiles(unittest.TestCase):
     def test_saved_fuzz_inputs(self):
         if not os.path.isdir(SAVED):
             self.skipTest("no saved inputs")
-        # open/ holds inputs that still fail (docs/fuzzing.md, "Known limits"): not replayed.
         for f in sorted(f for f in os.listdir(SAVED) if os.path.isfile(os.path.join(SAVED, f))):
             with self.subTest(input=f):
                 with open(os.path.join(SAVED, f), "rb") as stream:
                     self.assertIsNone(rundir_check.check(stream.read()))
+                # Every saved input is a corrupted file the readers must refuse.
+                self.assertTrue(rundir_check.last_errors)
+
+    def test_a_corrupted_h5_is_refused_by_its_checksum(self):
+        # h5_attribute_hang.bin hung libhdf5 1.10.8 inside h5py's attrs[...]:
+        # the readers must refuse it before h5py opens it.
+        with open(os.path.join(SAVED, "h5_attribute_hang.bin"), "rb") as stream:
+            data = stream.read()
+        self.assertEqual(rundir_check.layout(data)[1], "trajectory.h5")
+        self.assertIsNone(rundir_check.check(data))
+        self.assertEqual(len(rundir_check.last_errors), 2)  # view and plot
+        for message in rundir_check.last_errors:
+            self.assertRegex(message, r"trajectory\.h5: CRC-32 [0-9a-f]{8} differs from '[0-9a-f]{8}' in its "
+                                      r"checksum record .*trajectory\.h5\.sum: corrupted")
+
+    def test_an_h5_without_its_checksum_record_is_refused(self):
+        index = rundir_check.FILES.index("trajectory.h5.sum")
+        run_dir = rundir_check.make_run_dir("h5", "trajectory.h5.sum", b"")
+        os.remove(os.path.join(run_dir, "trajectory.h5.sum"))
+        try:
+            for reader in (rundir_check.read_as_view, rundir_check.read_as_plot):
+                with self.assertRaisesRegex(rundir_check_error(), r"trajectory\.h5: no checksum record .*"
+                                                                  r"trajectory\.h5\.sum beside it"):
+                    reader(run_dir)
+        finally:
+            rundir_check.restore_run_dir("h5", "trajectory.h5.sum")
+        self.assertIsNone(rundir_check.check(bytes([index]) + rundir_check._templates["h5"]["trajectory.h5.sum"]))
+        self.assertEqual(rundir_check.last_errors, [])
+
+
+def rundir_check_error():
+    import flocksim_common
+
+    return flocksim_common.RunDirError
 
 
 if __name__ == "__main__":

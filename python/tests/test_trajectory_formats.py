@@ -3,6 +3,7 @@
 
 from __future__ import annotations
 
+import json
 import os
 import subprocess
 import unittest
@@ -11,7 +12,8 @@ import plot_test_util as util
 
 import numpy as np
 
-from flocksim_plot import rundir as plot_rundir  # noqa: E402  (plot_test_util puts it on sys.path)
+from flocksim_common import trajectory_h5  # noqa: E402  (plot_test_util puts it on sys.path)
+from flocksim_plot import rundir as plot_rundir  # noqa: E402
 from flocksim_view import rundir as view_rundir  # noqa: E402
 from flocksim_view.pack import pack  # noqa: E402
 
@@ -126,6 +128,12 @@ class TrajectoryFormats(unittest.TestCase):
         self.assertEqual(pack(some, scenario, None, features, "t", limit), pack(full, scenario, None, features, "t", limit))
 
 
+def write_checksum_record(path: str) -> None:
+    """What the C++ writer puts beside a trajectory.h5 it finishes."""
+    with open(path + trajectory_h5.CHECKSUM_SUFFIX, "w") as f:
+        json.dump(trajectory_h5.checksum_record(path), f)
+
+
 @unittest.skipUnless(have_h5py(), "needs h5py")
 class BadHdf5(unittest.TestCase):
     def test_not_hdf5_names_the_file(self):
@@ -133,6 +141,7 @@ class BadHdf5(unittest.TestCase):
         path = os.path.join(d, "trajectory.h5")
         with open(path, "wb") as f:
             f.write(b"step,time\n0,0\n")
+        write_checksum_record(path)
         for reader, error in ((plot_rundir.load_trajectory, plot_rundir.RunDirError),
                               (view_rundir.load_trajectory, view_rundir.ViewError)):
             with self.assertRaisesRegex(error, f"{path}: cannot read the HDF5 trajectory"):
@@ -144,7 +153,36 @@ class BadHdf5(unittest.TestCase):
         path = os.path.join(d, "trajectory.h5")
         with h5py.File(path, "w") as f:
             f["position"] = np.zeros((2, 3, 3))
+        write_checksum_record(path)
         with self.assertRaisesRegex(plot_rundir.RunDirError, "not a flocksim trajectory.h5"):
+            plot_rundir.load_trajectory(path)
+
+    def test_a_file_that_does_not_match_its_checksum_record_is_not_opened(self):
+        # libhdf5 1.10.8 can hang on a corrupted file (docs/fuzzing.md#corrupted-trajectoryh5).
+        d = util.temp_dir(self)
+        path = os.path.join(d, "trajectory.h5")
+        with open(path, "wb") as f:
+            f.write(b"\x89HDF\r\n\x1a\n" + bytes(100))
+        for reader, error in ((plot_rundir.load_trajectory, plot_rundir.RunDirError),
+                              (view_rundir.load_trajectory, view_rundir.ViewError)):
+            with self.subTest(reader=reader.__module__):
+                with self.assertRaisesRegex(error, f"{path}: no checksum record {path}.sum beside it"):
+                    reader(path)
+        write_checksum_record(path)
+        with open(path, "r+b") as f:
+            f.seek(20)
+            f.write(b"\x01")
+        with self.assertRaisesRegex(plot_rundir.RunDirError, f"{path}: CRC-32 [0-9a-f]{{8}} differs from"):
+            plot_rundir.load_trajectory(path)
+        with open(path, "ab") as f:
+            f.write(b"\0")
+        with self.assertRaisesRegex(plot_rundir.RunDirError, f"{path}: the file has 109 bytes, its checksum "
+                                                             f"record {path}.sum says 108: truncated or changed"):
+            plot_rundir.load_trajectory(path)
+        with open(path + ".sum", "w") as f:
+            f.write('{"format": "flocksim-trajectory-checksum/1", "bytes": "109", "crc32": "0"}')
+        with self.assertRaisesRegex(plot_rundir.RunDirError, f"{path}: its checksum record {path}.sum is not a "
+                                                             "flocksim-trajectory-checksum/1 record"):
             plot_rundir.load_trajectory(path)
 
 

@@ -2,12 +2,14 @@
 
 #include <fmt/format.h>
 #include <hdf5.h>
+#include <zlib.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <stdexcept>
 #include <vector>
 
@@ -22,6 +24,34 @@ constexpr const char* kFormat = "flocksim-trajectory/1";
 
 [[noreturn]] void fail(const std::string& file, const std::string& what) {
   throw std::runtime_error(fmt::format("error writing {}: HDF5 {} failed", file, what));
+}
+
+// The checksum record's layout version (python/flocksim_common/trajectory_h5.py checks it).
+constexpr const char* kChecksumFormat = "flocksim-trajectory-checksum/1";
+
+// Writes `record_partial`: the size and CRC-32 of the closed file `h5`, to be renamed `name`. The
+// readers verify it before libhdf5 sees the file, because libhdf5 1.10 can hang
+// on a corrupted one (docs/fuzzing.md#corrupted-trajectoryh5); CRC-32 catches
+// corruption, which is all that is asked (this is no defence against forgery).
+void write_checksum_record(const std::string& h5, const std::string& name, const std::string& record_partial) {
+  std::ifstream in(h5, std::ios::binary);
+  if (!in) throw std::runtime_error("cannot read back " + h5);
+  std::vector<char> buffer(1 << 20);
+  uLong crc = crc32(0L, Z_NULL, 0);
+  std::uint64_t bytes = 0;
+  while (in) {
+    in.read(buffer.data(), static_cast<std::streamsize>(buffer.size()));
+    const auto got = static_cast<std::size_t>(in.gcount());
+    crc = crc32_z(crc, reinterpret_cast<const Bytef*>(buffer.data()), got);
+    bytes += got;
+  }
+  if (in.bad()) throw std::runtime_error("cannot read back " + h5);
+  std::ofstream out(record_partial, std::ios::binary | std::ios::trunc);
+  out << fmt::format(R"({{"format": "{}", "file": "{}", "bytes": {}, "crc32": "{:08x}"}})", kChecksumFormat,
+                     name, bytes, static_cast<std::uint32_t>(crc))
+      << '\n';
+  out.close();
+  if (!out) throw std::runtime_error("cannot write " + record_partial);
 }
 
 // An HDF5 id closed by its own close function when it goes out of scope.
@@ -67,7 +97,7 @@ struct Series {
 }  // namespace
 
 struct Hdf5TrajectoryWriter::Impl {
-  std::string path, partial;
+  std::string path, partial, record;  // record: the checksum record of path
   Hdf5TrajectoryOptions options;
   Id file;
   bool started = false;
@@ -179,6 +209,7 @@ Hdf5TrajectoryWriter::Hdf5TrajectoryWriter(std::string path, Hdf5TrajectoryOptio
     throw std::invalid_argument(fmt::format("gzip level must be 0..9, got {}", options.gzip_level));
   impl_->path = std::move(path);
   impl_->partial = impl_->path + ".partial";
+  impl_->record = hdf5_checksum_path(impl_->path);
   impl_->options = options;
   // Failures are reported by the exceptions below, not by HDF5's stack dumps on stderr.
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
@@ -191,6 +222,7 @@ Hdf5TrajectoryWriter::~Hdf5TrajectoryWriter() {
   impl_->close_all();
   impl_->file.reset();
   std::remove(impl_->partial.c_str());
+  std::remove((impl_->record + ".partial").c_str());
 }
 
 void Hdf5TrajectoryWriter::write_metrics(const Simulation& sim, const std::vector<std::string>& columns,
@@ -281,7 +313,13 @@ void Hdf5TrajectoryWriter::commit() {
   m.flush();
   m.close_all();
   if (m.file.reset() < 0) throw std::runtime_error("error closing " + m.partial);
+  // The record describes the closed file's bytes, which the renames keep; an
+  // h5 left without its record by a crash between them is refused as such.
+  write_checksum_record(m.partial, std::filesystem::path(m.path).filename().string(), m.record + ".partial");
   std::filesystem::rename(m.partial, m.path);
+  std::filesystem::rename(m.record + ".partial", m.record);
 }
+
+std::string hdf5_checksum_path(const std::string& h5_path) { return h5_path + ".sum"; }
 
 }  // namespace flocksim
