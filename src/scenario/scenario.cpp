@@ -239,7 +239,9 @@ void Loader::load(const YAML::Node& root) {
     r.sensing_range = r.comm_range = comm_range_;
     r.use_sonar_ring = sonar_ring_;
     r.sonar_range = sonar_ring_ ? 0.0 : ideal_range_;
-    r.sonar_ring = ring_;
+    // Only a sonar-ring robot reads its ring (and model.json writes it): the
+    // copy is a heap allocation per robot, 10^6 of them at swarm.count's bound.
+    if (sonar_ring_) r.sonar_ring = ring_;
     r.occluded_by_robots = occlusion_;
     r.line_of_sight = line_of_sight_;
   }
