@@ -38,9 +38,9 @@ inline constexpr std::size_t kComparedRobots = 64;
 /// kComparedRobots - 1 robots and the last (the leader) are written, after
 /// their count. The loader fills every robot from the same swarm-level values
 /// (and the leader from its own), which the rest of the JSON holds, so the
-/// others add nothing to the comparison but its cost: the JSON of the 10^5
-/// robots of stress/argos_100000.yaml, twice an input, held fuzz_overrides to
-/// a few inputs a second whenever it picked that scenario.
+/// others add nothing to the comparison but its cost: with every robot's JSON,
+/// an input on stress/argos_100000.yaml took 4.2 s (0.9 s now) and one on
+/// argos_10000.yaml 99 ms (7 ms), in the g++ -O2 build (docs/fuzzing.md).
 inline std::string compared_model_json(const Model& model) {
   if (model.robots.size() <= kComparedRobots) return model_json(model);
   Model head = model;
