@@ -86,15 +86,15 @@ TEST(CliScenarioNames, AFileWinsOverAShippedNameAndAMissingOneGetsAHint) {
 TEST(CliRunDirs, ARerunRemovesTheEarlierRunsOutputsAndNothingElse) {
   const fs::path out = fresh_dir("cli_rerun");
   // What an earlier run, mc, plot and view left there, and a file of the user's.
-  for (const char* f : {"figures/paths3d.png", "figures/paths3d.svg", "replay.html", "trajectory.h5", "metrics.csv",
-                        "mc_summary.json", "comparison.json"})
+  for (const char* f : {"figures/paths3d.png", "figures/paths3d.svg", "replay.html", "trajectory.h5",
+                        "trajectory.h5.sum", "metrics.csv", "mc_summary.json", "comparison.json"})
     touch(out / f);
   touch(out / "figures" / "notes.txt", "mine");
   touch(out / "mine.txt", "mine");
   auto r = run_cli("run kim2023/scenario1 --format csv --out " + out.string() + kQuick);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const char* f : {"figures/paths3d.png", "figures/paths3d.svg", "replay.html", "trajectory.h5",
-                        "mc_summary.json", "comparison.json"})
+                        "trajectory.h5.sum", "mc_summary.json", "comparison.json"})
     EXPECT_FALSE(fs::exists(out / f)) << f;
   for (const char* f : {"figures/notes.txt", "mine.txt", "trajectory.csv", "summary.json", "model.json"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
