@@ -132,7 +132,8 @@ def run(scenario, seed=None, out=None, log_every=1, format="auto"):
 
     scenario: a Scenario, or anything load() takes. seed: the run seed (default:
     the scenario's seed:). out: a directory to write the CLI's run directory
-    (trajectory.csv or .h5, summary.json, scenario.yaml, model.json); None
+    (trajectory.csv, or trajectory.h5 and its checksum record trajectory.h5.sum;
+    summary.json, scenario.yaml, model.json); None
     writes nothing. The GIL is released while the engine runs.
     """
     sc = _scenario(scenario)

@@ -1,5 +1,5 @@
 """Writes a synthetic `flocksim run --format hdf5` directory (trajectory.h5,
-summary.json, scenario.yaml) of a 10,000-robot Method B swarm, for the
+trajectory.h5.sum, summary.json, scenario.yaml) of a 10,000-robot Method B swarm, for the
 viewer's large-swarm test: writing it as CSV and parsing that back would take
 longer than the test itself.
 
@@ -18,6 +18,9 @@ import sys
 
 import h5py
 import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "python"))
+from flocksim_common import trajectory_h5  # noqa: E402
 
 SCENARIO = """name: synthetic-swarm-10k
 description: "synthetic Method B run for the viewer's 10,000-robot test"
@@ -60,6 +63,10 @@ def write(run_dir: str, robots: int = 10_000, steps: int = 400) -> str:
         f["status"] = status
         f["status"].attrs["columns"] = ["gathering", "mode", "parent"]
         f["leader"] = (np.arange(robots) == leader).astype(np.uint8)
+    # The checksum record the writer puts beside every trajectory.h5 (the readers refuse a file without it).
+    h5 = os.path.join(run_dir, "trajectory.h5")
+    with open(h5 + trajectory_h5.CHECKSUM_SUFFIX, "w", encoding="utf-8") as f:
+        json.dump(trajectory_h5.checksum_record(h5), f)
     with open(os.path.join(run_dir, "scenario.yaml"), "w", encoding="utf-8") as f:
         f.write(SCENARIO)
     with open(os.path.join(run_dir, "summary.json"), "w", encoding="utf-8") as f:
