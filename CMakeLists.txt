@@ -45,6 +45,8 @@ string(REPLACE ";" "." CHIPMUNK_VERSION "${_cp_version}")
 add_library(Chipmunk::Chipmunk UNKNOWN IMPORTED)
 set_target_properties(Chipmunk::Chipmunk PROPERTIES IMPORTED_LOCATION ${CHIPMUNK_LIBRARY}
   INTERFACE_INCLUDE_DIRECTORIES ${CHIPMUNK_INCLUDE_DIR})
+# CRC-32 of the finished trajectory.h5, its checksum record (Debian: zlib1g-dev, which libhdf5-dev needs).
+find_package(ZLIB REQUIRED)
 
 # The install layout (docs/architecture.md#install-layout). Installed programs
 # find their data relative to their own directory, so a prefix can be moved.
@@ -191,7 +193,7 @@ target_include_directories(flocksim PUBLIC
 target_link_libraries(flocksim
   PUBLIC Eigen3::Eigen
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json fmt::fmt Threads::Threads Spectra::Spectra HDF5::HDF5
-    Chipmunk::Chipmunk)
+    Chipmunk::Chipmunk ZLIB::ZLIB)
 # Designated initialisers that leave defaulted members out (ParamDoc, FigureInfo)
 # are the idiom here; GCC 12's -Wextra still reports them (fixed in GCC 13). GCC
 # 12's -Wrestrict reports std::string concatenation inside libstdc++ (GCC PR 105329).
