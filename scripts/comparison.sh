@@ -5,8 +5,10 @@
 # method (from `flocksim list`) on the three shared worlds of
 # scenarios/baselines/compare/. Builds nothing.
 #
-#   scripts/comparison.sh [--runs N] [--quick]
+#   scripts/comparison.sh [--runs N] [--quick] [--worlds "W ..."]
 #
+# --worlds: regenerate only these worlds' sections (of kim3d cheng2d
+# open_migration); the others are kept as they are in the doc.
 # --runs N: runs per method and world (default 100); --quick: 3 runs, for a
 # check that the machinery works (the numbers then mean little).
 # The binary: $FLOCKSIM_BIN, else build/release/flocksim.
@@ -15,11 +17,13 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 bin=${FLOCKSIM_BIN:-$root/build/release/flocksim}
 runs=""
 quick=0
+worlds="kim3d cheng2d open_migration"
 while [[ $# -gt 0 ]]; do
   case $1 in
     --runs) runs=${2:?--runs needs a number}; shift 2 ;;
     --quick) quick=1; shift ;;
-    *) echo "usage: $0 [--runs N] [--quick]" >&2; exit 2 ;;
+    --worlds) worlds=${2:?--worlds needs a list}; shift 2 ;;
+    *) echo "usage: $0 [--runs N] [--quick] [--worlds \"W ...\"]" >&2; exit 2 ;;
   esac
 done
 [[ -n $runs ]] || { [[ $quick == 1 ]] && runs=3 || runs=100; }
@@ -31,7 +35,6 @@ methods=$("$bin" list | awk '/^controllers:/ {f = 1; next} /^[^ ]/ {f = 0} f && 
 
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-worlds="kim3d cheng2d open_migration"
 mkdir -p "$root/docs/figures/comparison"
 for w in $worlds; do
   echo "== $w: $methods, $runs runs" >&2
@@ -104,7 +107,16 @@ text = open(doc).read()
 if BEGIN not in text or END not in text:
     sys.exit(f"{doc}: the markers {BEGIN} and {END} are missing")
 head, rest = text.split(BEGIN, 1)
-_, tail = rest.split(END, 1)
+old, tail = rest.split(END, 1)
+# The sections of the worlds not regenerated stay as they are (--worlds).
+ALL = ["kim3d", "cheng2d", "open_migration"]
+kept = {}
+for sec in ("\n" + old).split("\n### ")[1:]:
+    for w in ALL:
+        if f"(`scenarios/baselines/compare/{w}.yaml`)" in sec.split("\n", 1)[0]:
+            kept[w] = "### " + sec.rstrip("\n") + "\n"
+new = dict(zip(worlds, parts))
+parts = [new[w] if w in new else kept[w] for w in ALL if w in new or w in kept]
 generated = (f"\n<!-- written by scripts/comparison.sh --runs {runs}; do not edit by hand -->\n\n"
              + "\n".join(parts))
 open(doc, "w").write(head + BEGIN + generated + END + tail)

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -132,4 +133,31 @@ TEST(MethodAClaims, DISABLED_FamilyWithoutAlignment) {
   const auto cases = method_a_family::generate(kFamilyCases, 2026, kFamilySteps);
   print("alignment off", method_a_family::run(cases, 1, 2, {"sa_flocking.mode=flocksim", "sa_flocking.alignment=off"}));
   print("paper", method_a_family::run(cases, 1, 2, {"sa_flocking.mode=paper"}));
+}
+
+// Per-case measurement of the family (by hand, with --gtest_also_run_disabled_tests):
+// FAMILY_SETS holds ';'-separated --set overrides added to flocksim mode, FAMILY_STEPS
+// the horizon in periods (default kFamilySteps). docs/method-a.md §11.
+TEST(MethodAClaims, DISABLED_FamilyPerCase) {
+  const char* sets = std::getenv("FAMILY_SETS");
+  const char* steps = std::getenv("FAMILY_STEPS");
+  std::vector<std::string> o{"sa_flocking.mode=flocksim"};
+  for (std::string rest = sets ? sets : ""; !rest.empty();) {
+    const auto cut = rest.find(';');
+    if (const std::string one = rest.substr(0, cut); !one.empty()) o.push_back(one);
+    rest = cut == std::string::npos ? "" : rest.substr(cut + 1);
+  }
+  const auto cases = method_a_family::generate(kFamilyCases, 2026, steps ? std::atoi(steps) : kFamilySteps);
+  method_a_family::Tally all;
+  for (const auto& c : cases) {
+    const auto t = method_a_family::run({c}, 1, 2, o);
+    std::printf("[case] %-75s %6.1f° robot %d obstacle %d min %.3f\n", c.label.c_str(), t.spreads.at(0),
+                t.robot_contact_runs, t.obstacle_contact_runs, t.min_interrobot);
+    all.runs += t.runs;
+    all.robot_contact_runs += t.robot_contact_runs;
+    all.obstacle_contact_runs += t.obstacle_contact_runs;
+    all.min_interrobot = std::min(all.min_interrobot, t.min_interrobot);
+    all.spreads.push_back(t.spreads.at(0));
+  }
+  print("per case", all);
 }

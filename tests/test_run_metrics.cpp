@@ -185,10 +185,6 @@ TEST(RunMetricsCsv, ConnectivityEveryKIsCarriedBetween) {
   std::string yaml = kThree;
   // Robots 0 and 2 closer: one flock with λ₂ > 0 for a while.
   yaml.replace(yaml.find("[5, 0]"), 6, "[2, 0]");
-  // Without the alignment law this seed runs all 23 steps contact-free; with it
-  // two robots touch at step 20 and the run ends (a Method A matter, not a
-  // metrics one: docs/method-a.md §11).
-  yaml.insert(yaml.find("metrics:"), "sa_flocking: {alignment: off}\n");
   // The same run with λ₂ every step: the metrics do not move the robots.
   const Table each = read_csv(run_csv(yaml, "metrics_every_1") / "metrics.csv");
   yaml += "  every: 4\n";

@@ -31,6 +31,16 @@ void resolve(Model& model, const std::vector<std::string>& keys) {
     p.neighbour_expiry = 3.0 * p.share_period;
   p.search.obstacle_surface_offset =
       p.obstacle_distance_surface && !model.robots.empty() ? model.robots.front().body_radius : 0.0;
+  // The default stop distance (0.45 m) is two AmigoBot bodies (0.165 m) plus 0.12 m:
+  // for larger bodies it would let them touch (centres 0.6 m apart for 0.3 m bodies)
+  // before the safety layer stops them. Unwritten, it keeps that margin beyond the
+  // largest body (docs/method-a.md §10); AmigoBot scenarios are unchanged.
+  if (std::find(keys.begin(), keys.end(), "safety_distance") == keys.end()) {
+    double body = 0.0;
+    for (const RobotSpec& r : model.robots) body = std::max(body, r.body_radius);
+    constexpr double kSafetyMargin = 0.12;  // m beyond contact, as the default's
+    if (2.0 * body + kSafetyMargin > p.safety_distance + 1e-9) p.safety_distance = 2.0 * body + kSafetyMargin;
+  }
   // The paper's network is unlimited (comm_range kUnlimitedComm), which would make the
   // swarm metrics' graph complete and the deviation energy's d ≈ 8·10⁸ m. Unwritten,
   // their link range is the flock's own scale instead: 1.2·d_r, so d = d_r (eq. 5;
