@@ -118,13 +118,15 @@ TEST(MethodAClaims, FamilyHeadingsConvergeInFlocksimMode) {
   print("flocksim", t);
   EXPECT_EQ(t.robot_contact_runs, 0) << list(t.failures);
   EXPECT_EQ(t.obstacle_contact_runs, 0);
-  // Measured 15/32 within 15°, median 16.1° (alignment off: 7/32, 103.1°; paper
-  // mode 4/32 with contacts in 16). The 95 % is NOT reached on the
-  // family: paper-proposal lines of 9–22 robots have not contracted in 300
-  // periods (the gate keeps them on eq. (15)), and symmetric-proposal flocks
-  // without a c-agent have no direction to agree on (docs/method-a.md §11).
-  EXPECT_GE(t.aligned(), 14) << list(t.misaligned);
-  EXPECT_LT(t.median_spread(), 20.0);
+  // Measured 21/32 within 15°, median 10.6° (15/32, 16.1° with the gate on every
+  // proposal and a fixed lever; alignment off: 7/32, 103.1°; paper mode 4/32 with
+  // contacts in 16). The 95 % is NOT reached on the family in 300
+  // periods: paper-proposal lines of 9–22 robots and big grids have not
+  // contracted yet (the gate keeps them on eq. (15); at 900 periods most lines
+  // align), and the two big symmetric Vs (22, 28 robots) end at 160–180°
+  // (docs/method-a.md §11).
+  EXPECT_GE(t.aligned(), 20) << list(t.misaligned);
+  EXPECT_LT(t.median_spread(), 15.0);
 }
 
 // Measures the same family without the alignment law (by hand, with
@@ -137,7 +139,7 @@ TEST(MethodAClaims, DISABLED_FamilyWithoutAlignment) {
 
 // Per-case measurement of the family (by hand, with --gtest_also_run_disabled_tests):
 // FAMILY_SETS holds ';'-separated --set overrides added to flocksim mode, FAMILY_STEPS
-// the horizon in periods (default kFamilySteps). docs/method-a.md §11.
+// the horizon in periods (default kFamilySteps), FAMILY_MATCH a label substring. docs/method-a.md §11.
 TEST(MethodAClaims, DISABLED_FamilyPerCase) {
   const char* sets = std::getenv("FAMILY_SETS");
   const char* steps = std::getenv("FAMILY_STEPS");
@@ -149,7 +151,9 @@ TEST(MethodAClaims, DISABLED_FamilyPerCase) {
   }
   const auto cases = method_a_family::generate(kFamilyCases, 2026, steps ? std::atoi(steps) : kFamilySteps);
   method_a_family::Tally all;
+  const char* match = std::getenv("FAMILY_MATCH");  // only the cases whose label contains it
   for (const auto& c : cases) {
+    if (match && c.label.find(match) == std::string::npos) continue;
     const auto t = method_a_family::run({c}, 1, 2, o);
     std::printf("[case] %-75s %6.1f° robot %d obstacle %d min %.3f\n", c.label.c_str(), t.spreads.at(0),
                 t.robot_contact_runs, t.obstacle_contact_runs, t.min_interrobot);

@@ -52,6 +52,10 @@ void SaFlockingParams::visit(ParamVisitor& v) {
   v.integer({.key = "alignment_neighbours", .unit = "", .doc = "how many nearest neighbours of A_i the alignment gate averages V_ij over", .min = 1.0, .max = 1e6}, alignment_neighbours);
   v.number(non_negative({.key = "alignment_obstacle_hold", .unit = "", .doc = "the alignment law holds off while V_β at the robot exceeds this (1: only for an obstacle within d_s/2 of its surface)",
                          .note = " (0: whenever an obstacle is within d_s)"}), alignment_obstacle_hold);
+  v.number(non_negative({.key = "alignment_jitter", .unit = "", .doc = "with the symmetric proposal, the lever is at least this times the running mean of how far δr moves between decisions (the SA target's jitter)",
+                         .note = " (0: alignment_lever alone)"}), alignment_jitter);
+  visit_on_off(v, {.key = "alignment_gate_symmetric", .unit = "", .doc = "the alignment gate also holds with the symmetric proposal",
+                   .note = " (off: only the paper's proposal, which contracts a line by the shear of kept headings, waits for it)"}, alignment_gate_symmetric);
   v.number(non_negative({.key = "alignment_c_agent", .unit = "", .doc = "weight of the c-agent's direction in the alignment heading, against the neighbours' mean heading"}), alignment_c_agent);
   v.section({.key = "c_agent", .unit = "", .doc = "group objective: a virtual c-agent the flock follows (docs/method-a.md §A.5); absent = off"}, c_agent,
             [this](ParamVisitor& c) {

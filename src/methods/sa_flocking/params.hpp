@@ -51,6 +51,13 @@ struct SaFlockingParams {
   /// A_i is at most this, dimensionless, >= 0 (0: always; V_ij(d_r) = 2 is the least possible)
   double alignment_gate = 3.0;
   int alignment_neighbours = 6;     ///< how many nearest neighbours of A_i the gate averages over, >= 1
+  /// Flocksim, symmetric proposal only: the lever grows to alignment_jitter times the SA target's jitter (a running
+  /// mean of how far δr moves between decisions, m) when that is longer, so a churning target cannot outweigh the
+  /// heading (0: fixed lever).
+  double alignment_jitter = 0.0;
+  /// Whether the gate also holds with the symmetric proposal. Its reason, a line that contracts only by the
+  /// shear of kept headings, is the paper's proposal's (it cannot step back); flocksim: off.
+  bool alignment_gate_symmetric = true;
   double alignment_c_agent = 1.0;   ///< weight of the c-agent's direction in ĥ_ref against the neighbours' mean, >= 0
   /// The law holds off while V_β at the robot's position exceeds this, dimensionless, >= 0 (0: any obstacle within d_s)
   double alignment_obstacle_hold = 0.0;

@@ -72,6 +72,8 @@ SaFlockingParams sa_flocking_defaults(SaMode mode) {
   p.safety = true;
   p.obstacle_distance_surface = true;  // the offset itself is the body radius, set by resolve()
   p.alignment = true;
+  p.alignment_jitter = 8.0;
+  p.alignment_gate_symmetric = false;
   return p;
 }
 
@@ -162,6 +164,16 @@ Decision SaFlockingController::decide(const Observation& obs) {
   const double mean_speed = heard_.empty() ? obs.speed : speed_sum / static_cast<double>(heard_.size());
   const double heading_error = wrap_angle(theta - std::atan2(target_.y() - self.y(), target_.x() - self.x()));
   out.command.turn_rate = heading_law(pose, obs.speed, target_, p_.k_w, p_.rho_min);            // eq. (15)
+  if (p_.alignment && p_.alignment_jitter > 0.0 && p_.search.proposal == SaParams::Proposal::Symmetric) {
+    // A symmetric search's target that churns from one decision to the next (in a
+    // dense blob) says nothing about where to go; its jitter lengthens the lever.
+    // The paper's proposal is left alone: its jumps (the last downhill move, 2–3 m)
+    // are the flock's drift, and lengthening the lever there costs mobilesim runs.
+    constexpr double kJitterWeight = 0.1;  // per decision: a mean over about ten periods
+    const Eigen::Vector2d delta = target_ - self;
+    if (last_delta_) target_jitter_ += kJitterWeight * ((delta - *last_delta_).norm() - target_jitter_);
+    last_delta_ = delta;
+  }
   aligned_ = p_.alignment && settled(self) && !(potential_.beta > p_.alignment_obstacle_hold);
   if (aligned_) {
     // Eq. (15) alone has no term that makes headings agree: a target inside the
@@ -172,7 +184,8 @@ Decision SaFlockingController::decide(const Observation& obs) {
     if (ref.squaredNorm() > 0.0) {
       const Eigen::Vector2d delta = target_ - self;
       const Eigen::Vector2d e = delta.norm() < p_.rho_min ? Eigen::Vector2d::Zero() : delta;
-      out.command.turn_rate = heading_law(pose, obs.speed, self + e + p_.alignment_lever * ref, p_.k_w, p_.rho_min);
+      const double lever = std::max(p_.alignment_lever, p_.alignment_jitter * target_jitter_);
+      out.command.turn_rate = heading_law(pose, obs.speed, self + e + lever * ref, p_.k_w, p_.rho_min);
     }
   }
   if (p_.idle_heading_consensus && (self - target_).norm() < p_.rho_min && !heard_.empty()) {
@@ -205,6 +218,7 @@ Decision SaFlockingController::decide(const Observation& obs) {
 bool SaFlockingController::settled(const Eigen::Vector2d& self) const {
   if (heard_.empty()) return false;
   if (p_.alignment_gate <= 0.0) return true;
+  if (!p_.alignment_gate_symmetric && p_.search.proposal == SaParams::Proposal::Symmetric) return true;
   // A robot still far from its neighbours is mid-contraction: its kept heading is
   // what lets the flock close up (the paper's proposal cannot step back), so it
   // does not align yet. Only the nearest neighbours count, so that the gate

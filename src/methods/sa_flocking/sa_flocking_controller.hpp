@@ -2,6 +2,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <vector>
 
 #include "flocksim/controller.hpp"
@@ -53,6 +54,9 @@ class SaFlockingController final : public Controller {
   bool settled(const Eigen::Vector2d& self) const;
   Eigen::Vector2d alignment_heading(double now) const;
   bool aligned_ = false;  // the last decide steered by the alignment law
+  // The SA target's jitter (alignment_jitter): running mean of ‖δr_k − δr_{k−1}‖, m, and the last δr.
+  double target_jitter_ = 0.0;
+  std::optional<Eigen::Vector2d> last_delta_;
   std::map<int, StateShareMsg> heard_;  // latest shared state of every other robot
   int robot_echoes_ = 0;
   PotentialValue potential_{};
