@@ -290,6 +290,9 @@ TEST(MethodAScenario, ModeSetsEveryDefaultAndKeysOverrideIt) {
   EXPECT_TRUE(f.robot_echo_filter);
   EXPECT_TRUE(f.safety);
   EXPECT_TRUE(f.alignment);
+  EXPECT_DOUBLE_EQ(f.alignment_jitter, 8.0);
+  EXPECT_FALSE(f.alignment_gate_symmetric);
+  EXPECT_DOUBLE_EQ(f.safety_distance, 0.45);  // two AmigoBots + 0.12 m
   EXPECT_DOUBLE_EQ(f.search.obstacle_surface_offset, 0.165);
   EXPECT_FALSE(flocksim.model.comms.line_of_sight);  // Method A's network
   EXPECT_TRUE(flocksim.model.robots[0].sonar_ring.see_robots);
@@ -305,6 +308,8 @@ TEST(MethodAScenario, ModeSetsEveryDefaultAndKeysOverrideIt) {
   EXPECT_FALSE(q.robot_echo_filter);
   EXPECT_FALSE(q.safety);
   EXPECT_FALSE(q.alignment);
+  EXPECT_DOUBLE_EQ(q.alignment_jitter, 0.0);
+  EXPECT_TRUE(q.alignment_gate_symmetric);
   EXPECT_DOUBLE_EQ(q.search.obstacle_surface_offset, 0.0);
   EXPECT_FALSE(paper.model.comms.line_of_sight);
 
@@ -316,6 +321,11 @@ TEST(MethodAScenario, ModeSetsEveryDefaultAndKeysOverrideIt) {
   EXPECT_FALSE(mixed.model.params<SaFlockingParams>().robot_echo_filter);
   EXPECT_DOUBLE_EQ(mixed.model.params<SaFlockingParams>().k_w, 0.7);
   EXPECT_TRUE(mixed.model.comms.line_of_sight);
+  // Larger bodies: the unwritten stop distance keeps 0.12 m beyond contact; a written one stays.
+  std::string big = kMinimal;
+  big.insert(big.find("  deployment:"), "  body_radius: 0.3\n");
+  EXPECT_DOUBLE_EQ(load_scenario_text(big).model.params<SaFlockingParams>().safety_distance, 0.72);
+  EXPECT_DOUBLE_EQ(load_scenario_text(big + "sa_flocking: {safety_distance: 0.5}\n").model.params<SaFlockingParams>().safety_distance, 0.5);
   const Scenario slow = load_scenario_text(std::string(kMinimal) + "sa_flocking: {share_period: 2.0}\n");
   EXPECT_DOUBLE_EQ(slow.model.params<SaFlockingParams>().neighbour_expiry, 6.0);
   EXPECT_THAT(issues_of(std::string(kMinimal) + "sa_flocking: {mode: fast}\n"), ::testing::HasSubstr("sa_flocking.mode"));

@@ -139,7 +139,7 @@ TEST(MethodAClaims, DISABLED_FamilyWithoutAlignment) {
 
 // Per-case measurement of the family (by hand, with --gtest_also_run_disabled_tests):
 // FAMILY_SETS holds ';'-separated --set overrides added to flocksim mode, FAMILY_STEPS
-// the horizon in periods (default kFamilySteps), FAMILY_MATCH a label substring. docs/method-a.md §11.
+// the horizon in periods (default kFamilySteps), FAMILY_MATCH a label substring, FAMILY_DUMP set prints each scenario. docs/method-a.md §11.
 TEST(MethodAClaims, DISABLED_FamilyPerCase) {
   const char* sets = std::getenv("FAMILY_SETS");
   const char* steps = std::getenv("FAMILY_STEPS");
@@ -154,6 +154,7 @@ TEST(MethodAClaims, DISABLED_FamilyPerCase) {
   const char* match = std::getenv("FAMILY_MATCH");  // only the cases whose label contains it
   for (const auto& c : cases) {
     if (match && c.label.find(match) == std::string::npos) continue;
+    if (std::getenv("FAMILY_DUMP")) std::printf("%s\n", c.yaml.c_str());  // the scenario, for flocksim run
     const auto t = method_a_family::run({c}, 1, 2, o);
     std::printf("[case] %-75s %6.1f° robot %d obstacle %d min %.3f\n", c.label.c_str(), t.spreads.at(0),
                 t.robot_contact_runs, t.obstacle_contact_runs, t.min_interrobot);
