@@ -243,9 +243,11 @@ TEST(MethodAController, AlignmentTurnsASettledRobotToTheSharedHeading) {
   // Four neighbours at d_r around the robot (mean V_ij = 2: settled), all heading
   // +y; no obstacle. The SA target is near the robot (the flock is at rest), so
   // eq. (15) alone keeps the heading 0; the law turns it toward +y.
-  auto turn = [](bool alignment, double spacing, std::optional<double> c_agent_heading = std::nullopt) {
+  auto turn = [](bool alignment, double spacing, std::optional<double> c_agent_heading = std::nullopt,
+                 bool gate_symmetric = true) {
     SaFlockingParams p = sa_flocking_defaults(SaMode::Flocksim);
     p.alignment = alignment;
+    p.alignment_gate_symmetric = gate_symmetric;  // the search here is the symmetric one
     if (c_agent_heading) {
       p.c_agent = true;
       p.c_agent_speed = 0.03;
@@ -272,6 +274,8 @@ TEST(MethodAController, AlignmentTurnsASettledRobotToTheSharedHeading) {
   // Neighbours 2.5 m away: mean V_ij ≈ 11.5 > alignment_gate, not settled, eq. (15) as published.
   const auto [far, far_aligned] = turn(true, 2.5);
   EXPECT_FALSE(far_aligned);
+  // Flocksim's default: with the symmetric proposal the gate does not hold.
+  EXPECT_TRUE(turn(true, 2.5, std::nullopt, false).second);
   // The c-agent's direction (−y here) enters the reference heading: the turn flips.
   const auto [led, led_aligned] = turn(true, 1.0, -std::numbers::pi / 2);
   EXPECT_TRUE(led_aligned);

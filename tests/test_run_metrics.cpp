@@ -187,7 +187,7 @@ TEST(RunMetricsCsv, ConnectivityEveryKIsCarriedBetween) {
   yaml.replace(yaml.find("[5, 0]"), 6, "[2, 0]");
   // The same run with λ₂ every step: the metrics do not move the robots.
   const Table each = read_csv(run_csv(yaml, "metrics_every_1") / "metrics.csv");
-  yaml += "  every: 4\n";
+  yaml += "  every: 3\n";
   const Table t = read_csv(run_csv(yaml, "metrics_every") / "metrics.csv");
   const std::size_t c = t.col("algebraic_connectivity");
   ASSERT_EQ(t.rows.size(), 24u);  // steps 0..23
@@ -196,15 +196,15 @@ TEST(RunMetricsCsv, ConnectivityEveryKIsCarriedBetween) {
   const std::size_t last = t.rows.size() - 1;
   int changed = 0, carried_stale = 0;
   for (std::size_t r = 0; r <= last; ++r) {
-    // Steps 0, 4, 8, ... and the last are computed afresh (the every-step value);
-    // the others carry the value of the step k·4 before them.
-    const std::size_t source = r % 4 == 0 || r == last ? r : r - r % 4;
+    // Steps 0, 3, 6, ... and the last are computed afresh (the every-step value);
+    // the others carry the value of the step k·3 before them.
+    const std::size_t source = r % 3 == 0 || r == last ? r : r - r % 3;
     EXPECT_EQ(t.rows[r][c], each.rows[source][c]) << "row " << r;
-    if (r > 0 && r % 4 == 0) changed += each.rows[r][c] != each.rows[r - 4][c];
+    if (r > 0 && r % 3 == 0) changed += each.rows[r][c] != each.rows[r - 3][c];
     carried_stale += source != r && each.rows[r][c] != each.rows[source][c];
   }
-  // The graph completes at step 3 (λ₂/N 1/3 → 1): step 4's fresh value differs
-  // from step 0's, so a λ₂ computed once per run fails above, and step 3 carries
+  // The graph completes at step 4 (λ₂/N 1/3 → 1): step 6's fresh value differs
+  // from step 3's, so a λ₂ computed once per run fails above, and step 4 carries
   // the stale 1/3, so a λ₂ computed every step fails too.
   EXPECT_GE(changed, 1);
   EXPECT_GE(carried_stale, 1);
