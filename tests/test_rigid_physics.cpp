@@ -29,8 +29,10 @@ time: {dt: 0.1, max_steps: )" +
          std::to_string(steps) + R"(}
 world:
   physics: rigid
+  light: )" + light + R"(
 )" + world_extra + R"(
 swarm:
+  light_sensor: {range: 1000, occlusion: none}
   count: )" + std::to_string(std::count(positions.begin(), positions.end(), '[') - 1) +
          R"(
   deployment:
@@ -39,7 +41,7 @@ swarm:
 argos_flocking:
   gain: 1.0e-12
   light_factor: 1.0
-  light_position: )" + light + "\n";
+)";
 }
 
 double min_pair_distance(const std::vector<Vec3>& p) {
