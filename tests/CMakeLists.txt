@@ -70,6 +70,13 @@ foreach(suite IN LISTS FLOCKSIM_TEST_SUITES)
     gtest_discover_tests(${suite} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS peers)
   elseif(suite STREQUAL "test_soak")
     gtest_discover_tests(${suite} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS soak)
+  elseif(suite STREQUAL "test_tune")
+    # TuneCli.* drive pagmo's CMA-ES through the CLI. Under ASan, Debian's
+    # uninstrumented libpagmo.so.8 reports "free on address which was not
+    # malloc()-ed" inside cmaes::evolve (not understood yet: docs/tune.md), so
+    # the sanitizer pass excludes the `optimiser` label; the parsers stay in it.
+    gtest_discover_tests(${suite} TEST_FILTER "-TuneCli.*" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+    gtest_discover_tests(${suite} TEST_FILTER "TuneCli.*" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS optimiser)
   elseif(suite MATCHES "_claims$")
     # A baseline's paper claims, end to end: Release only (the ASan pass skips `claims`).
     gtest_discover_tests(${suite} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS claims)

@@ -319,7 +319,8 @@ swarm:
   // swarm.light_sensor.occlusion: none lets the middle one see through.
   const std::string open = std::string(yaml).replace(yaml.find("  count: 4"), 10,
                                                      "  count: 4\n  light_sensor: {occlusion: none}");
-  Simulation see_through(load_scenario_text(open).model, 1);
+  const Scenario see_through_scenario = load_scenario_text(open);  // the Simulation keeps a reference to the model
+  Simulation see_through(see_through_scenario.model, 1);
   see_through.begin_step();
   EXPECT_TRUE(see_through.observation(1)->light);
   EXPECT_FALSE(see_through.observation(3)->light);
