@@ -4,7 +4,7 @@
 // them one by one (pagmo's cmaes::evolve). To evaluate a generation as one
 // batch (over threads or MPI ranks), each generation is evolved twice from a
 // copy of the same state: the first pass only records the points asked for
-// (answering unknown ones with a placeholder and discarding the result), the
+// (answering each unknown point with a throw-away fitness, then discarding that pass), the
 // batch computes them, and the second pass, now answered from the results,
 // is kept. The optimiser is seeded, and every trial is a pure function of its
 // parameter values, so the same command gives the same trials; a rerun after

@@ -273,11 +273,11 @@ def descendants(root):
             except (OSError, IndexError, ValueError):
                 continue
             children.setdefault(ppid, []).append(int(p.name))
-    out, todo = [], [root]
-    while todo:
-        for c in children.get(todo.pop(), []):
+    out, stack = [], [root]
+    while stack:
+        for c in children.get(stack.pop(), []):
             out.append(c)
-            todo.append(c)
+            stack.append(c)
     return out
 
 
