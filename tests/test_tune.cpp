@@ -128,6 +128,30 @@ TEST(TuneCli, TheSameCommandGivesTheSameTrialsAtAnyThreadCount) {
   EXPECT_EQ(read_file((a / "trials.csv").string()), trials);
 }
 
+// The progress line counts the trials' batches (apps/flocksim/progress.hpp), as
+// run's counts steps: drawn on a terminal (script(1) gives one), the trial log
+// above it; with --quiet, or into a pipe, no line, and the trial log stays.
+TEST(TuneCli, DrawsItsProgressLineOnATerminalOnlyAndNeverWithQuiet) {
+  REQUIRE_TUNE();
+  if (test_util::run_command("command -v script >/dev/null").exit_code != 0) GTEST_SKIP() << "needs script(1)";
+  const fs::path out = test_util::fresh_dir("tune_progress");
+  const std::string tune = std::string("FLOCKSIM_PROGRESS_AFTER=0 \"") + FLOCKSIM_CLI + "\" " +
+                           tune_args("--param vasarhelyi.p_rep=0.005:2:log --budget 5 --holdout 2", out, 2) + " --force";
+  const auto on_tty = test_util::run_command("script -qec '" + tune + "' /dev/null");
+  ASSERT_EQ(on_tty.exit_code, 0) << on_tty.output;
+  EXPECT_THAT(on_tty.output, HasSubstr("\r\033[Ktune vasarhelyi: "));
+  EXPECT_THAT(on_tty.output, HasSubstr("/7 batches"));  // 5 trials + the 2 held-out batches
+  EXPECT_THAT(on_tty.output, HasSubstr("trial 4 (5/5)"));
+  const auto quiet = test_util::run_command("script -qec '" + tune + " --quiet' /dev/null");
+  ASSERT_EQ(quiet.exit_code, 0) << quiet.output;
+  EXPECT_EQ(quiet.output.find("batches/s"), std::string::npos) << quiet.output;
+  EXPECT_THAT(quiet.output, HasSubstr("trial 4 (5/5)"));
+  const auto piped = test_util::run_command(tune);
+  ASSERT_EQ(piped.exit_code, 0) << piped.output;
+  EXPECT_EQ(piped.output.find('\r'), std::string::npos) << piped.output;
+  EXPECT_THAT(piped.output, HasSubstr("wrote "));
+}
+
 TEST(TuneCli, AnInterruptedTuneResumesToTheSameResult) {
   REQUIRE_TUNE();
   const fs::path ref = test_util::fresh_dir("tune_resume_ref"), out = test_util::fresh_dir("tune_resume");

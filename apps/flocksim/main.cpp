@@ -653,7 +653,7 @@ int cmd_sweep(const std::string& path, const std::vector<ScenarioOverride>& over
 int cmd_tune(const std::string& path, const std::vector<ScenarioOverride>& overrides,
              const std::vector<std::string>& param_texts, const std::string& method, const std::string& objective,
              int budget, int runs, int holdout, int population, std::optional<std::uint64_t> seed_opt, int threads,
-             std::string out, bool force, const std::string& command) {
+             std::string out, bool force, const std::string& command, bool quiet) {
   if (!tune_available())
     throw BadArgument("this flocksim was built without pagmo2, which `tune` needs (Debian: apt-get install "
                       "libpagmo-dev, then configure again)");
@@ -686,13 +686,31 @@ int cmd_tune(const std::string& path, const std::vector<ScenarioOverride>& overr
   options.command = command;
   options.notice = [](const std::string& m) { std::cerr << "note: " << printable(m) << '\n'; };
 #ifdef FLOCKSIM_MPI
-  options.evaluate = [&](const std::vector<std::vector<ScenarioOverride>>& cells, int r, std::uint64_t s,
-                         const std::function<void(std::size_t, McSummary&&)>& done) {
+  TuneEvaluator evaluate = [&](const std::vector<std::vector<ScenarioOverride>>& cells, int r, std::uint64_t s,
+                               const std::function<void(std::size_t, McSummary&&)>& done) {
     mpi::run_cells(spec.scenario_text, path, method, cells, r, s, threads, out, done);
   };
 #else
-  options.evaluate = local_tune_evaluator(spec, threads);
+  TuneEvaluator evaluate = local_tune_evaluator(spec, threads);
 #endif
+  // The line counts batches: the budget's trials, then the two held-out ones.
+  // A generation's batches finish one by one inside `evaluate`, so the line
+  // moves during a generation, not only when its trials are reported.
+  cli::Progress bar(fmt::format("tune {}", method), budget + (holdout > 0 ? 2 : 0), "batches", !quiet);
+  long long reported = 0, in_generation = 0, shown = 0;  // trials reported; batches of this call finished; drawn
+  const auto show = [&](long long n) {  // a batch read from DIR/evals counts only when its trial is reported
+    shown = std::max(shown, n);
+    bar.update(shown);
+  };
+  options.evaluate = [&](const std::vector<std::vector<ScenarioOverride>>& cells, int r, std::uint64_t s,
+                         const std::function<void(std::size_t, McSummary&&)>& done) {
+    in_generation = 0;
+    evaluate(cells, r, s, [&](std::size_t i, McSummary&& mc) {  // one call at a time (TuneEvaluator)
+      done(i, std::move(mc));
+      show(reported + ++in_generation);
+    });
+    if (s != spec.seed) reported += static_cast<long long>(cells.size());  // the held-out batches (their own seed)
+  };
   const auto objective_text = [](const std::optional<double>& v) { return v ? fmt::format("{:.4f}", *v) : std::string("undefined"); };
   const auto assignment = [&](const std::vector<std::string>& values) {
     std::string a;
@@ -700,11 +718,14 @@ int cmd_tune(const std::string& path, const std::vector<ScenarioOverride>& overr
     return a;
   };
   options.progress = [&](const TuneTrial& t, const TuneTrial& best, bool stored) {
-    std::cerr << fmt::format("trial {} ({}/{}) gen {}  {}  objective {}  best {} (trial {}){}\n", t.index, t.index + 1,
-                             spec.budget, t.generation, printable(assignment(t.values)), objective_text(t.objective),
-                             objective_text(best.objective), best.index, stored ? "  (read from DIR/evals)" : "");
+    bar.note(fmt::format("trial {} ({}/{}) gen {}  {}  objective {}  best {} (trial {}){}", t.index, t.index + 1,
+                          spec.budget, t.generation, printable(assignment(t.values)), objective_text(t.objective),
+                          objective_text(best.objective), best.index, stored ? "  (read from DIR/evals)" : ""));
+    reported = t.index + 1;
+    show(reported);
   };
   const TuneResult r = run_tune(spec, options);
+  bar.finish();
   const TuneTrial& best = r.trials[r.best];
   const TuneTrial& start = r.trials.front();
   const auto figure = [](const SweepCell& c, const char* name) { return c.figure(name).value; };
@@ -946,6 +967,7 @@ int main(int argc, char** argv) {
   tune->add_option("--out", out_dir, "Output directory (default: runs/<name>_tune, then -<overrides> with --set)");
   tune->add_option("--set", sets, set_help)->allow_extra_args(false)->take_all();
   tune->add_flag("--force", force, "Discard the evaluations of a different tune found in DIR instead of refusing");
+  tune->add_flag("--quiet", quiet, quiet_help);
   tune->footer(
       "Each finished batch is kept in DIR/evals/<hash>.json; re-running the same command replays the seeded\n"
       "optimiser and computes only the batches that are missing, so an interrupted tune resumes to the same result.\n"
@@ -1043,7 +1065,7 @@ int main(int argc, char** argv) {
       std::string command = "flocksim";
       for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
       return cmd_tune(scenario_path, parse_overrides(sets), tune_params, tune_method, tune_objective, tune_budget, runs,
-                      tune_holdout, tune_population, seed, threads, out_dir, force, command);
+                      tune_holdout, tune_population, seed, threads, out_dir, force, command, quiet);
     }
     if (*plot) return cmd_plot(plot_dir);
     if (*view) return cmd_view(view_dir, view_out, view_max);
