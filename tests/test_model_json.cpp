@@ -62,6 +62,26 @@ TEST(ModelJson, KimScenario1CarriesMethodParametersRobotsAndSpheres) {
   }
 }
 
+// How bodies move and touch is part of what a run was: a rigid-body run's
+// figures are not a kinematic run's, so model.json says which it was.
+TEST(ModelJson, WorldRecordsPhysicsAndRobotCollisions) {
+  const json kim = load(load_scenario_file(kSource + "/scenarios/kim2023/scenario1.yaml"));
+  EXPECT_EQ(kim["world"]["physics"], "kinematic");
+  EXPECT_EQ(kim["world"]["robot_collisions"], "off");
+  EXPECT_FALSE(kim["world"].contains("rigid"));
+  const json rigid = load(load_scenario_text(R"(
+name: rigid
+controller: argos_flocking
+time: {dt: 0.1, max_steps: 10}
+world: {physics: rigid, light: [0, 0], rigid: {iterations: 4, mass: 2.5}}
+swarm: {count: 2, deployment: {positions: [[-0.4, 0], [0.4, 0]]}}
+)"));
+  EXPECT_EQ(rigid["world"]["physics"], "rigid");
+  EXPECT_EQ(rigid["world"]["rigid"]["iterations"], 4);
+  EXPECT_DOUBLE_EQ(rigid["world"]["rigid"]["mass"].get<double>(), 2.5);
+  EXPECT_DOUBLE_EQ(rigid["world"]["rigid"]["max_force"].get<double>(), RigidPhysics{}.max_force);
+}
+
 TEST(ModelJson, MobileSimCarriesResolvedPolygonVerticesAndChoiceSpellings) {
   const Scenario s = load_scenario_file(kSource + "/scenarios/cheng2020/mobilesim.yaml");
   const Model& m = s.model;

@@ -228,6 +228,14 @@ std::string model_json(const Model& model) {
   j["world"] = {{"obstacles", std::move(obstacles)}};
   // Written only when set: model.json of runs without a light is unchanged.
   if (model.light) j["world"]["light"] = vec(*model.light);
+  // How bodies moved and touched: a rigid run's figures are not a kinematic run's.
+  j["world"]["robot_collisions"] = model.resolve_robot_collisions ? "resolve" : "off";
+  j["world"]["physics"] = model.physics == Physics::Rigid ? "rigid" : "kinematic";
+  if (model.physics == Physics::Rigid)
+    j["world"]["rigid"] = {{"iterations", model.rigid.iterations},
+                           {"mass", num(model.rigid.mass)},
+                           {"max_force", num(model.rigid.max_force)},
+                           {"max_torque", num(model.rigid.max_torque)}};
   return j.dump(2) + "\n";
 }
 
