@@ -112,6 +112,24 @@ TEST(PutOnWorld, CompareOverridesApplyToTheirMethodOnly) {
   EXPECT_DOUBLE_EQ(put[1].scenario->model.dt, 1.0);
 }
 
+// --set time.max_steps counts the world's steps: every method gets the same
+// horizon in seconds at its own dt (it used to be applied a second time, to
+// each method's step count). --set time.dt sets every method's step, and the
+// horizon stays the world's.
+TEST(PutOnWorld, SetTimeOverridesKeepOneHorizonForEveryMethod) {
+  const std::string world = straight_world(kGoal, "compare:\n  straight_line: {time.dt: 0.5}\n");
+  const auto steps = put_methods_on_world(world, "w.yaml", {{"time.max_steps", "20"}}, {"straight_line", "leader_flocking"});
+  ASSERT_TRUE(steps[0].scenario && steps[1].scenario);
+  EXPECT_EQ(steps[0].scenario->model.max_steps, 40);  // 20 s at dt 0.5
+  EXPECT_EQ(steps[1].scenario->model.max_steps, 20);  // 20 s at dt 1
+  const auto dt = put_methods_on_world(world, "w.yaml", {{"time.dt", "0.25"}}, {"straight_line", "leader_flocking"});
+  ASSERT_TRUE(dt[0].scenario && dt[1].scenario);
+  for (const auto& m : dt) {
+    EXPECT_DOUBLE_EQ(m.scenario->model.dt, 0.25) << m.method;
+    EXPECT_EQ(m.scenario->model.max_steps, 160) << m.method;  // the world's 40 s
+  }
+}
+
 TEST(CompareSection, BadKeysAreReportedWhereTheyAreWritten) {
   const auto message = [](const std::string& yaml) {
     try {

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -148,18 +149,21 @@ double method_dt(const MethodInfo& m, const std::vector<FileOverride>& file, con
   return dt;
 }
 
-/// The --set overrides that concern `method`: the engine's keys, and its own section.
+/// The --set overrides that concern `method`: the engine's keys, and its own
+/// section. Not time.max_steps: it counts the world's steps, and is in the
+/// horizon already (a method's own step count comes from its dt).
 std::vector<ScenarioOverride> overrides_for(const std::vector<ScenarioOverride>& overrides, const std::string& method) {
   std::vector<ScenarioOverride> out;
   for (const ScenarioOverride& o : overrides) {
     const std::string first = o.key_path.substr(0, o.key_path.find_first_of(".["));
     if (first != method && find_method(first)) continue;
+    if (o.key_path == "time.max_steps") continue;
     out.push_back(o);
   }
   return out;
 }
 
-MethodOnWorld put_on_world(std::string_view yaml, const std::string& file, const Scenario& reference,
+MethodOnWorld put_on_world(std::string_view yaml, const std::string& file, const Scenario& reference, double horizon,
                            const MethodInfo& m, const std::vector<ScenarioOverride>& overrides) {
   const Model& ref = reference.model;
   const MethodInfo& ref_method = method_of(ref);
@@ -187,7 +191,6 @@ MethodOnWorld put_on_world(std::string_view yaml, const std::string& file, const
   for (const MethodInfo& other : method_registry()) root.remove(other.name);
 
   // Time: the world's horizon in seconds, the method's step.
-  const double horizon = ref.dt * ref.max_steps;
   const double dt = method_dt(m, file_set, overrides);
   YAML::Node time = section(root, "time");
   time.remove("dt");
@@ -307,8 +310,18 @@ std::vector<MethodOnWorld> put_methods_on_world(std::string_view yaml, const std
   // The world as written (with --set) must itself be a valid scenario: it is
   // the reference every method is put on, and it checks the compare: section.
   const Scenario reference = load_scenario_text(yaml, name, overrides);
+  // The horizon is the world's: its file's dt times its step count (--set
+  // time.max_steps counts those steps). A --set time.dt sets every method's
+  // step, not the horizon, so the horizon is taken without it.
+  std::vector<ScenarioOverride> without_dt;
+  std::copy_if(overrides.begin(), overrides.end(), std::back_inserter(without_dt),
+               [](const ScenarioOverride& o) { return o.key_path != "time.dt"; });
+  const auto horizon_of = [](const Model& h) { return h.dt * h.max_steps; };
+  const double horizon = without_dt.size() == overrides.size()
+                             ? horizon_of(reference.model)
+                             : horizon_of(load_scenario_text(yaml, name, without_dt).model);
   std::vector<MethodOnWorld> out;
-  for (const MethodInfo* m : infos) out.push_back(put_on_world(yaml, name, reference, *m, overrides));
+  for (const MethodInfo* m : infos) out.push_back(put_on_world(yaml, name, reference, horizon, *m, overrides));
   return out;
 }
 
