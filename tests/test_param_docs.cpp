@@ -1,5 +1,6 @@
 // The parameter tables of docs/scenario-format.md and the generated keys of
 // fuzz/scenario.dict must be what the methods' visit() describes now.
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -70,6 +71,33 @@ TEST(ParamDocs, EveryParameterHasADoc) {
       EXPECT_FALSE(row.type.empty()) << m.name << "." << row.key;
     }
   }
+}
+
+// find_param: what `tune --param` checks a key against. A key inside a
+// sub-section by its dotted path, an angle in degrees, an integer as such;
+// non-numeric keys have no value, and an unknown key is not found.
+TEST(ParamDocs, FindParamGivesADottedKeysDeclarationAndValue) {
+  const MethodInfo* m = find_method("sa_flocking");
+  ASSERT_NE(m, nullptr);
+  AnyParams params = m->defaults(0);
+  const auto find = [&](std::string_view key) { return find_param([&](ParamVisitor& v) { params.visit(v); }, key); };
+  const auto speed = find("c_agent.speed");
+  ASSERT_TRUE(speed && speed->value);
+  EXPECT_EQ(speed->type, "number");
+  EXPECT_EQ(speed->doc.key, "speed");
+  EXPECT_EQ(speed->doc.unit, "m/s");
+  const auto heading = find("c_agent.heading_deg");
+  ASSERT_TRUE(heading && heading->value);
+  for (const ParamRow& row : param_rows([&](ParamVisitor& v) { params.visit(v); }))
+    if (row.key == "c_agent.heading_deg") {
+      EXPECT_EQ(fmt::format("{}", *heading->value), row.value);
+    }
+  const auto section = find("c_agent");
+  ASSERT_TRUE(section);
+  EXPECT_FALSE(section->value);
+  EXPECT_EQ(section->type, "map");
+  EXPECT_FALSE(find("c_agent.nope"));
+  EXPECT_FALSE(find("speed"));  // only the dotted path names it
 }
 
 TEST(ParamDocs, EveryModesDefaultsPassTheirRangeChecks) {

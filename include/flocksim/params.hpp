@@ -9,6 +9,7 @@
 #include <initializer_list>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <span>
 #include <string>
@@ -83,6 +84,15 @@ struct ParamRow {
 std::vector<ParamRow> param_rows(const std::function<void(ParamVisitor&)>& visit);
 /// Every range violation of the visited values, as (key, "must be > 0 (got -1)").
 std::vector<std::pair<std::string, std::string>> param_range_errors(const std::function<void(ParamVisitor&)>& visit);
+
+/// One field of a visited struct, found by its dotted key (find_param).
+struct ParamField {
+  ParamDoc doc;                 ///< its declaration: unit, range
+  std::string type;             ///< as ParamRow::type
+  std::optional<double> value;  ///< numbers and integers (angles in degrees); empty for other types
+};
+/// The field at dotted `key` ("c_agent.speed") of the struct `visit` describes; empty if it has none.
+std::optional<ParamField> find_param(const std::function<void(ParamVisitor&)>& visit, std::string_view key);
 
 }  // namespace flocksim
 

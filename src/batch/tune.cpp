@@ -57,47 +57,6 @@ std::uint64_t fnv1a(std::string_view text) {
 
 // --- the keys ------------------------------------------------------------------
 
-/// A method key's declaration and its value in a loaded model.
-class KeyFinder final : public ParamVisitor {
- public:
-  explicit KeyFinder(std::string key) : key_(std::move(key)) {}
-  std::optional<ParamDoc> doc;
-  std::optional<double> value;
-  bool numeric = true;
-
-  void number(const ParamDoc& d, double& v) override { hit(d, v); }
-  void integer(const ParamDoc& d, int& v) override { hit(d, v); }
-  void angle_deg(const ParamDoc& d, double& radians) override { hit(d, radians * 180.0 / 3.14159265358979323846); }
-  void flag(const ParamDoc& d, bool&, std::string_view, std::string_view) override { other(d); }
-  void choice(const ParamDoc& d, int&, std::span<const std::string_view>) override { other(d); }
-  void point2(const ParamDoc& d, Eigen::Vector2d&) override { other(d); }
-  void points2(const ParamDoc& d, std::vector<Eigen::Vector2d>&) override { other(d); }
-  void section(const ParamDoc& d, bool&, const std::function<void(ParamVisitor&)>& fields) override {
-    prefix_.push_back(std::string(d.key));
-    fields(*this);
-    prefix_.pop_back();
-  }
-
- private:
-  std::string path(const ParamDoc& d) const {
-    std::string p;
-    for (const auto& s : prefix_) p += s + ".";
-    return p + std::string(d.key);
-  }
-  void hit(const ParamDoc& d, double v) {
-    if (path(d) != key_) return;
-    doc = d;
-    value = v;
-  }
-  void other(const ParamDoc& d) {
-    if (path(d) != key_) return;
-    doc = d;
-    numeric = false;
-  }
-  std::string key_;
-  std::vector<std::string> prefix_;
-};
-
 /// A tuned key checked against its declaration: its start value (the scenario's), if known.
 std::optional<double> check_key(const TuneParam& p, const Scenario& base) {
   const std::string section = p.key_path.substr(0, p.key_path.find_first_of(".["));
@@ -108,20 +67,17 @@ std::optional<double> check_key(const TuneParam& p, const Scenario& base) {
     if (section != base.model.controller)
       throw TuneError(fmt::format("--param {}: a key of {}, but the trials run {}", p.key_path, section,
                                   base.model.controller));
-    KeyFinder finder(p.key_path.substr(section.size() + 1 > p.key_path.size() ? p.key_path.size() : section.size() + 1));
-    AnyParams params = base.model.method_params;
-    params.visit(finder);
-    if (!finder.doc) {
+    const std::string key = p.key_path.substr(std::min(p.key_path.size(), section.size() + 1));
+    AnyParams params = base.model.method_params;  // visit() takes its fields by reference
+    const std::optional<ParamField> field = find_param([&](ParamVisitor& v) { params.visit(v); }, key);
+    if (!field)
       throw TuneError(fmt::format("--param {}: {} has no key '{}' (flocksim list --params {})", p.key_path, m->name,
-                                  p.key_path.substr(std::min(p.key_path.size(), section.size() + 1)), m->name));
-    }
-    if (!finder.numeric)
+                                  key, m->name));
+    if (!field->value)
       throw TuneError(fmt::format("--param {}: not a number (only numeric keys can be tuned)", p.key_path));
-    doc = finder.doc;
-    start = finder.value;
-    std::vector<ParamRow> rows = param_rows([&](ParamVisitor& v) { params.visit(v); });
-    for (const ParamRow& r : rows)
-      if (section + "." + r.key == p.key_path) integer = r.type == "integer";
+    doc = field->doc;
+    start = field->value;
+    integer = field->type == "integer";
   } else if (const EngineParam* e = find_engine_param(p.key_path)) {
     if (e->type != "number" && e->type != "integer")
       throw TuneError(fmt::format("--param {}: a {}, not a number (only numeric keys can be tuned)", p.key_path, e->type));

@@ -14,14 +14,15 @@ std::string num(double v) { return fmt::format("{}", v); }
 class Describer final : public ParamVisitor {
  public:
   std::vector<ParamRow> rows;
+  std::vector<ParamField> fields;  // rows[i]'s declaration and numeric value
   std::vector<std::pair<std::string, std::string>> errors;
 
   void number(const ParamDoc& d, double& value) override {
-    add(d, "number", num(value));
+    add(d, "number", num(value), value);
     check(d, value, num(value));
   }
   void integer(const ParamDoc& d, int& value) override {
-    add(d, "integer", std::to_string(value));
+    add(d, "integer", std::to_string(value), value);
     check(d, value, std::to_string(value));
   }
   void flag(const ParamDoc& d, bool& value, std::string_view off, std::string_view on) override {
@@ -39,7 +40,7 @@ class Describer final : public ParamVisitor {
   }
   void angle_deg(const ParamDoc& d, double& radians) override {
     const double deg = radians * 180.0 / 3.14159265358979323846;
-    add(d, "number", num(deg));
+    add(d, "number", num(deg), deg);
     check(d, deg, num(deg));
   }
   void point2(const ParamDoc& d, Eigen::Vector2d& value) override {
@@ -66,9 +67,10 @@ class Describer final : public ParamVisitor {
     for (const auto& s : prefix_) p += s + ".";
     return p + std::string(d.key);
   }
-  void add(const ParamDoc& d, std::string type, std::string value) {
+  void add(const ParamDoc& d, std::string type, std::string value, std::optional<double> number = {}) {
     std::string range = range_text(d);
     if (range.rfind("must be ", 0) == 0) range = range.substr(8);
+    fields.push_back(ParamField{d, type, number});
     rows.push_back(ParamRow{path(d), std::move(type), std::string(d.unit), std::move(value), std::move(range),
                             std::string(d.doc)});
   }
@@ -108,6 +110,14 @@ std::vector<std::pair<std::string, std::string>> param_range_errors(const std::f
   Describer d;
   visit(d);
   return d.errors;
+}
+
+std::optional<ParamField> find_param(const std::function<void(ParamVisitor&)>& visit, std::string_view key) {
+  Describer d;
+  visit(d);
+  for (std::size_t i = 0; i < d.rows.size(); ++i)
+    if (d.rows[i].key == key) return d.fields[i];
+  return std::nullopt;
 }
 
 }  // namespace flocksim
