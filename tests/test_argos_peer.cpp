@@ -22,6 +22,7 @@
 
 #include "flocksim/scenario.hpp"
 #include "flocksim/simulation.hpp"
+#include "peer_csv.hpp"
 
 namespace flocksim {
 namespace {
@@ -41,22 +42,13 @@ struct Sample {
 std::map<double, Sample> read_peer() {
   std::ifstream in(kPeer);
   if (!in) throw std::runtime_error("cannot open " + kPeer);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> names;
-  {
-    std::istringstream h(line);
-    std::string name;
-    while (std::getline(h, name, ',')) names.push_back(name);
-  }
+  std::ostringstream text;
+  text << in.rdbuf();
+  auto cols = test_util::csv_columns(text.str());
   std::map<double, Sample> rows;
-  while (std::getline(in, line)) {
-    std::istringstream r(line);
-    std::string cell;
-    std::map<std::string, double> v;
-    for (std::size_t c = 0; c < names.size() && std::getline(r, cell, ','); ++c)
-      v[names[c]] = cell.empty() ? std::nan("") : std::stod(cell);
-    Sample s{v["t_s"], v["mean_nn_m"], v["polarisation"], v["light_seen"], v["mean_dist_light_m"]};
+  for (std::size_t i = 0; i < cols["t_s"].size(); ++i) {
+    const auto at = [&](const char* name) { return i < cols[name].size() ? cols[name][i] : std::nan(""); };
+    const Sample s{at("t_s"), at("mean_nn_m"), at("polarisation"), at("light_seen"), at("mean_dist_light_m")};
     rows[s.t] = s;
   }
   return rows;

@@ -22,6 +22,7 @@
 
 #include "flocksim/scenario.hpp"
 #include "flocksim/simulation.hpp"
+#include "peer_csv.hpp"
 
 namespace {
 
@@ -40,22 +41,7 @@ std::map<std::string, std::vector<double>> read_csv_gz(const std::string& path) 
   int n;
   while ((n = gzread(f, buf, sizeof buf)) > 0) text.append(buf, static_cast<std::size_t>(n));
   gzclose(f);
-  std::istringstream in(text);
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> names;
-  {
-    std::istringstream h(line);
-    std::string name;
-    while (std::getline(h, name, ',')) names.push_back(name);
-  }
-  std::map<std::string, std::vector<double>> cols;
-  while (std::getline(in, line)) {
-    std::istringstream r(line);
-    std::string cell;
-    for (std::size_t c = 0; c < names.size() && std::getline(r, cell, ','); ++c) cols[names[c]].push_back(std::stod(cell));
-  }
-  return cols;
+  return test_util::csv_columns(text);
 }
 
 json read_json(const std::string& path) {
