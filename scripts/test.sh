@@ -30,7 +30,7 @@ if [ "$ci_mode" = 1 ]; then bash scripts/check_parts.sh build/ci; fi
 ctest --preset ci -j "$(nproc)"
 if [ "${FLOCKSIM_SKIP_SANITIZERS:-0}" != "1" ]; then
   bash scripts/build.sh asan --test
-  ctest --preset asan -j "$(nproc)" -LE "browser|soak|mpi|install|claims|python|peers|slurm|optimiser"
+  ctest --preset asan -j "$(nproc)" -LE "browser|soak|mpi|install|claims|python|peers|slurm"
 fi
 if [ "${FLOCKSIM_SKIP_FUZZ:-0}" != "1" ]; then
   bash scripts/fuzz.sh 60

@@ -71,10 +71,9 @@ foreach(suite IN LISTS FLOCKSIM_TEST_SUITES)
   elseif(suite STREQUAL "test_soak")
     gtest_discover_tests(${suite} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS soak)
   elseif(suite STREQUAL "test_tune")
-    # TuneCli.* drive pagmo's CMA-ES through the CLI. Under ASan, Debian's
-    # uninstrumented libpagmo.so.8 reports "free on address which was not
-    # malloc()-ed" inside cmaes::evolve (not understood yet: docs/tune.md), so
-    # the sanitizer pass excludes the `optimiser` label; the parsers stay in it.
+    # TuneCli.* drive pagmo's CMA-ES through the CLI (label `optimiser`: what
+    # needs libpagmo at run time; under ASan it needs the asan preset's
+    # EIGEN_MALLOC_ALREADY_ALIGNED, docs/tune.md).
     gtest_discover_tests(${suite} TEST_FILTER "-TuneCli.*" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
     gtest_discover_tests(${suite} TEST_FILTER "TuneCli.*" DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 LABELS optimiser)
   elseif(suite MATCHES "_claims$")
