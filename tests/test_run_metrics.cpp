@@ -137,7 +137,8 @@ TEST(RunMetricsCsv, StepZeroIsTheHandComputedValues) {
 
 TEST(RunMetricsCsv, EveryLoggedStepHasARowOfFiniteValues) {
   RunSummary summary;
-  const fs::path dir = run_csv(kThree, "metrics_finite", 1, &summary);
+  // λ₂ every step (the auto schedule leaves its cell empty in between).
+  const fs::path dir = run_csv(std::string(kThree) + "  every: 1\n", "metrics_finite", 1, &summary);
   const Table t = read_csv(dir / "metrics.csv");
   ASSERT_EQ(t.rows.size(), static_cast<std::size_t>(summary.steps + 1));
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
@@ -189,7 +190,7 @@ TEST(RunMetricsCsv, ConnectivityEveryKIsAbsentBetween) {
   yaml.replace(yaml.find("[5, 0]"), 6, "[2, 0]");
   // The same run with λ₂ every step: the metrics do not move the robots.
   RunSummary each_summary, every4_summary;
-  const Table each = read_csv(run_csv(yaml, "metrics_every_1", 1, &each_summary) / "metrics.csv");
+  const Table each = read_csv(run_csv(yaml + "  every: 1\n", "metrics_every_1", 1, &each_summary) / "metrics.csv");
   const Table t = read_csv(run_csv(yaml + "  every: 4\n", "metrics_every", 1, &every4_summary) / "metrics.csv");
   const std::size_t c = t.col("algebraic_connectivity");
   ASSERT_EQ(t.rows.size(), 24u);  // steps 0..23
@@ -295,8 +296,20 @@ TEST(RunMetricsSchedule, EachMetricsDefaultScheduleIsTheDocumentedOne) {
         << "docs/metrics.md#schedules lists " << c << ", which the probe does not write";
   ASSERT_GE(auto_k.size(), 4u) << "no table of auto k in docs/metrics.md#schedules";
   for (const auto& [n, k] : auto_k) EXPECT_EQ(auto_metrics_every(static_cast<std::size_t>(n)), k) << "N = " << n;
-  // And the schedule in a run follows it: a 3-robot run computes λ₂ every step.
-  EXPECT_EQ(metrics_every(s.model), 1);
+  // And the schedule in a run follows it: a 3-robot run of 23 steps computes λ₂
+  // at steps 0, 20 and 23 (auto k = kMetricsMinEvery), its cell empty elsewhere.
+  EXPECT_EQ(metrics_every(s.model), kMetricsMinEvery);
+  ASSERT_EQ(kMetricsMinEvery, 20);
+  const Table t = read_csv(run_csv(kThree, "metrics_auto_schedule") / "metrics.csv");
+  ASSERT_EQ(t.rows.size(), 24u);
+  const std::size_t c = t.col("algebraic_connectivity");
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    if (r == 0 || r == 20 || r == 23) {
+      EXPECT_FALSE(t.rows[r][c].empty()) << "row " << r;
+    } else {
+      EXPECT_EQ(t.rows[r][c], "") << "row " << r;
+    }
+  }
 }
 
 TEST(RunMetricsCsv, NoObstacleNoGapColumnAndDisabledNoFile) {
@@ -315,14 +328,16 @@ TEST(RunMetricsCsv, NoObstacleNoGapColumnAndDisabledNoFile) {
 
 // The same series in trajectory.h5's metrics/, read back through the C API.
 TEST(RunMetricsHdf5, GroupHoldsTheCsvValues) {
-  const Table csv = read_csv(run_csv(kThree, "metrics_h5_csv", 2) / "metrics.csv");
+  // λ₂ every step: every cell has a value to compare (the auto schedule leaves gaps).
+  const std::string yaml = std::string(kThree) + "  every: 1\n";
+  const Table csv = read_csv(run_csv(yaml, "metrics_h5_csv", 2) / "metrics.csv");
   const fs::path dir = test_util::fresh_dir("metrics_h5");
   const std::string path = (dir / "trajectory.h5").string();
   {
     Hdf5TrajectoryOptions o;
     o.log_every = 2;
     Hdf5TrajectoryWriter log(path, o);
-    run_once(load_scenario_text(kThree, "three.yaml"), 7, &log);
+    run_once(load_scenario_text(yaml, "three.yaml"), 7, &log);
     log.commit();
   }
   EXPECT_FALSE(fs::exists(dir / "metrics.csv"));
@@ -370,8 +385,8 @@ void expect_issue(const std::string& metrics, const std::string& key_path, const
 TEST(MetricsSection, DefaultsResolveFromTheRobots) {
   const Scenario s = load_scenario_text(kMinimal, "test.yaml");
   EXPECT_TRUE(s.model.metrics.enabled);
-  EXPECT_EQ(s.model.metrics.every, 0);  // auto: every step below 1000 robots
-  EXPECT_EQ(metrics_every(s.model), 1);
+  EXPECT_EQ(s.model.metrics.every, 0);  // auto: every max(20, ⌈N/25⌉) steps
+  EXPECT_EQ(metrics_every(s.model), kMetricsMinEvery);
   double link = 1e300;
   for (const auto& r : s.model.robots) link = std::min(link, r.comm_range);
   EXPECT_DOUBLE_EQ(s.model.metrics.link_range, link);

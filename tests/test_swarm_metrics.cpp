@@ -2,6 +2,8 @@
 // by hand or analytically, against brute force on random ones, and at the edges.
 #include "flocksim/swarm_metrics.hpp"
 
+#include "flocksim/spatial_grid.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -74,6 +76,49 @@ TEST(LinkGraph, RDiskOnThreadsAndAtTheBoundary) {
   EXPECT_EQ(build_link_graph(lattice, {0.1 * (1 + 1e-15), 0}, 2).edge_count(),
             build_link_graph(lattice, {0.1 * (1 + 1e-15), 0}).edge_count());
   EXPECT_EQ(build_link_graph(lattice, {0.1000001, 0}).edge_count(), 180);  // 2·10·9 lattice links
+}
+
+// G filtered from the engine's lists (Simulation::neighbour_candidates) is the
+// searched G, open and periodic, at and below the lists' reach, including the
+// lattice at spacing exactly r; a reach below r, a k-nearest G or a wrong list
+// count is refused.
+TEST(LinkGraph, FromCandidatesIsTheSearchedGraph) {
+  const auto same = [](const LinkGraph& a, const LinkGraph& b) { return a.offsets == b.offsets && a.adjacency == b.adjacency; };
+  std::vector<Vec3> lattice;
+  for (int x = 0; x < 10; ++x)
+    for (int y = 0; y < 10; ++y) lattice.emplace_back(0.1 * x, 0.1 * y, 0.0);
+  const PeriodicBox box{Vec3(8.0, 8.0, 0.0)};
+  struct Case {
+    std::vector<Vec3> q;
+    PeriodicBox box;
+    double reach, r;
+  };
+  const std::vector<Case> cases = {{random_points(500, 8.0, 5, true), {}, 1.3, 0.9},
+                                   {random_points(500, 8.0, 6, false), {}, 0.9, 0.9},
+                                   {random_points(500, 8.0, 7, true), box, 1.2, 1.0},
+                                   {lattice, {}, 0.1, 0.1},
+                                   {lattice, {}, 0.15, 0.1 * (1 + 1e-15)}};
+  for (const Case& c : cases) {
+    SpatialGrid grid;
+    grid.build(c.q, c.reach, is_periodic(c.box) ? &c.box : nullptr);
+    std::vector<std::vector<int>> lists(c.q.size());
+    for (std::size_t i = 0; i < c.q.size(); ++i) grid.query(c.q[i], c.reach, lists[i]);
+    const LinkOptions link{c.r, 0, c.box};
+    LinkGraph g;
+    ASSERT_TRUE(link_graph_from_candidates(c.q, link, {&lists, c.reach}, g));
+    EXPECT_TRUE(same(g, build_link_graph(c.q, link))) << "reach " << c.reach << ", r " << c.r;
+    if (c.r != 0.1) {
+      EXPECT_GT(g.edge_count(), 0);
+    }  // the lattice at spacing exactly r has none
+    LinkGraph untouched;
+    EXPECT_FALSE(link_graph_from_candidates(c.q, LinkOptions{c.reach * 1.01, 0, c.box}, {&lists, c.reach}, untouched));
+    EXPECT_FALSE(link_graph_from_candidates(c.q, LinkOptions{c.r, 3, c.box}, {&lists, c.reach}, untouched));
+    EXPECT_EQ(untouched.adjacency.size(), 0u);
+  }
+  std::vector<std::vector<int>> short_lists(3);
+  LinkGraph g;
+  EXPECT_FALSE(link_graph_from_candidates(line(5, 1.0), {1.5, 0}, {&short_lists, 2.0}, g));
+  EXPECT_FALSE(link_graph_from_candidates(line(5, 1.0), {1.5, 0}, {}, g));
 }
 
 TEST(LinkGraph, KNearestIsSymmetrisedWithTiesByIndex) {

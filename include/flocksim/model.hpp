@@ -194,11 +194,13 @@ struct MetricsConfig {
   enum class Connectivity { kScheduled, kEnd, kOff } connectivity = Connectivity::kScheduled;
 };
 
-/// Below this many robots `metrics.every: 0` (auto) computes λ₂ every step (docs/metrics.md#schedules).
-inline constexpr int kMetricsEveryStepBelow = 1000;
-/// At and above kMetricsEveryStepBelow robots, auto computes λ₂ every ⌈N / this⌉ steps.
+/// From this many robots a run's λ₂ is warm-started from the last eigenvector (FiedlerTracker).
+inline constexpr int kMetricsWarmStartFrom = 1000;
+/// `metrics.every: 0` (auto) computes λ₂ at least every this many steps (docs/metrics.md#schedules).
+inline constexpr int kMetricsMinEvery = 20;
+/// ... and every ⌈N / this⌉ steps when that is longer.
 inline constexpr int kMetricsRobotsPerStep = 25;
-/// The auto schedule's k for `n_robots` robots: 1 below kMetricsEveryStepBelow, else ⌈N / kMetricsRobotsPerStep⌉.
+/// The auto schedule's k for `n_robots` robots: max(kMetricsMinEvery, ⌈N / kMetricsRobotsPerStep⌉).
 int auto_metrics_every(std::size_t n_robots);
 /// How robot bodies move and touch (world.physics).
 enum class Physics {

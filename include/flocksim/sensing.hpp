@@ -148,8 +148,15 @@ class Medium {
   /// other. Both are owned by the caller and must outlive their use; null = none.
   void set_faults(const std::vector<char>* disabled, const std::vector<std::pair<int, int>>* cut);
   /// Queues `outbox` of `sender`, sent at `step` from the `positions` snapshot.
+  /// `audience`, if given, is the broadcast audience the medium would find itself
+  /// (every other robot within the sender's comm range, neither disabled nor cut
+  /// off, with line of sight when CommsConfig::line_of_sight; ascending): a caller
+  /// that already has it saves the search.
   void send(int sender, std::vector<Message>& outbox, int step, const std::vector<Vec3>& positions,
-            const std::vector<RobotSpec>& robots, const World& world, const SpatialGrid& grid);
+            const std::vector<RobotSpec>& robots, const World& world, const SpatialGrid& grid,
+            const std::vector<int>* audience = nullptr);
+  /// The comms configuration the medium was made with.
+  const CommsConfig& config() const { return config_; }
   /// Moves the messages due at `step` into the inboxes (clearing the previous ones).
   void deliver(int step);
   /// Messages robot i reads at the current step.

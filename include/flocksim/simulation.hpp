@@ -92,6 +92,12 @@ class Simulation {
   const std::vector<Vec3>& positions() const { return positions_; }
   /// Velocities applied in the last step (command after saturation), m/s.
   const std::vector<Vec3>& velocities() const { return velocities_; }
+  /// The engine's neighbour lists of the current state: for each robot i, every j
+  /// (i included) with ‖p_j − p_i‖ < neighbour_reach() m, ascending (the grid query
+  /// of its end-of-step bookkeeping, which the next step's sensing also reads).
+  const std::vector<std::vector<int>>& neighbour_candidates() const { return near_of_; }
+  /// Reach of neighbour_candidates(), m; 0 while none are current (inside a step).
+  double neighbour_reach() const { return near_reach_; }
   /// Headings θ, rad: the pose angle of unicycle robots, the direction of motion otherwise.
   const std::vector<double>& headings() const { return headings_; }
   const RunMetrics& metrics() const { return metrics_; }
@@ -170,6 +176,10 @@ class Simulation {
   std::vector<double> nearest_higher_;                // distance to the closest robot j > i in the grid cell, m
   std::vector<std::vector<int>> contacts_of_;         // robots j > i touching robot i, ascending
   mutable std::vector<std::vector<int>> links_of_;    // graph_connected: robots linked to robot i, ascending
+  // links_of_ holds the current snapshot's links (update_metrics found them): the
+  // next step's broadcasts from a robot whose comm range is G's link range reach
+  // exactly these robots (Medium::send's audience), so the medium need not search.
+  mutable bool links_current_ = false;
   // update_metrics' grid query of each robot (all j with ‖p_j − p_i‖ < near_reach_,
   // ascending), kept for the next step's sensing: positions and grid do not change
   // between the two, so sensing filters it instead of querying again. 0: none kept.

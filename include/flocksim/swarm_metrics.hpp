@@ -48,6 +48,21 @@ LinkGraph build_link_graph(const std::vector<Vec3>& positions, const LinkOptions
 /// the graph does not depend on `threads`.
 LinkGraph build_link_graph(const std::vector<Vec3>& positions, const LinkOptions& options, int threads);
 
+/// Neighbour lists someone already found on the same positions: lists[i] holds,
+/// ascending, every j (i may be among them) with ‖p_j − p_i‖ < reach (m; the
+/// minimum-image distance in the box), as SpatialGrid::query(p_i, reach) gives them.
+struct LinkCandidates {
+  const std::vector<std::vector<int>>* lists = nullptr;  ///< one list per agent; null: none
+  double reach = 0.0;                                    ///< m
+};
+
+/// G filtered from `candidates` instead of searched: the same graph as
+/// build_link_graph(positions, options) whenever it applies (an r-disk G with
+/// range ≤ reach and one list per agent); returns false, with `graph` untouched,
+/// when it does not.
+bool link_graph_from_candidates(const std::vector<Vec3>& positions, const LinkOptions& options,
+                                const LinkCandidates& candidates, LinkGraph& graph);
+
 /// Connected components of G; labels are numbered in order of their smallest agent.
 struct Components {
   std::vector<int> label;  ///< component of each agent, 0 .. count − 1
@@ -200,6 +215,7 @@ struct SwarmMetricsOptions {
   ConnectivityOptions eigen;         ///< λ₂ solver
   FiedlerTracker* tracker = nullptr; ///< set: λ₂ by this tracker (warm-started; its own options) instead of `eigen`
   int threads = 1;                   ///< threads sharing G and the per-agent sums; the values do not depend on it
+  LinkCandidates candidates;         ///< set: G filtered from these lists (link_graph_from_candidates) when it can be
 };
 
 /// Every metric of M for one snapshot.

@@ -192,6 +192,39 @@ LinkGraph build_link_graph(const std::vector<Vec3>& positions, const LinkOptions
   return g;
 }
 
+bool link_graph_from_candidates(const std::vector<Vec3>& positions, const LinkOptions& options,
+                                const LinkCandidates& candidates, LinkGraph& graph) {
+  const int n = static_cast<int>(positions.size());
+  if (candidates.lists == nullptr || static_cast<int>(candidates.lists->size()) != n || options.k_nearest != 0 ||
+      !std::isfinite(options.range) || !(options.range <= candidates.reach))
+    return false;
+  LinkGraph g;
+  g.offsets.assign(static_cast<std::size_t>(n) + 1, 0);
+  if (n > 0 && options.range > 0.0) {
+    const double r = options.range;
+    const PeriodicBox& box = options.box;
+    const bool periodic = is_periodic(box);
+    std::size_t total = 0;
+    for (const std::vector<int>& near : *candidates.lists) total += near.size();
+    g.adjacency.reserve(total);
+    // At r = reach every candidate passed this very test already (the ARGoS workload:
+    // sensing, radio and link ranges alike), so only i itself is dropped.
+    const bool all_in = r == candidates.reach;
+    for (int i = 0; i < n; ++i) {
+      const Vec3& p = positions[static_cast<std::size_t>(i)];
+      // SpatialGrid::within's test: filtering query(p, reach) by it is query(p, r) exactly.
+      for (int j : (*candidates.lists)[static_cast<std::size_t>(i)]) {
+        if (j == i) continue;
+        const Vec3& q = positions[static_cast<std::size_t>(j)];
+        if (all_in || (periodic ? box.offset(p, q).norm() : (q - p).norm()) < r) g.adjacency.push_back(j);
+      }
+      g.offsets[static_cast<std::size_t>(i) + 1] = static_cast<int>(g.adjacency.size());
+    }
+  }
+  graph = std::move(g);
+  return true;
+}
+
 Components connected_components(const LinkGraph& graph) {
   const int n = graph.size();
   Components c;

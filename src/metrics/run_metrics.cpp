@@ -40,17 +40,28 @@ class SwarmProbe final : public RunProbe {
     options_.desired_distance = metrics_deviation_distance(model);
     every_ = metrics_every(model);
     schedule_ = model.metrics.connectivity;
-    // Warm starts change λ₂ in its last bits only (FiedlerTracker), but that is
-    // enough to move a golden summary: runs below the auto threshold, where λ₂ is
-    // computed every step by default, keep the cold solver they always had.
-    if (model.robots.size() >= static_cast<std::size_t>(kMetricsEveryStepBelow)) options_.tracker = &tracker_;
+    // Warm starts change λ₂ in its last bits only (FiedlerTracker), and pay off
+    // only where the sparse solver is slow: smaller swarms keep the cold solver.
+    if (model.robots.size() >= static_cast<std::size_t>(kMetricsWarmStartFrom)) options_.tracker = &tracker_;
     const World& world = model.world;
     obstacles_.count = world.obstacle_count();
-    obstacles_.clearance = [&world](const Vec3& p) { return world.clearance(p); };
-    obstacles_.count_within = [&world](const Vec3& p, double range) {
+    // obstacle_safety asks each robot's count, then its clearance, at the same point:
+    // the clearance found for the count is kept for that question, and no obstacle
+    // is nearer than `range` when the nearest is not (the same closest_on distances).
+    obstacles_.count_within = [this, &world](const Vec3& p, double range) {
+      last_point_ = p;
+      last_clearance_ = world.clearance(p);
+      if (!(last_clearance_ < range)) return 0;
       return static_cast<int>(world.closest_points_within(p, range).size());
     };
+    obstacles_.clearance = [this, &world](const Vec3& p) {
+      return p == last_point_ ? last_clearance_ : world.clearance(p);
+    };
   }
+
+  // obstacles_ holds `this`.
+  SwarmProbe(const SwarmProbe&) = delete;
+  SwarmProbe& operator=(const SwarmProbe&) = delete;
 
   void start(const Simulation& sim) override { measure(sim); }
   void step(const Simulation& sim) override { measure(sim); }
@@ -111,6 +122,8 @@ class SwarmProbe final : public RunProbe {
                                   : schedule_ == MetricsConfig::Connectivity::kEnd && sim.finished();
     options_.connectivity = connectivity;
     options_.threads = sim.threads();
+    // G from the engine's own grid query of this state (no second neighbour search).
+    options_.candidates = LinkCandidates{&sim.neighbour_candidates(), sim.neighbour_reach()};
     computed_now_ = connectivity;
     now_ = swarm_metrics(sim.positions(), sim.velocities(), obstacles_, options_);
     order_.add(now_.order);
@@ -127,6 +140,8 @@ class SwarmProbe final : public RunProbe {
 
   SwarmMetricsOptions options_;
   ObstacleView obstacles_;
+  Vec3 last_point_ = Vec3::Constant(std::numeric_limits<double>::quiet_NaN());  // count_within's last point
+  double last_clearance_ = 0.0;                                                // and its clearance, m
   int every_ = 1;
   MetricsConfig::Connectivity schedule_ = MetricsConfig::Connectivity::kScheduled;
   bool computed_now_ = false;
@@ -149,8 +164,10 @@ double metrics_link_range(const Model& model) {
 }
 
 int auto_metrics_every(std::size_t n_robots) {
-  if (n_robots < static_cast<std::size_t>(kMetricsEveryStepBelow)) return 1;
-  return static_cast<int>((n_robots + kMetricsRobotsPerStep - 1) / kMetricsRobotsPerStep);
+  // By cost (docs/metrics.md#schedules): one λ₂ solve costs about one cheap step
+  // (Vicsek) from 100 to 6400 robots and ~5 at 10⁴ in the ARGoS workload.
+  const std::size_t by_size = (n_robots + kMetricsRobotsPerStep - 1) / kMetricsRobotsPerStep;
+  return static_cast<int>(std::max<std::size_t>(kMetricsMinEvery, by_size));
 }
 
 int metrics_every(const Model& model) {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <tuple>
 #include <utility>
 
 #include "flocksim/spatial_grid.hpp"
@@ -153,30 +154,37 @@ SpeedStats speed_stats(const std::vector<Vec3>& velocities, double v_flock) {
 
 namespace {
 
-// Safety from G's rows when every contact pair is a link (2 r_body ≤ r_link, all
-// of an r-disk G): the same pairs as safety()'s own grid, counted exactly, without
-// a second grid. Otherwise safety() itself.
-double safety_within(const LinkGraph& graph, const std::vector<Vec3>& positions, const SwarmMetricsOptions& options) {
+// Safety and the deviation energy from one pass over G's links when every contact
+// pair is a link (2 r_body ≤ r_link, all of an r-disk G): the same pairs as
+// safety()'s own grid, counted exactly, without a second grid, and each link's
+// length computed once for both (box.offset(p, q).norm() is, in an open world,
+// bit for bit the (q − p).norm() of SpatialGrid::within). Otherwise safety() and
+// deviation_energy() themselves. Returns {safety, deviation energy}.
+std::pair<double, double> safety_and_deviation(const LinkGraph& graph, const std::vector<Vec3>& positions,
+                                               const SwarmMetricsOptions& options) {
   const double r_body = options.r_body;
   const double contact = 2.0 * r_body;
   const long long n = static_cast<long long>(positions.size());
   if (n < 2 || !(r_body > 0.0) || !std::isfinite(r_body) || options.link.k_nearest != 0 || !(contact <= options.link.range))
-    return safety(positions, r_body, options.link.box);
+    return {safety(positions, r_body, options.link.box),
+            deviation_energy(graph, positions, options.desired_distance, options.link.box)};
   const PeriodicBox& box = options.link.box;
-  const bool periodic = is_periodic(box);
+  const double d = options.desired_distance;
   long long collisions = 0;
+  double sum = 0.0;
   for (int i = 0; i < static_cast<int>(n); ++i) {
     const Vec3& p = positions[static_cast<std::size_t>(i)];
     for (int e = graph.offsets[i]; e < graph.offsets[i + 1]; ++e) {
       const int j = graph.adjacency[e];
-      if (j <= i) continue;
-      // SpatialGrid::within's test, so the count is safety()'s.
-      const Vec3& q = positions[static_cast<std::size_t>(j)];
-      collisions += (periodic ? box.offset(p, q).norm() : (q - p).norm()) < contact ? 1 : 0;
+      if (j <= i) continue;  // each undirected link once
+      const double length = box.offset(p, positions[static_cast<std::size_t>(j)]).norm();
+      collisions += length < contact ? 1 : 0;
+      const double dev = length - d;
+      sum += dev * dev;
     }
   }
   const double pairs = 0.5 * static_cast<double>(n) * static_cast<double>(n - 1);
-  return 1.0 - static_cast<double>(collisions) / pairs;
+  return {1.0 - static_cast<double>(collisions) / pairs, sum / (static_cast<double>(graph.edge_count()) + 1.0)};
 }
 
 }  // namespace
@@ -187,11 +195,13 @@ SwarmMetrics swarm_metrics(const std::vector<Vec3>& positions, const std::vector
     throw std::invalid_argument("swarm_metrics: one velocity per position");
   }
   SwarmMetrics m;
-  const LinkGraph graph = build_link_graph(positions, options.link, options.threads);
+  LinkGraph graph;
+  if (!link_graph_from_candidates(positions, options.link, options.candidates, graph))
+    graph = build_link_graph(positions, options.link, options.threads);
   const Components components = connected_components(graph);
   m.order = order(graph, velocities);
   m.polarisation = polarisation(velocities);
-  m.safety = safety_within(graph, positions, options);
+  std::tie(m.safety, m.deviation_energy) = safety_and_deviation(graph, positions, options);
   m.obstacles = obstacle_safety(positions, obstacles, options.r_body);
   m.union_fraction = union_fraction(components);
   m.components = components.count;
@@ -199,7 +209,6 @@ SwarmMetrics swarm_metrics(const std::vector<Vec3>& positions, const std::vector
   if (options.connectivity)
     m.algebraic_connectivity = options.tracker != nullptr ? options.tracker->algebraic_connectivity(graph)
                                                           : algebraic_connectivity(graph, options.eigen);
-  m.deviation_energy = deviation_energy(graph, positions, options.desired_distance, options.link.box);
   m.cohesion_radius = cohesion_radius(positions);
   m.links = graph.edge_count();
   m.speed = speed_stats(velocities, options.v_flock);

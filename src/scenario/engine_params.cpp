@@ -187,8 +187,8 @@ const std::vector<EngineParam>& table() {
       {"number", length0("metrics.link_range", "two robots closer than this are linked (0: the shortest comm range)")},
       {"number", length0("metrics.deviation_distance", "the deviation metric's distance (0: link_range / 1.2)")},
       {"integer", in({.key = "metrics.every", .unit = "steps",
-                      .doc = "λ₂ is computed at steps 0, k, 2k, ... and the last (0: auto, every step below 1000 robots, "
-                             "else every ceil(N/25))",
+                      .doc = "λ₂ is computed at steps 0, k, 2k, ... and the last (0: auto, every max(20, ceil(N/25)) "
+                             "steps)",
                       .note = " (a row per 1e8 steps is no series)"},
                      0.0, 1e8)},
   };

@@ -25,7 +25,8 @@ void Medium::set_faults(const std::vector<char>* disabled, const std::vector<std
 }
 
 void Medium::send(int sender, std::vector<Message>& outbox, int step, const std::vector<Vec3>& positions,
-                  const std::vector<RobotSpec>& robots, const World& world, const SpatialGrid& grid) {
+                  const std::vector<RobotSpec>& robots, const World& world, const SpatialGrid& grid,
+                  const std::vector<int>* known_audience) {
   if (outbox.empty()) return;
   const int n = static_cast<int>(inboxes_.size());
   if (sender < 0 || sender >= n || static_cast<std::size_t>(sender) >= robots.size() ||
@@ -60,6 +61,7 @@ void Medium::send(int sender, std::vector<Message>& outbox, int step, const std:
   // is computed at most once per call, and only if some message is a broadcast.
   bool audience_ready = false;
   auto audience = [&]() -> const std::vector<int>& {
+    if (known_audience != nullptr) return *known_audience;
     if (!audience_ready) {
       scratch_.clear();
       grid.query(origin, range, scratch_);

@@ -279,6 +279,15 @@ void Simulation::add_sensor_noise(int i, Observation& obs) {
                    sensor_rngs_[static_cast<std::size_t>(i)], obs.neighbours, obs.obstacle_echoes);
 }
 
+namespace {
+// G's links: the shortest radio range (Method B's F_R, docs/method-b.md §B.2).
+double link_range(const Model& model) {
+  double link = kInfinity;
+  for (const RobotSpec& r : model.robots) link = std::min(link, r.comm_range);
+  return link;
+}
+}  // namespace
+
 void Simulation::step() {
   if (finished()) return;
   if (!begun_) begin_step();
@@ -324,8 +333,14 @@ void Simulation::end_step() {
 
   // 3. Messages enter the medium now (range and line of sight at send time)
   //    and are read at step k + 1 + delay.
+  const double link = link_range(model_);
+  const bool known = links_current_ && medium_->config().line_of_sight;
   for (int i = 0; i < n; ++i)
-    medium_->send(i, decisions_[i].outbox, step_, positions_, model_.robots, model_.world, grid_);
+    medium_->send(i, decisions_[i].outbox, step_, positions_, model_.robots, model_.world, grid_,
+                  known && model_.robots[static_cast<std::size_t>(i)].comm_range == link
+                      ? &links_of_[static_cast<std::size_t>(i)]
+                      : nullptr);
+  links_current_ = false;  // the robots move below
 
   // 4. Integrate u(k+1) = u(k) + dt·s·c + n, n ~ N(0, σ²I) (eqs. 1, 25), plus
   //    dt times the drift field at u(k). A disabled robot only drifts.
@@ -626,14 +641,6 @@ int Simulation::bookkeeping_threads(int n) const {
   return n >= 2048 ? threads_ : 1;
 }
 
-namespace {
-// G's links: the shortest radio range (Method B's F_R, docs/method-b.md §B.2).
-double link_range(const Model& model) {
-  double link = kInfinity;
-  for (const RobotSpec& r : model.robots) link = std::min(link, r.comm_range);
-  return link;
-}
-}  // namespace
 
 bool Simulation::graph_connected(bool links_listed) const {
   const int n = static_cast<int>(positions_.size());
@@ -660,6 +667,7 @@ bool Simulation::graph_connected(bool links_listed) const {
         return v == u || disabled_[static_cast<std::size_t>(v)] || !linked(u, v);
       });
     });
+    links_current_ = true;
   }
   const int start = static_cast<int>(std::find(seen.begin(), seen.end(), 0) - seen.begin());
   std::vector<int> queue{start};
@@ -700,6 +708,7 @@ void Simulation::update_metrics() {
   const double link = link_range(model_);
   const bool share_links = step_ > 0 && std::isfinite(link) && link <= 2.0 * grid_cell_;
   const double reach = share_links ? std::max(grid_cell_, link) : grid_cell_;
+  links_current_ = share_links;
   if (share_links) links_of_.resize(static_cast<std::size_t>(n));
   near_of_.resize(static_cast<std::size_t>(n));
   sight_of_.resize(static_cast<std::size_t>(n));
