@@ -57,10 +57,26 @@ inline std::vector<Eigen::Vector2d> formation(int shape, int n, double s, flocks
   return p;
 }
 
+/// Periods (of dt = 0.5 s) a flock of `n` robots whose farthest robot starts `extent` m from the
+/// centroid needs to contract and then align, at least `min_steps`. Measured on the family in
+/// flocksim mode (docs/method-a.md §11, "The horizon question"): the flock's radius closes at
+/// 7–23 mm/s while it contracts (7 mm/s the slowest, the 22-robot line), it packs to a radius
+/// of about 0.5 m·√n, and the headings agree within about 100 periods after it has.
+inline int contraction_horizon(int n, double extent, int min_steps) {
+  constexpr double kClosing = 0.007;      // m/s: the slowest measured closing speed of the radius
+  constexpr double kPacked = 0.5;         // m: packed radius / √n, measured
+  constexpr double kDt = 0.5;             // s per period, the family's dt
+  constexpr int kSettle = 100;            // periods from contracted to aligned, measured
+  const double to_close = std::max(0.0, extent - kPacked * std::sqrt(static_cast<double>(n)));
+  return std::max(min_steps, static_cast<int>(std::ceil(to_close / (kClosing * kDt))) + kSettle);
+}
+
 /// `count` cases drawn from `seed`; every fourth case of each shape has up to 30 robots,
 /// the others 3–10; odd cases have obstacles; cases alternate the paper's and the
 /// symmetric proposal (the paper's drifts the flock toward +x,+y, onto the obstacles).
-inline std::vector<Case> generate(int count, std::uint64_t seed, int max_steps, const std::string& extra_sa = "") {
+/// Each case runs `max_steps` periods, or, with `scale_horizon`, contraction_horizon(n, extent, max_steps).
+inline std::vector<Case> generate(int count, std::uint64_t seed, int max_steps, const std::string& extra_sa = "",
+                                  bool scale_horizon = false) {
   static const char* kShape[] = {"line", "grid", "V", "disk"};
   flocksim::Rng rng(seed);
   std::vector<Case> out;
@@ -103,16 +119,18 @@ inline std::vector<Case> generate(int count, std::uint64_t seed, int max_steps, 
         ++o;
       }
     }
+    const int steps = scale_horizon ? contraction_horizon(n, extent, max_steps) : max_steps;
     Case cs;
     cs.label = fmt::format("case {}: {} of {} robots, spacing {:.2f} m, {} proposal, {}", c, kShape[shape], n, s,
                            paper_proposal ? "paper" : "symmetric", obstacles ? "obstacles" : "no obstacles");
+    if (scale_horizon) cs.label += fmt::format(", {} periods", steps);
     cs.yaml = fmt::format(
         "name: family-{}\ncontroller: sa_flocking\nseed: {}\ntime: {{dt: 0.5, max_steps: {}}}\n"
         "world:\n  contact: resolve\n{}"
         "swarm:\n  count: {}\n  body_radius: 0.165\n  process_noise_sigma: 0.0\n"
         "  deployment:\n    positions: [{}]\n    heading_deg: {:.1f}\n    initial_speed: 0.02\n"
         "sa_flocking:\n  proposal: {}\n  best: {}\n{}",
-        c, 1000 + c, max_steps, obstacles_yaml.empty() ? "" : "  obstacles:\n" + obstacles_yaml, n, positions,
+        c, 1000 + c, steps, obstacles_yaml.empty() ? "" : "  obstacles:\n" + obstacles_yaml, n, positions,
         rot * 180.0 / std::numbers::pi, paper_proposal ? "paper" : "symmetric", paper_proposal ? "paper" : "true-best",
         extra_sa);
     out.push_back(std::move(cs));

@@ -149,7 +149,8 @@ TEST(MethodAClaims, DISABLED_FamilyPerCase) {
     if (const std::string one = rest.substr(0, cut); !one.empty()) o.push_back(one);
     rest = cut == std::string::npos ? "" : rest.substr(cut + 1);
   }
-  const auto cases = method_a_family::generate(kFamilyCases, 2026, steps ? std::atoi(steps) : kFamilySteps);
+  const auto cases = steps ? method_a_family::generate(kFamilyCases, 2026, std::atoi(steps))
+                           : method_a_family::generate(kFamilyCases, 2026, kFamilySteps, "", true);
   method_a_family::Tally all;
   const char* match = std::getenv("FAMILY_MATCH");  // only the cases whose label contains it
   for (const auto& c : cases) {

@@ -56,6 +56,10 @@ void SaFlockingParams::visit(ParamVisitor& v) {
                          .note = " (0: alignment_lever alone)"}), alignment_jitter);
   visit_on_off(v, {.key = "alignment_gate_symmetric", .unit = "", .doc = "the alignment gate also holds with the symmetric proposal",
                    .note = " (off: only the paper's proposal, which contracts a line by the shear of kept headings, waits for it)"}, alignment_gate_symmetric);
+  visit_on_off(v, {.key = "alignment_blocked", .unit = "", .doc = "a robot held by the safety layer (speed below alignment_blocked_speed, SA target beyond rho_min) for alignment_blocked_periods decisions turns toward the neighbours' mean heading",
+                   .note = " (off: it keeps facing its unreachable target)"}, alignment_blocked);
+  v.integer({.key = "alignment_blocked_periods", .unit = "", .doc = "decisions in a row a robot must be held before it counts as blocked", .min = 1.0, .max = 1e6}, alignment_blocked_periods);
+  v.number(non_negative({.key = "alignment_blocked_speed", .unit = "m/s", .doc = "commanded speed below which a robot with a target beyond rho_min counts as held"}), alignment_blocked_speed);
   v.number(non_negative({.key = "alignment_c_agent", .unit = "", .doc = "weight of the c-agent's direction in the alignment heading, against the neighbours' mean heading"}), alignment_c_agent);
   v.section({.key = "c_agent", .unit = "", .doc = "group objective: a virtual c-agent the flock follows (docs/method-a.md §A.5); absent = off"}, c_agent,
             [this](ParamVisitor& c) {

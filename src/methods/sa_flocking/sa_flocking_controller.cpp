@@ -158,6 +158,7 @@ Decision SaFlockingController::decide(const Observation& obs) {
   } else {
     potential_ = evaluate_potential(self, inputs, p_.search);
   }
+  const double sa_reach = (target_ - self).norm();  // before the safety layer pulls r* back
   if (p_.safety) target_ = safe_target(self, target_, predicted);
 
   const UnicyclePose pose{self.x(), self.y(), theta};
@@ -211,6 +212,21 @@ Decision SaFlockingController::decide(const Observation& obs) {
   if (p_.safety) {
     const double cap = safe_speed(self, theta, predicted, obs.obstacle_echoes);
     out.command.forward_speed = std::min(out.command.forward_speed, cap);
+  }
+  if (p_.alignment_blocked) {
+    // A robot the safety layer holds short of its SA target (as the search chose it,
+    // before safe_target pulled it back) cannot reach it; facing it only fans the
+    // jammed flock's headings out. A unicycle can still turn in place.
+    const bool held = out.command.forward_speed < p_.alignment_blocked_speed && sa_reach >= p_.rho_min;
+    held_decisions_ = held ? held_decisions_ + 1 : 0;
+    if (held_decisions_ >= p_.alignment_blocked_periods && !heard_.empty()) {
+      double c = 0.0, s = 0.0;
+      for (const auto& [id, h] : heard_) {
+        c += std::cos(h.heading);
+        s += std::sin(h.heading);
+      }
+      if (std::hypot(c, s) > 1e-9) out.command.turn_rate = -p_.k_w * wrap_angle(theta - std::atan2(s, c));
+    }
   }
   return out;
 }

@@ -54,6 +54,7 @@ class SaFlockingController final : public Controller {
   bool settled(const Eigen::Vector2d& self) const;
   Eigen::Vector2d alignment_heading(double now) const;
   bool aligned_ = false;  // the last decide steered by the alignment law
+  int held_decisions_ = 0;  // alignment_blocked: decisions in a row the robot was held short of its target
   // The SA target's jitter (alignment_jitter): running mean of ‖δr_k − δr_{k−1}‖, m, and the last δr.
   double target_jitter_ = 0.0;
   std::optional<Eigen::Vector2d> last_delta_;
