@@ -100,8 +100,8 @@ TEST(MethodAClaims, PaperModeDoesNotConverge) {
 
 namespace {
 // The generated family (tests/method_a_family.hpp): lines, grids, Vs and disks of
-// 3–30 robots, half among obstacles, half with the paper's proposal; long enough
-// (kFamilySteps periods) for a flock to settle before it is judged.
+// 3–30 robots, half among obstacles, half with the paper's proposal; at least
+// kFamilySteps periods, longer where the formation needs it to contract.
 constexpr int kFamilyCases = 32, kFamilySteps = 300;
 
 void print(const char* name, const method_a_family::Tally& t) {
@@ -113,20 +113,21 @@ void print(const char* name, const method_a_family::Tally& t) {
 }  // namespace
 
 TEST(MethodAClaims, FamilyHeadingsConvergeInFlocksimMode) {
-  const auto cases = method_a_family::generate(kFamilyCases, 2026, kFamilySteps);
+  // Each case runs long enough to contract (method_a_family::contraction_horizon: the
+  // measured closing speed of the flock's radius, 7 mm/s, and packed radius 0.5 m·√n;
+  // 300 to 2869 periods), since a 22-robot line spanning 24 m cannot close up in the
+  // paper's 350 periods.
+  const auto cases = method_a_family::generate(kFamilyCases, 2026, kFamilySteps, "", true);
   const auto t = method_a_family::run(cases, 1, 2, {"sa_flocking.mode=flocksim"});
   print("flocksim", t);
   EXPECT_EQ(t.robot_contact_runs, 0) << list(t.failures);
   EXPECT_EQ(t.obstacle_contact_runs, 0);
-  // Measured 21/32 within 15°, median 10.6° (15/32, 16.1° with the gate on every
-  // proposal and a fixed lever; alignment off: 7/32, 103.1°; paper mode 4/32 with
-  // contacts in 16). The 95 % is NOT reached on the family in 300
-  // periods: paper-proposal lines of 9–22 robots and big grids have not
-  // contracted yet (the gate keeps them on eq. (15); at 900 periods most lines
-  // align), and the two big symmetric Vs (22, 28 robots) end at 160–180°
-  // (docs/method-a.md §11).
-  EXPECT_GE(t.aligned(), 20) << list(t.misaligned);
-  EXPECT_LT(t.median_spread(), 15.0);
+  // Measured 28/32 within 15°, median 4.3° (alignment_blocked off: 26/32, 5.3°; at a
+  // fixed 300 periods 22/32, 10.6° with it off 21/32). The 95 % is NOT reached:
+  // the 22-robot line (still contracting), and grids of 8, 20 and 25 robots jammed in
+  // front of obstacles fail (docs/method-a.md §11, "The horizon question").
+  EXPECT_GE(t.aligned(), 28) << list(t.misaligned);
+  EXPECT_LE(t.median_spread(), 5.0);
 }
 
 // Measures the same family without the alignment law (by hand, with
@@ -139,7 +140,7 @@ TEST(MethodAClaims, DISABLED_FamilyWithoutAlignment) {
 
 // Per-case measurement of the family (by hand, with --gtest_also_run_disabled_tests):
 // FAMILY_SETS holds ';'-separated --set overrides added to flocksim mode, FAMILY_STEPS
-// the horizon in periods (default kFamilySteps), FAMILY_MATCH a label substring, FAMILY_DUMP set prints each scenario. docs/method-a.md §11.
+// the horizon in periods (default: each case's contraction_horizon), FAMILY_MATCH a label substring, FAMILY_DUMP set prints each scenario. docs/method-a.md §11.
 TEST(MethodAClaims, DISABLED_FamilyPerCase) {
   const char* sets = std::getenv("FAMILY_SETS");
   const char* steps = std::getenv("FAMILY_STEPS");
