@@ -65,8 +65,8 @@ struct SaFlockingParams {
   /// is beyond rho_min) for alignment_blocked_periods decisions in a row turns toward the neighbours' mean shared
   /// heading instead of toward its unreachable target (it cannot move anyway; turning costs no contact)
   bool alignment_blocked = false;
-  int alignment_blocked_periods = 4;      ///< decisions in a row, >= 1
-  double alignment_blocked_speed = 0.005; ///< m/s, >= 0
+  int alignment_blocked_periods = 10;     ///< decisions in a row, >= 1
+  double alignment_blocked_speed = 0.01;  ///< m/s, >= 0
   bool obstacle_distance_surface = false;  ///< V_β distances from the robot's surface instead of its centre (resolve() sets search.obstacle_surface_offset)
   bool c_agent = false;             ///< group objective on (docs/method-a.md §A.5); off for the paper reproduction
   double c_agent_speed = 0.0;       ///< v_r, m/s, >= 0

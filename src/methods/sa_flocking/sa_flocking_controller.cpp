@@ -74,6 +74,7 @@ SaFlockingParams sa_flocking_defaults(SaMode mode) {
   p.alignment = true;
   p.alignment_jitter = 8.0;
   p.alignment_gate_symmetric = false;
+  p.alignment_blocked = true;
   return p;
 }
 
