@@ -124,8 +124,8 @@ TEST(MethodAClaims, FamilyHeadingsConvergeInFlocksimMode) {
   EXPECT_EQ(t.obstacle_contact_runs, 0);
   // Measured 28/32 within 15°, median 4.3° (alignment_blocked off: 26/32, 5.3°; at a
   // fixed 300 periods 22/32, 10.6° with it off 21/32). The 95 % is NOT reached:
-  // the 22-robot line (still contracting), and grids of 8, 20 and 25 robots jammed in
-  // front of obstacles fail (docs/method-a.md §11, "The horizon question").
+  // the 28-robot V ends at 15.0°, and paper-proposal grids of 8, 20 and 25 robots
+  // stop jammed in front of obstacles (docs/method-a.md §11, "The horizon question").
   EXPECT_GE(t.aligned(), 28) << list(t.misaligned);
   EXPECT_LE(t.median_spread(), 5.0);
 }
