@@ -2,7 +2,7 @@
 # Regenerates the generated part of docs/comparison.md (between its
 # "<!-- BEGIN generated -->" and "<!-- END generated -->" markers) and
 # docs/figures/comparison/<world>.png: `flocksim compare` of every registered
-# method (from `flocksim list`) on the three shared worlds of
+# method (from `flocksim list`) on the four shared worlds of
 # scenarios/baselines/compare/. Builds nothing.
 #
 #   scripts/comparison.sh [--runs N] [--quick] [--worlds "W ..."]
@@ -17,7 +17,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 bin=${FLOCKSIM_BIN:-$root/build/release/flocksim}
 runs=""
 quick=0
-worlds="kim3d cheng2d open_migration"
+worlds="kim3d cheng2d open_migration dense2d"
 while [[ $# -gt 0 ]]; do
   case $1 in
     --runs) runs=${2:?--runs needs a number}; shift 2 ;;
@@ -51,6 +51,7 @@ FIXED = {"method", "reason", "runs", "successes", "success_rate", "success_ci95_
          "time_to_goal_mean_s", "time_to_goal_sd_s", "time_to_goal_runs", "min_interrobot_min_m",
          "min_interrobot_mean_m", "min_interrobot_sd_m", "robot_contacts_mean", "robot_contacts_sd",
          "runs_with_robot_contact", "obstacle_contacts_mean", "obstacle_contacts_sd", "runs_with_collision", "runs_diverged",
+         "successes_no_contact", "failure_reasons",
          "min_clearance_min_m", "min_clearance_mean_m", "min_clearance_sd_m", "wall_per_run_s", "information"}
 
 
@@ -73,6 +74,18 @@ def pm(row, mean, sd, digits=2, unit=""):
     return f"{m:.{digits}f} ± {s:.{digits}f}{unit}" if num(m) and num(s) else f(m, digits, unit)
 
 
+def clearance(r):
+    # A negative clearance is a body inside an obstacle: say so, do not print "-0.53".
+    lo = r.get("min_clearance_min_m")
+    if not num(lo):
+        return "— (no obstacle in range)"
+    worst = f"penetration {-lo:.2f} m" if lo < 0 else f"{lo:.2f} m"
+    mean = r.get("min_clearance_mean_m")
+    if num(mean) and mean < 0:
+        return f"{worst}; mean penetration {-mean:.2f} m"
+    return f"{worst}; {pm(r, 'min_clearance_mean_m', 'min_clearance_sd_m')} m"
+
+
 parts = []
 for w in worlds:
     data = json.load(open(f"{work}/{w}/comparison.json"))
@@ -80,7 +93,8 @@ for w in worlds:
     # The swarm metrics every method has (docs/metrics.md §M); comparison.csv/json keep every column.
     extra = [c for c in data["columns"] if c["name"] in SWARM and any(num(r.get(c["name"])) for r in rows)]
     extra.sort(key=lambda c: SWARM.index(c["name"]))
-    head = ["method", "success", "time to goal", "closest c-c (min; mean ± sd)", "robot contacts/run",
+    head = ["method", "success", "success with no contact", "failures (end_reason)", "time to goal",
+            "closest c-c (min; mean ± sd)", "robot contacts/run",
             "obstacle contacts/run", "min clearance (min; mean ± sd)"] + [LABEL[c["name"]] for c in extra] + ["wall/run", "information"]
     lines = [f"### {data['scenario']} (`scenarios/baselines/compare/{w}.yaml`)", "",
              f"{data['runs']} runs per method, seed {data['seed']}.", "",
@@ -91,12 +105,13 @@ for w in worlds:
         else:
             cells = [f"`{r['method']}`",
                      f"{int(r['successes'])}/{int(r['runs'])} [{f(r['success_ci95_low'])}, {f(r['success_ci95_high'])}]",
+                     f"{int(r['successes_no_contact'])}/{int(r['runs'])}",
+                     r.get("failure_reasons") or "none",
                      pm(r, "time_to_goal_mean_s", "time_to_goal_sd_s", 1, " s"),
                      f"{f(r['min_interrobot_min_m'], 3)}; {pm(r, 'min_interrobot_mean_m', 'min_interrobot_sd_m', 3)} m",
                      pm(r, "robot_contacts_mean", "robot_contacts_sd", 1),
                      pm(r, "obstacle_contacts_mean", "obstacle_contacts_sd", 2),
-                     f"{f(r['min_clearance_min_m'])}; {pm(r, 'min_clearance_mean_m', 'min_clearance_sd_m')} m"
-                     if num(r.get("min_clearance_min_m")) else "— (no obstacle in range)"]
+                     clearance(r)]
             cells += [f(r.get(c["name"]), 3) for c in extra]
             cells += [f(1e3 * r["wall_per_run_s"], 1, " ms") if num(r.get("wall_per_run_s")) else "—", r.get("information") or ""]
         lines.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")

@@ -11,6 +11,7 @@ set(FLOCKSIM_TEST_SUITES
   test_scenario
   test_leader_flocking
   test_method_b_family
+  test_method_b_claims
   test_sa_flocking
   test_olfati_saber
   test_olfati_saber_claims

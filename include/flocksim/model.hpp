@@ -168,6 +168,10 @@ struct Deployment {
   std::vector<Vec3> velocities;
   DeploymentRegion region = DeploymentRegion::AroundLeader;  ///< how drawn positions are drawn
   bool random_headings = false;       ///< headings uniform in [−π, π), drawn per run (draw_headings); overrides `headings`
+  /// The follower cube is also redrawn while two bodies overlap. Not a scenario key: a
+  /// method whose robots keep their bodies apart sets it (Method B's separation,
+  /// docs/method-b.md §11); point agents may start inside each other (Kim's cube).
+  bool bodies_apart = false;
 };
 
 /// Mission given to the robot(s) that know it (the leader in Method B).

@@ -30,6 +30,7 @@ mission:
   goal: [200, 200, 200]
   goal_tolerance: 3.0     # S_N·dt, m
 leader_flocking:
+  separation: {enabled: "off", leader_lockstep: "off"}  # as measured in docs/robustness.md (before issue 21's separation)
   scaled_timeouts: off       # the N-scaled timeouts these documented results were measured with
   roster_timeout_steps: 30   # improvement: forget followers silent this long while gathering
   parent_heartbeat: "on"     # improvement: a silent parent is a broken link

@@ -29,6 +29,7 @@ mission:
   goal: [200, 200, 200]
   goal_tolerance: 3.0     # S_N·dt, m
 leader_flocking:
+  separation: {enabled: "off", leader_lockstep: "off"}  # as measured in docs/robustness.md (before issue 21's separation)
   leader_silent: cohere      # followers keep their links once the leader falls silent
   leader_lost_steps: 0       # ... right after command_timeout_steps (docs/robustness.md's numbers)
   follower_range: 10      # F_R, m

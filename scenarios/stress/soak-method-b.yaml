@@ -31,6 +31,7 @@ mission:
   goal: [150, 0, 0]
   stall_timeout: 0   # the soak is meant to stall: keep it running all 50,000 steps
 leader_flocking:
+  separation: {enabled: "off", leader_lockstep: "off"}  # as measured in docs/robustness.md (before issue 21's separation)
   scaled_timeouts: off       # the N-scaled timeouts these documented results were measured with
   follower_range: 10
   leader_range: 20

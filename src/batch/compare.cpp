@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -70,6 +71,19 @@ std::vector<const FigureInfo*> batch_figures() {
   return out;
 }
 
+/// How the failed runs ended: "time_limit 12, collision 3", most frequent first
+/// (ties by name); empty when no run failed.
+std::string failure_reasons(const std::vector<RunSummary>& runs) {
+  std::map<std::string, int> counts;
+  for (const RunSummary& r : runs)
+    if (!r.success) ++counts[r.end_reason];
+  std::vector<std::pair<std::string, int>> sorted(counts.begin(), counts.end());
+  std::stable_sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
+  std::string out;
+  for (const auto& [reason, n] : sorted) out += fmt::format("{}{} {}", out.empty() ? "" : ", ", reason, n);
+  return out;
+}
+
 /// The cells of one row, in comparison_columns() order.
 std::vector<Cell> row_cells(const ComparisonRow& row) {
   std::vector<Cell> c;
@@ -110,6 +124,12 @@ std::vector<Cell> row_cells(const ComparisonRow& row) {
   // Runs the engine stopped (end_reason diverged): counted, never averaged into a figure silently.
   const auto diverged = mc.end_reasons.find("diverged");
   c.push_back(num(diverged == mc.end_reasons.end() ? 0 : diverged->second));
+  // A success that touched something is not one a robot would survive: the
+  // papers' rules differ (Method B ignores robot contacts), this column does not.
+  c.push_back(num(static_cast<double>(std::count_if(runs.begin(), runs.end(), [](const RunSummary& r) {
+    return r.success && r.robot_contacts == 0 && r.collisions == 0;
+  }))));
+  c.push_back(txt(failure_reasons(runs)));
   const Moments clearance = moments(runs, [](const RunSummary& r) { return std::optional<double>(r.min_clearance); });
   c.push_back(num(clearance.min));
   c.push_back(num(clearance.mean));
@@ -157,6 +177,8 @@ std::vector<ComparisonColumn> comparison_columns() {
       {"obstacle_contacts_sd", "", "its sample standard deviation"},
       {"runs_with_collision", "", "runs with at least one robot-obstacle contact"},
       {"runs_diverged", "", "runs the engine stopped with end_reason diverged (docs/architecture.md#divergence)"},
+      {"successes_no_contact", "", "successful runs with no robot-robot and no robot-obstacle contact"},
+      {"failure_reasons", "", "end_reason counts over the failed runs, most frequent first (empty: none failed)"},
       {"min_clearance_min_m", "m", "safety_obs: smallest robot-surface to obstacle-surface distance in any run"},
       {"min_clearance_mean_m", "m", "safety_obs: mean over runs of each run's smallest clearance"},
       {"min_clearance_sd_m", "m", "its sample standard deviation"},

@@ -170,6 +170,7 @@ ordered_json deployment_json(const Deployment& d) {
                     {"region", d.region == DeploymentRegion::PeriodicBox ? "periodic_box" : "around_leader"},
                     {"random_headings", d.random_headings}};
   // Written only when set: model.json of runs without it is unchanged.
+  if (d.bodies_apart) j["bodies_apart"] = true;
   if (!d.velocities.empty()) j["velocities"] = vecs(d.velocities);
   if (d.initial_velocity)
     j["initial_velocity"] = {{"min", vec(d.initial_velocity->min)}, {"max", vec(d.initial_velocity->max)}};

@@ -272,6 +272,10 @@ std::vector<Vec3> draw_deployment(const Model& model, std::uint64_t seed) {
     bool clear = true;
     for (std::size_t i = 0; i < n && clear; ++i)
       clear = model.world.clearance(positions[i]) > model.robots[i].body_radius;
+    for (std::size_t i = 0; i < n && clear && deployment.bodies_apart; ++i)
+      for (std::size_t m = 0; m < i && clear; ++m)
+        clear = model.world.offset(positions[i], positions[m]).norm() >
+                model.robots[i].body_radius + model.robots[m].body_radius;
     if (!clear) {
       ++collided;
       continue;
@@ -284,7 +288,7 @@ std::vector<Vec3> draw_deployment(const Model& model, std::uint64_t seed) {
   }
   deployment_error("swarm.deployment",
                    fmt::format("no connected, collision-free deployment found in {} draws (follower_half_width {} m, "
-                               "link range {} m): {} touched an obstacle, {} were not connected",
+                               "link range {} m): {} touched an obstacle or another body, {} were not connected",
                                deployment.max_redraws, half_width, link_range, collided, disconnected));
 }
 

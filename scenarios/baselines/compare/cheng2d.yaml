@@ -43,8 +43,9 @@ compare:
                 sa_flocking.c_agent: {speed: 0.03, heading_deg: 0, start: [0, 0], gain: 1.0}}
   # Kim's leader senses 40 m of sonar in a 3D sea; here the leader is the last
   # robot and its ranges are cut to the field's scale.
+  # Its separation (docs/method-b.md §11) keeps 0.6 m between centres: two bodies and a margin.
   leader_flocking: {leader_flocking.follower_range: 3, leader_flocking.leader_range: 4,
-                    leader_flocking.sonar_range: 10}
+                    leader_flocking.sonar_range: 10, leader_flocking.separation: {distance: 0.6}}
   # The baselines at the AmigoBots' scale (docs/comparison.md): spacing 1 m,
   # 0.1 m/s (twice Cheng & Wang's v_max), distances scaled by 1/7 (Olfati-Saber)
   # or 1/25 (Vásárhelyi's repulsion and friction ranges).

@@ -79,6 +79,8 @@ void apply_leader_flocking_mode(LeaderFlockingParams& p, LeaderFlockingMode mode
   p.cohere_when_leader_silent = on;    // paper: stop (the plain reading of eq. 26)
   p.circling_plane = on ? CirclingPlane::Fixed : CirclingPlane::Paper;  // paper livelocks in a goal's vertical shadow
   p.clear_line = on ? ClearLineTest::TangentPlanes : ClearLineTest::EchoPoints;
+  p.separation = on;       // Kim's agents are points: they pass through each other
+  p.leader_lockstep = on;  // paper: the leader moves at once, the followers a step later (eq. (26))
 }
 
 // ---------------------------------------------------------------------------
@@ -378,8 +380,16 @@ Decision KimLeader::decide(const Observation& obs) {
 
   if (!gathering_ && obs.position) velocity = guidance_.update(*obs.position, goal_, obs.obstacle_echoes);
 
-  // Velocity matching: broadcast this step's own command (eq. (26)).
-  out.command.velocity = velocity;
+  // Velocity matching: broadcast this step's own command (eq. (26)). The
+  // followers apply it one step late; in lockstep the leader does too, so a
+  // stop or a start no longer shifts the formation by S_N·dt toward the
+  // leader (docs/method-b.md §11).
+  if (p_.leader_lockstep) {
+    out.command.velocity = planned_;
+    planned_ = velocity;
+  } else {
+    out.command.velocity = velocity;
+  }
   out.outbox.push_back(broadcast(LeaderCommandMsg{step, velocity, gathering_, epoch_}));
   return out;
 }
@@ -412,7 +422,8 @@ KimFollower::KimFollower(const LeaderFlockingParams& params, const RobotSpec& se
       self_(self),
       leader_id_(leader_id),
       dt_(dt),
-      meeting_distance_(params.meeting_distance > 0.0 ? params.meeting_distance : self.max_speed * dt) {}
+      meeting_distance_((params.meeting_distance > 0.0 ? params.meeting_distance : self.max_speed * dt) +
+                        (params.separation ? params.separation_distance : 0.0)) {}
 
 std::vector<int> KimFollower::children() const { return {children_.begin(), children_.end()}; }
 
@@ -557,7 +568,47 @@ Vec3 KimFollower::approach(const Vec3& relative) const {
   // docs/method-b.md §B.5: c = rel/‖rel‖, s = min(S_i, ‖rel‖/dt) — arrive exactly when close.
   const double dist = relative.norm();
   if (!(dist > 1e-12)) return Vec3::Zero();
-  return std::min(self_.max_speed, dist / dt_) * (relative / dist);
+  // With bodies kept apart the robot stops d_s short of the one it goes to
+  // (the meeting radius grows by d_s to match).
+  const double travel = p_.separation ? std::max(0.0, dist - p_.separation_distance) : dist;
+  return std::min(self_.max_speed, travel / dt_) * (relative / dist);
+}
+
+Vec3 KimFollower::separate(const Observation& obs, const Vec3& task, const Vec3& shared) const {
+  // docs/method-b.md §11. Each sensed robot's position after this step is
+  // predicted from its tracked velocity of the last step, with the part every
+  // robot shares swapped for this step's: the leader command all of them
+  // apply in flocking (the leader too, in lockstep), nothing while gathering.
+  // So a stop or a start of the whole swarm is foreseen, and a traveller
+  // keeps its own motion. Where a prediction comes closer than d_s, the command is moved
+  // away along the predicted offset by the missing distance. In flocking, where
+  // only the noise moves robots relative to each other, half of it for a
+  // follower, which does the same for us (reciprocity, as in ORCA); all of it
+  // for the leader, which does not avoid, and while gathering, where the
+  // other's motion is only estimated (a robot that has just set off looks
+  // still). One Jacobi pass over the neighbours.
+  const double ds = p_.separation_distance;
+  const bool lockstep = mode_ == FollowerMode::Flocking;
+  Vec3 correction = Vec3::Zero();
+  for (const NeighbourReading& n : obs.neighbours) {
+    const Vec3 velocity = n.velocity - last_shared_ + shared;
+    const Vec3 predicted = n.relative_position + (velocity - task) * dt_;
+    const double d = predicted.norm();
+    if (!(d < ds)) continue;
+    Vec3 away = d > 1e-9 ? Vec3(predicted / d) : Vec3(n.distance > 1e-9 ? Vec3(n.relative_position / n.distance) : kUp);
+    const double share = lockstep && n.id != leader_id_ ? 0.5 : 1.0;
+    correction -= share * (ds - d) / dt_ * away;
+  }
+  // Keeping apart comes first: the task velocity is scaled down, not the
+  // correction, when the sum exceeds S_i (the engine would scale both).
+  const double s = self_.max_speed;
+  const double c = correction.norm();
+  if (c >= s) return correction * (s / c);
+  Vec3 v = correction + task;
+  if (v.norm() <= s) return v;
+  const double a = task.squaredNorm(), b = 2.0 * correction.dot(task), k = correction.squaredNorm() - s * s;
+  const double alpha = (-b + std::sqrt(std::max(0.0, b * b - 4.0 * a * k))) / (2.0 * a);
+  return correction + std::clamp(alpha, 0.0, 1.0) * task;
 }
 
 Vec3 KimFollower::travel_velocity(const Observation& obs, bool& link_lost) {
@@ -804,6 +855,7 @@ Decision KimFollower::decide(const Observation& obs) {
   if (first_step_ < 0) first_step_ = obs.step;
   process_inbox(obs, out);
   update_leader_estimate(obs);
+  bool flocking_command = false;  // this step's command is the leader's (eq. 26)
   if (mode_ == FollowerMode::Flocking) {
     // eq. (26): apply the leader's command of step k − 1 (read now); keep the
     // last one through short outages, then stop rather than run away blind
@@ -815,11 +867,36 @@ Decision KimFollower::decide(const Observation& obs) {
     const long long since = p_.leader_lost_steps > 0 ? std::max(last_command_step_, first_step_) : last_command_step_;
     const int lost_after = p_.leader_lost_steps > 0 ? p_.leader_lost_steps : p_.command_timeout_steps;
     const bool lost = obs.step - since - 1 >= static_cast<long long>(lost_after) && !recent;
+    flocking_command = recent;
     out.command.velocity = recent                                 ? last_leader_velocity_
                            : (p_.cohere_when_leader_silent && lost) ? cohesion_velocity(obs)
                                                                     : Vec3::Zero();
+    // Separation pushes outward only; without a pull the formation spreads
+    // past η·F_R and eq. (3) calls gathering after gathering (docs/method-b.md §11).
+    const NeighbourReading* leader = find_neighbour(obs.neighbours, leader_id_);
+    const double keep = p_.separation_leader_radius;
+    if (p_.separation && recent && keep > 0.0 && leader && leader->distance > keep)
+      out.command.velocity += 0.5 * (leader->distance - keep) / dt_ * (leader->relative_position / leader->distance);
   } else {
     out.command.velocity = gathering_velocity(obs, out);
+  }
+  if (p_.separation) {
+    const Vec3 shared = mode_ == FollowerMode::Flocking && flocking_command ? last_leader_velocity_ : Vec3::Zero();
+    Vec3 v = separate(obs, out.command.velocity, shared);
+    // Neighbours predict us from our last velocity with the shared part
+    // swapped (separate above); what is our own must therefore change slowly.
+    // (Limiting only the task, before the avoidance, was measured worse:
+    // slower gathering and more failures, docs/method-b.md §11.)
+    const double max_change = p_.separation_max_change * dt_;
+    const Vec3 own = v - shared, last_own = last_velocity_ - last_shared_;
+    const Vec3 change = own - last_own;
+    // Braking stays free: a robot that must stop short of another cannot wait.
+    if (max_change > 0.0 && change.norm() > max_change && own.norm() > last_own.norm())
+      v -= change * (1.0 - max_change / change.norm());
+    const double speed = v.norm();
+    if (speed > self_.max_speed) v *= self_.max_speed / speed;
+    out.command.velocity = v;
+    last_shared_ = shared;
   }
   last_velocity_ = out.command.velocity;
   return out;

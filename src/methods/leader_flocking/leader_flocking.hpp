@@ -4,6 +4,7 @@
 #include <map>
 #include <memory>
 #include <set>
+#include <utility>
 #include <vector>
 
 #include "flocksim/controller.hpp"
@@ -111,6 +112,7 @@ class KimLeader final : public Controller {
   std::map<int, Heard> announces_;  // latest tree heartbeat per follower, this epoch
   std::set<int> descendants_;
   std::vector<int> unheard_steps_;  // per robot: consecutive gathering steps without news of it
+  Vec3 planned_ = Vec3::Zero();     // leader_lockstep: the command broadcast last step, applied now
 
   /// True unless roster_timeout_steps is set and robot i has been silent that long while gathering.
   bool in_roster(int i) const;
@@ -196,6 +198,10 @@ class KimFollower final : public Controller {
   Vec3 approach(const Vec3& relative) const;
   bool parent_silent(const Observation& obs) const;
   Vec3 cohesion_velocity(const Observation& obs) const;
+  /// separation: `task` moved so that no sensed robot is predicted within d_s after the step, m/s;
+  /// `shared` is the part of this step's command every robot applies (the leader's, in flocking).
+  Vec3 separate(const Observation& obs, const Vec3& task, const Vec3& shared) const;
+  Vec3 last_shared_{0, 0, 0};  // separation: the shared part of last step's command, m/s
 };
 
 }  // namespace flocksim

@@ -42,6 +42,8 @@ void resolve(Model& model, const std::vector<std::string>& keys) {
   const double leader_speed = leader >= 0 ? model.robots[static_cast<std::size_t>(leader)].max_speed : follower_speed;
   if (!written(keys, "meeting_distance")) p.meeting_distance = follower_speed * model.dt;
   if (!written(keys, "circling_speed")) p.circling_speed = leader_speed;
+  // Bodies that keep apart cannot start inside each other (docs/method-b.md §11).
+  model.deployment.bodies_apart = p.separation;
   for (RobotSpec& r : model.robots) {
     r.sensing_range = r.comm_range = r.leader ? p.leader_range : p.follower_range;
     r.sonar_range = r.leader ? p.sonar_range : 0.0;
@@ -62,6 +64,10 @@ void check(const Model& model, const IssueSink& issue) {
   if (!(p.sonar_range > threshold))
     issue("leader_flocking.sonar_range",
           fmt::format("must be > leader_range + epsilon + leader_max_speed*dt = {} (got {})", threshold, p.sonar_range));
+  // A robot kept d_s away must still be sensed (and be a G-neighbour) to be met.
+  if (p.separation && !(p.separation_distance < p.follower_range))
+    issue("leader_flocking.separation.distance",
+          fmt::format("must be < follower_range = {} (got {})", p.follower_range, p.separation_distance));
   if (!(p.meeting_distance > 0.0))
     issue("leader_flocking.meeting_distance", fmt::format("must be > 0 (got {})", p.meeting_distance));
   if (!(p.circling_speed > 0.0))

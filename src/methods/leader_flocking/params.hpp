@@ -51,6 +51,13 @@ struct LeaderFlockingParams {
   bool scaled_timeouts = true;    ///< big swarms (§5.10): tree stall detection and depth-scaled gathering/detach timeouts instead of 2N+5, 20N+60, N+1
   CirclingPlane circling_plane = CirclingPlane::Fixed;     ///< Fixed keeps the circling plane from onset to exit (paper: Paper, eq. (11) every step)
   ClearLineTest clear_line = ClearLineTest::TangentPlanes;  ///< TangentPlanes tests against the sensed obstacles' extent (paper: EchoPoints)
+  // Bodies kept apart (docs/method-b.md §11, the `separation:` sub-map); off in `mode: paper`.
+  bool separation_section = true; ///< the `separation:` sub-map is reported (its keys hold in every mode)
+  bool separation = true;         ///< followers keep `separation_distance` from every sensed robot (paper: point agents, off)
+  double separation_distance = 5.0;  ///< d_s, m between centres: standoff of an approach and radius of the separation projection
+  double separation_leader_radius = 6.0;  ///< a flocking follower farther than this from the sensed leader steers back toward it, m; 0 = never
+  double separation_max_change = 1.0;  ///< the part of a follower's command that is its own (not the shared leader command) speeds up by at most this per step (braking is free), m/s; 0 = unlimited
+  bool leader_lockstep = true;    ///< the leader applies its broadcast command one step late, as the followers do (eq. (26) lag removed)
 
   /// Every key of the `leader_flocking:` section (`mode` is applied before, by apply_leader_flocking_mode).
   void visit(ParamVisitor& v);

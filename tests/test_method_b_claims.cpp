@@ -1,0 +1,62 @@
+// Method B keeps the robots' bodies apart in flocksim mode (issue 21,
+// docs/method-b.md §11): a fixed-seed subset of the 200-run benchmark of
+// scripts/method_b_contacts.sh, every shipped Kim scenario and both 3D
+// compare worlds (0.5 m bodies). Deterministic, so the counts are exact.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "flocksim/batch.hpp"
+#include "flocksim/scenario.hpp"
+#include "test_helpers.hpp"
+
+namespace flocksim {
+namespace {
+
+struct Outcome {
+  int runs = 0, successes = 0, contact_runs = 0, collision_runs = 0;
+  long long contacts = 0;
+  double closest = 0.0;  // m, closest two centres over the runs
+};
+
+Outcome fly(const std::string& scenario, int runs, bool separation) {
+  std::vector<ScenarioOverride> sets;
+  if (!separation)
+    sets = {{"leader_flocking.separation.enabled", "off"}, {"leader_flocking.separation.leader_lockstep", "off"}};
+  const Scenario s = load_scenario_file(test_util::source_path("scenarios/" + scenario + ".yaml"), sets);
+  const McSummary mc = run_batch(s, runs, 21, 2);
+  return {mc.runs, mc.successes, mc.runs_with_robot_contact, mc.runs_with_collision, mc.robot_contacts_total,
+          mc.interrobot_min};
+}
+
+class MethodBSeparationClaims : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(MethodBSeparationClaims, NoRobotTouchesAnotherAndEveryRunReachesTheGoal) {
+  const Outcome on = fly(GetParam(), 8, true);
+  ASSERT_EQ(on.runs, 8);
+  EXPECT_EQ(on.successes, 8);
+  EXPECT_EQ(on.collision_runs, 0);
+  EXPECT_EQ(on.contacts, 0) << "robot-robot contact onsets";
+  EXPECT_EQ(on.contact_runs, 0);
+  EXPECT_GT(on.closest, 1.0) << "two 0.5 m bodies";  // centres farther than r_i + r_j
+}
+
+INSTANTIATE_TEST_SUITE_P(Shipped, MethodBSeparationClaims,
+                         ::testing::Values("kim2023/scenario1", "kim2023/scenario2", "kim2023/scenario3",
+                                           "kim2023/scenario4", "baselines/compare/kim3d",
+                                           "baselines/compare/open_migration"),
+                         [](const auto& info) {
+                           std::string n = info.param;
+                           return n.substr(n.rfind('/') + 1);
+                         });
+
+// The same seeds without the separation (flocksim mode before issue 21): the
+// followers pass through each other's bodies, so the test above can fail.
+TEST(MethodBSeparationClaims, WithoutItTheFollowersTouch) {
+  const Outcome off = fly("kim2023/scenario1", 8, false);
+  EXPECT_EQ(off.successes, 8);
+  EXPECT_GT(off.contact_runs, 0);
+}
+
+}  // namespace
+}  // namespace flocksim
