@@ -124,7 +124,7 @@ if BEGIN not in text or END not in text:
 head, rest = text.split(BEGIN, 1)
 old, tail = rest.split(END, 1)
 # The sections of the worlds not regenerated stay as they are (--worlds).
-ALL = ["kim3d", "cheng2d", "open_migration"]
+ALL = ["kim3d", "cheng2d", "open_migration", "dense2d"]
 kept = {}
 for sec in ("\n" + old).split("\n### ")[1:]:
     for w in ALL:

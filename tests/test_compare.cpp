@@ -231,3 +231,37 @@ TEST(CompareCli, ABadCompareKeyIsExit2AtItsPositionAndWritesNothing) {
 }
 
 }  // namespace
+
+// The four shared worlds of docs/comparison.md: every shipped method that can
+// run on a world has a tuned compare: entry there (scripts/tune_worlds.sh), the
+// entry loads, and a short run of each is a real run. (Their 100-run tables
+// are docs/comparison.md; their goldens tests/data/golden/baselines__compare__*.)
+TEST(SharedWorlds, EveryMethodThatRunsHasAnEntryThatLoadsAndRuns) {
+  for (const std::string w : {"kim3d", "cheng2d", "open_migration", "dense2d"}) {
+    const std::string path = test_util::source_path("scenarios/baselines/compare/" + w + ".yaml");
+    const std::string text = test_util::read_file(path);
+    const std::string section = text.substr(text.find("\ncompare:\n"));
+    std::vector<std::string> methods;
+    for (const MethodInfo& m : method_registry())
+      if (m.name != "straight_line") methods.push_back(m.name);  // the test plug-in, not shipped
+    const std::vector<MethodOnWorld> put = put_methods_on_world(text, path, {}, methods);
+    const bool planar_world = w == "cheng2d" || w == "dense2d";
+    int ran = 0;
+    for (const MethodOnWorld& m : put) {
+      if (!m.scenario) {
+        // Only a planar method in a 3D world may stay out.
+        EXPECT_FALSE(planar_world) << w << ": " << m.method << ": " << m.reason;
+        EXPECT_EQ(m.reason, "planar method in a 3D world") << w << ": " << m.method;
+        continue;
+      }
+      EXPECT_NE(section.find("\n  " + m.method + ": {"), std::string::npos) << w << ": no compare entry for " << m.method;
+      Scenario s = *m.scenario;
+      s.model.max_steps = std::min(s.model.max_steps, 20);
+      const RunSummary r = run_once(s, batch_run_seed(s.seed, 0));
+      EXPECT_EQ(r.steps, 20) << w << ": " << m.method << " ended early: " << r.end_reason;
+      EXPECT_NE(r.end_reason, "diverged") << w << ": " << m.method;
+      ++ran;
+    }
+    EXPECT_EQ(ran, planar_world ? 7 : 4) << w;
+  }
+}
