@@ -60,6 +60,22 @@ LABEL = {"swarm_safety_min_mean": "safety (run min)", "swarm_safety_obs_min_mean
          "swarm_largest_cluster_final_mean": "largest cluster (end)", "swarm_speed_mean_mps_mean": "speed (m/s)"}
 SWARM = list(LABEL)
 
+# Why a method cannot be collision-free on these worlds, by its paper (printed under a
+# world's table for each method that had contacts there).
+WHY = {
+    "vicsek": "Vicsek particles have no avoidance, by the paper (Vicsek et al. 1995): each moves at a "
+              "constant speed along its neighbours' mean heading plus noise, and nothing in the model "
+              "senses a body or an obstacle.",
+    "argos_flocking": "ARGoS's foot-bot flocking example has no obstacle avoidance (its controller sees "
+                      "only the other robots' LEDs and a light) and keeps robots apart only by its "
+                      "Lennard-Jones term, which the hysteretic turning rule does not always obey.",
+}
+SOFT = ("Not a limit of its model but no guarantee either: its separation is a soft term (a steering or "
+        "velocity request under the world's acceleration limit), and at the tuned setting a close approach "
+        "now and then goes unstopped; the tuning's 5-run trials cannot see a rate this low.")
+for m in ("olfati_saber", "reynolds", "vasarhelyi"):
+    WHY[m] = SOFT
+
 
 def num(v):
     return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
@@ -115,6 +131,18 @@ for w in worlds:
             cells += [f(r.get(c["name"]), 3) for c in extra]
             cells += [f(1e3 * r["wall_per_run_s"], 1, " ms") if num(r.get("wall_per_run_s")) else "—", r.get("information") or ""]
         lines.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
+    # Every method with contacts at its (tuned) setting says why it cannot be collision-free (issue 21).
+    why = []
+    for r in rows:
+        if r.get("reason"):
+            continue
+        rc, oc = r.get("robot_contacts_mean") or 0, r.get("obstacle_contacts_mean") or 0
+        if rc > 0 or oc > 0:
+            why.append(f"* `{r['method']}`: {rc:.2f} robot–robot and {oc:.2f} robot–obstacle contact onsets per run "
+                       f"(in {int(r['runs_with_robot_contact'])} and {int(r['runs_with_collision'])} of {int(r['runs'])} runs). "
+                       + WHY.get(r["method"], "No reason in its model: the best setting the tuning budget found still has them."))
+    if why:
+        lines += ["", "Contacts at the tuned setting, and why they remain:", ""] + why
     lines += ["", f"![{w}](figures/comparison/{w}.png)", ""]
     parts.append("\n".join(lines))
 

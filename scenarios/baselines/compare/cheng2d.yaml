@@ -32,27 +32,74 @@ mission:
   goal: [14, 0]
   goal_tolerance: 0.5     # m
   stall_timeout: 300      # s
-sa_flocking:
-  desired_spacing: 1.0
+sa_flocking:             # `flocksim run` of this file: the tuned compare entry below
+  desired_spacing: 1.5
+  obstacle_range: 0.4
   proposal: symmetric
-  c_agent: {speed: 0.03, heading_deg: 0, start: [0, 0], gain: 1.0}
+  c_agent: {speed: 0.0485181, heading_deg: 0, start: [0, 0], gain: 1.0}
 compare:
   # Cheng & Wang's flock has no goal of its own: the c-agent (docs/method-a.md §A.5) leads
   # it along +x to the goal, as in migration.yaml.
-  sa_flocking: {sa_flocking.desired_spacing: 1.0, sa_flocking.proposal: symmetric,
-                sa_flocking.c_agent: {speed: 0.03, heading_deg: 0, start: [0, 0], gain: 1.0}}
+  # tune: flocksim tune scenarios/baselines/compare/cheng2d.yaml --method sa_flocking --param
+  #    sa_flocking.c_agent.speed=0.015:0.05 --param sa_flocking.desired_spacing=0.6:1.5 --param
+  #    sa_flocking.obstacle_range=0.4:1.5 --set sa_flocking.c_agent.speed=0.03 --set
+  #    sa_flocking.desired_spacing=1 --set sa_flocking.obstacle_range=1 --budget 80 --runs 5 --holdout 20 --seed
+  #    1 (scripts/tune_worlds.sh)
+  # tune: default objective: start 0.376, best 0.565 (trial 56); held out (20 runs): start 0.35, best 0.537
+  sa_flocking: {sa_flocking.desired_spacing: 1.5, sa_flocking.proposal: symmetric,
+                sa_flocking.c_agent: {speed: 0.0485181, heading_deg: 0, start: [0, 0], gain: 1.0},
+                sa_flocking.obstacle_range: 0.4}
   # Kim's leader senses 40 m of sonar in a 3D sea; here the leader is the last
   # robot and its ranges are cut to the field's scale.
   # Its separation (docs/method-b.md §11) keeps 0.6 m between centres: two bodies and a margin.
-  leader_flocking: {leader_flocking.follower_range: 3, leader_flocking.leader_range: 4,
-                    leader_flocking.sonar_range: 10, leader_flocking.separation: {distance: 0.6}}
+  # tune: flocksim tune scenarios/baselines/compare/cheng2d.yaml --method leader_flocking --param
+  #    leader_flocking.follower_range=1.5:3.5 --param leader_flocking.leader_range=3.6:8 --param
+  #    leader_flocking.sonar_range=15:30 --set leader_flocking.follower_range=3 --set
+  #    leader_flocking.leader_range=4 --set leader_flocking.sonar_range=15 --budget 80 --runs 5 --holdout 20
+  #    --seed 1 (scripts/tune_worlds.sh)
+  # tune: default objective: start 0.00012, best 0.000453 (trial 47); held out (20 runs): start 0.000261, best
+  #    0.000646
+  leader_flocking: {leader_flocking.follower_range: 1.75633, leader_flocking.leader_range: 5.78657,
+                    leader_flocking.sonar_range: 15.2791, leader_flocking.separation: {distance: 0.6}}
   # The baselines at the AmigoBots' scale (docs/comparison.md): spacing 1 m,
   # 0.1 m/s (twice Cheng & Wang's v_max), distances scaled by 1/7 (Olfati-Saber)
   # or 1/25 (Vásárhelyi's repulsion and friction ranges).
+  # tune: flocksim tune scenarios/baselines/compare/cheng2d.yaml --method olfati_saber --param
+  #    olfati_saber.c1_gamma=0.5:20:log --param olfati_saber.c1_alpha=0.3:30:log --param
+  #    olfati_saber.c1_beta=2:200:log --set olfati_saber.c1_gamma=5 --set olfati_saber.c1_alpha=3 --set
+  #    olfati_saber.c1_beta=20 --budget 80 --runs 5 --holdout 20 --seed 1 (scripts/tune_worlds.sh)
+  # tune: default objective: start 0.428, best 0.771 (trial 15); held out (20 runs): start 0.481, best 0.77
   olfati_saber: {olfati_saber.d: 1.0, olfati_saber.r: 1.2, olfati_saber.d_beta: 0.6, olfati_saber.r_beta: 0.72,
-                 swarm.max_speed: 0.1, swarm.max_acceleration: 0.1}
-  reynolds: {reynolds.migration: goal, reynolds.w_mig: 1.0, reynolds.scale: 0.4, reynolds.avoid_margin: 0.2, swarm.max_speed: 0.1, swarm.ideal_sensor_range: 1.0,
-             swarm.max_acceleration: 0.1}
-  vicsek: {}
-  vasarhelyi: {vasarhelyi.propulsion: goal, vasarhelyi.v_flock: 0.1, swarm.max_speed: 0.12, vasarhelyi.r0_rep: 1.0,
-               vasarhelyi.r0_frict: 3.4, vasarhelyi.r0_shill: 0.3, vasarhelyi.max_acceleration: 0.2}
+                 swarm.max_speed: 0.1, swarm.max_acceleration: 0.1, olfati_saber.c1_gamma: 1.26821,
+                 olfati_saber.c1_alpha: 1.10652, olfati_saber.c1_beta: 2}
+  # tune: flocksim tune scenarios/baselines/compare/cheng2d.yaml --method reynolds --param
+  #    reynolds.look_ahead=1:12:log --param reynolds.avoid_margin=0.05:0.5 --param reynolds.scale=0.2:1.2
+  #    --param reynolds.w_sep=0.5:5 --set reynolds.look_ahead=2 --set reynolds.avoid_margin=0.2 --set
+  #    reynolds.scale=0.4 --set reynolds.w_sep=1.5 --set swarm.ideal_sensor_range=2 --budget 80 --runs 5
+  #    --holdout 20 --seed 1 (scripts/tune_worlds.sh)
+  # tune: default objective: start 0.598, best 0.631 (trial 44); held out (20 runs): start 0.598, best 0.607
+  reynolds: {reynolds.migration: goal, reynolds.w_mig: 1.0, reynolds.scale: 0.416154,
+             reynolds.avoid_margin: 0.473788, swarm.max_speed: 0.1, swarm.ideal_sensor_range: 2,
+             swarm.max_acceleration: 0.1, reynolds.look_ahead: 8.54996, reynolds.w_sep: 3.15251}
+  # tune: flocksim tune scenarios/baselines/compare/cheng2d.yaml --method vicsek --param vicsek.eta=0:3 --param
+  #    swarm.comm_range=0.3:3 --set vicsek.eta=2 --set swarm.comm_range=1 --budget 80 --runs 5 --holdout 20
+  #    --seed 1 (scripts/tune_worlds.sh)
+  # tune: default objective: start 0.000846, best 0.005 (trial 7); held out (20 runs): start 0.00162, best 0.005
+  vicsek: {vicsek.eta: 0, swarm.comm_range: 1.97537}
+  # tune: flocksim tune scenarios/baselines/compare/cheng2d.yaml --method vasarhelyi --param
+  #    vasarhelyi.p_rep=0.01:2:log --param vasarhelyi.r0_rep=0.3:2 --param vasarhelyi.r0_shill=0.05:0.6 --param
+  #    vasarhelyi.v_shill=0.02:2:log --set vasarhelyi.attraction=on --set vasarhelyi.p_rep=0.03 --set
+  #    vasarhelyi.r0_rep=1 --set vasarhelyi.r0_shill=0.3 --set vasarhelyi.v_shill=2 --budget 80 --runs 5
+  #    --holdout 20 --seed 1 (scripts/tune_worlds.sh)
+  # tune: default objective: start 0.38, best 0.737 (trial 44); held out (20 runs): start 0.38, best 0.737
+  vasarhelyi: {vasarhelyi.propulsion: goal, vasarhelyi.v_flock: 0.1, swarm.max_speed: 0.12,
+               vasarhelyi.r0_rep: 0.780358, vasarhelyi.r0_frict: 3.4, vasarhelyi.r0_shill: 0.203499,
+               vasarhelyi.max_acceleration: 0.2, vasarhelyi.attraction: on, vasarhelyi.p_rep: 0.150211,
+               vasarhelyi.v_shill: 1.17957}
+  # tune: flocksim tune scenarios/baselines/compare/cheng2d.yaml --method argos_flocking --param
+  #    argos_flocking.target_distance=0.3:1.5 --param argos_flocking.gain=0.02:0.5:log --set
+  #    argos_flocking.target_distance=0.75 --set argos_flocking.gain=0.1 --budget 80 --runs 5 --holdout 20
+  #    --seed 1 (scripts/tune_worlds.sh)
+  # tune: default objective: start 0.00524, best 0.00607 (trial 59); held out (20 runs): start 0.00538, best
+  #    0.0059
+  argos_flocking: {argos_flocking.target_distance: 0.753635, argos_flocking.gain: 0.0674308}

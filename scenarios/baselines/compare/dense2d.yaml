@@ -1,40 +1,45 @@
 # Shared world (d) of `flocksim compare` (docs/comparison.md): a dense 2D field
 # of mixed obstacles with a goal. Seventeen circles and regular polygons
-# (triangles, squares, pentagons, hexagons) in staggered columns 1.5 m apart
-# fill the strip 3 m <= x <= 12 m, |y| <= 3 m; three of them sit on the line
-# to the goal, so every route weaves. It keeps the scale of cheng2d.yaml (five
-# AmigoBots, 0.165 m bodies, the goal 14 m away, 600 s) so that the compare
-# set's slowest method (sa_flocking behind its 0.03 m/s c-agent) can reach
-# the goal within the horizon. Neighbouring obstacles leave gaps of
-# 0.85-2.2 m between their surfaces (1.3 m typical): a five-robot flock at
-# 1 m spacing must squeeze or split to pass. 2D: every
-# method moves in the plane (compare writes swarm.planar for 3D methods).
+# (triangles, squares, pentagons, hexagons) in five staggered columns 2 m apart
+# fill the strip 3 m <= x <= 11 m, |y| <= 4.3 m; three of them sit on the line
+# to the goal and the next column closes the gaps beside them, so every route
+# weaves. It keeps the scale of cheng2d.yaml (five AmigoBots, 0.165 m bodies,
+# the goal 14 m away). Sized so that every method can get through
+# (docs/comparison.md, "Can reach"): the narrowest gap between two obstacle
+# surfaces is 1.49 m (scripts/obstacle_gaps.py), wide enough for a body that
+# keeps 0.57 m from both sides, more than any method's obstacle stand-off
+# here; and the horizon, 900 s, is 1.9 times what the slowest lead
+# (sa_flocking's c-agent at 0.03 m/s) needs for the 14 m straight line. A
+# five-robot flock at 1 m spacing still has to stretch or split to pass. 2D:
+# every method moves in the plane (compare writes swarm.planar for 3D methods).
 name: compare-dense2d
-description: "compare world (d): dense 2D field of 17 mixed obstacles, N=5, goal (14, 0), 600 s"
+description: "compare world (d): dense 2D field of 17 mixed obstacles, N=5, goal (14, 0), 900 s"
 controller: sa_flocking
 seed: 1
 time:
   dt: 0.5                 # s (sa_flocking's control period; each method brings its own dt)
-  max_steps: 1200         # the world's horizon: 600 s
+  max_steps: 1800         # the world's horizon: 900 s
 world:
   obstacles:
-    - circle: {center: [3.0, 1.8], radius: 0.4}
-    - regular_polygon: {center: [3.0, -1.2], circumradius: 0.45, sides: 6, rotation_deg: 0}
-    - regular_polygon: {center: [4.5, 3.0], circumradius: 0.45, sides: 3, rotation_deg: 90}
-    - circle: {center: [4.5, 0.3], radius: 0.35}
-    - regular_polygon: {center: [4.5, -2.7], circumradius: 0.45, sides: 4, rotation_deg: 45}
-    - regular_polygon: {center: [6.0, 1.6], circumradius: 0.45, sides: 5, rotation_deg: 0}
-    - circle: {center: [6.0, -1.0], radius: 0.4}
-    - circle: {center: [7.5, 2.9], radius: 0.35}
-    - regular_polygon: {center: [7.5, -0.2], circumradius: 0.45, sides: 4, rotation_deg: 0}
-    - regular_polygon: {center: [7.5, -2.8], circumradius: 0.45, sides: 3, rotation_deg: -90}
-    - regular_polygon: {center: [9.0, 1.5], circumradius: 0.45, sides: 6, rotation_deg: 30}
-    - circle: {center: [9.0, -1.4], radius: 0.4}
-    - regular_polygon: {center: [10.5, 2.8], circumradius: 0.45, sides: 4, rotation_deg: 45}
-    - regular_polygon: {center: [10.5, 0.2], circumradius: 0.4, sides: 3, rotation_deg: 90}
-    - circle: {center: [10.5, -2.6], radius: 0.35}
-    - circle: {center: [12.0, 1.4], radius: 0.3}
-    - regular_polygon: {center: [12.0, -1.3], circumradius: 0.4, sides: 5, rotation_deg: 36}
+    # column A, x = 3, 7, 11: y = 2.6, 0, -2.6 (the middle one on the line to the goal)
+    - circle: {center: [3.0, 2.6], radius: 0.4}
+    - regular_polygon: {center: [3.0, 0.0], circumradius: 0.45, sides: 6, rotation_deg: 0}
+    - regular_polygon: {center: [3.0, -2.6], circumradius: 0.45, sides: 3, rotation_deg: 90}
+    - regular_polygon: {center: [7.0, 2.6], circumradius: 0.45, sides: 4, rotation_deg: 45}
+    - circle: {center: [7.0, 0.0], radius: 0.4}
+    - regular_polygon: {center: [7.0, -2.6], circumradius: 0.45, sides: 5, rotation_deg: 0}
+    - regular_polygon: {center: [11.0, 2.6], circumradius: 0.45, sides: 3, rotation_deg: -90}
+    - regular_polygon: {center: [11.0, 0.0], circumradius: 0.45, sides: 4, rotation_deg: 0}
+    - circle: {center: [11.0, -2.6], radius: 0.4}
+    # column B, x = 5, 9: y = 3.9, 1.3, -1.3, -3.9 (staggered: they close the gaps of column A)
+    - regular_polygon: {center: [5.0, 3.9], circumradius: 0.45, sides: 6, rotation_deg: 30}
+    - circle: {center: [5.0, 1.3], radius: 0.4}
+    - regular_polygon: {center: [5.0, -1.3], circumradius: 0.45, sides: 5, rotation_deg: 36}
+    - circle: {center: [5.0, -3.9], radius: 0.4}
+    - circle: {center: [9.0, 3.9], radius: 0.4}
+    - regular_polygon: {center: [9.0, 1.3], circumradius: 0.45, sides: 3, rotation_deg: 90}
+    - circle: {center: [9.0, -1.3], radius: 0.4}
+    - regular_polygon: {center: [9.0, -3.9], circumradius: 0.45, sides: 4, rotation_deg: 45}
 swarm:
   count: 5
   kinematics: unicycle    # kept for methods that can drive it, else the method's own
@@ -47,27 +52,76 @@ mission:
   goal: [14, 0]
   goal_tolerance: 0.5     # m
   stall_timeout: 300      # s
-sa_flocking:
-  desired_spacing: 1.0
+sa_flocking:             # `flocksim run` of this file: the tuned compare entry below
+  desired_spacing: 1.5
+  obstacle_range: 0.901562
   proposal: symmetric
-  c_agent: {speed: 0.03, heading_deg: 0, start: [0, 0], gain: 1.0}
+  c_agent: {speed: 0.0197721, heading_deg: 0, start: [0, 0], gain: 1.0}
 compare:
   # Cheng & Wang's flock has no goal of its own: the c-agent (docs/method-a.md §A.5) leads
   # it along +x to the goal, as in migration.yaml.
-  sa_flocking: {sa_flocking.desired_spacing: 1.0, sa_flocking.proposal: symmetric,
-                sa_flocking.c_agent: {speed: 0.03, heading_deg: 0, start: [0, 0], gain: 1.0}}
+  # tune: flocksim tune scenarios/baselines/compare/dense2d.yaml --method sa_flocking --param
+  #    sa_flocking.c_agent.speed=0.015:0.05 --param sa_flocking.desired_spacing=0.6:1.5 --param
+  #    sa_flocking.obstacle_range=0.4:1.5 --set sa_flocking.c_agent.speed=0.03 --set
+  #    sa_flocking.desired_spacing=1 --set sa_flocking.obstacle_range=1 --budget 80 --runs 5 --holdout 20 --seed
+  #    1 (scripts/tune_worlds.sh)
+  # tune: default objective: start 0.00331, best 0.0864 (trial 48); held out (20 runs): start 0.00339, best
+  #    0.0382
+  sa_flocking: {sa_flocking.desired_spacing: 1.5, sa_flocking.proposal: symmetric,
+                sa_flocking.c_agent: {speed: 0.0197721, heading_deg: 0, start: [0, 0], gain: 1.0},
+                sa_flocking.obstacle_range: 0.901562}
   # Kim's leader senses 40 m of sonar in a 3D sea; here the leader is the last
   # robot and its ranges are cut to the field's scale (as in cheng2d.yaml).
   # Its separation (docs/method-b.md §11) keeps 0.6 m between centres: two bodies and a margin.
-  leader_flocking: {leader_flocking.follower_range: 3, leader_flocking.leader_range: 4,
-                    leader_flocking.sonar_range: 10, leader_flocking.separation: {distance: 0.6}}
+  # tune: flocksim tune scenarios/baselines/compare/dense2d.yaml --method leader_flocking --param
+  #    leader_flocking.follower_range=1.5:3.5 --param leader_flocking.leader_range=3.6:8 --param
+  #    leader_flocking.sonar_range=15:30 --set leader_flocking.follower_range=3 --set
+  #    leader_flocking.leader_range=4 --set leader_flocking.sonar_range=15 --budget 80 --runs 5 --holdout 20
+  #    --seed 1 (scripts/tune_worlds.sh)
+  # tune: default objective: start 0.000132, best 0.000509 (trial 78); held out (20 runs): start 0.000242, best
+  #    0.000439
+  leader_flocking: {leader_flocking.follower_range: 2.2044, leader_flocking.leader_range: 3.94781,
+                    leader_flocking.sonar_range: 16.1776, leader_flocking.separation: {distance: 0.6}}
   # The baselines at the AmigoBots' scale (docs/comparison.md): spacing 1 m,
   # 0.1 m/s (twice Cheng & Wang's v_max), distances scaled by 1/7 (Olfati-Saber)
   # or 1/25 (Vásárhelyi's repulsion and friction ranges).
+  # tune: flocksim tune scenarios/baselines/compare/dense2d.yaml --method olfati_saber --param
+  #    olfati_saber.c1_gamma=0.5:20:log --param olfati_saber.c1_alpha=0.3:30:log --param
+  #    olfati_saber.c1_beta=2:200:log --set olfati_saber.c1_gamma=5 --set olfati_saber.c1_alpha=3 --set
+  #    olfati_saber.c1_beta=20 --budget 80 --runs 5 --holdout 20 --seed 1 (scripts/tune_worlds.sh)
+  # tune: default objective: start 0.561, best 0.687 (trial 76); held out (20 runs): start 0.543, best 0.692
   olfati_saber: {olfati_saber.d: 1.0, olfati_saber.r: 1.2, olfati_saber.d_beta: 0.6, olfati_saber.r_beta: 0.72,
-                 swarm.max_speed: 0.1, swarm.max_acceleration: 0.1}
-  reynolds: {reynolds.migration: goal, reynolds.w_mig: 1.0, reynolds.scale: 0.4, reynolds.avoid_margin: 0.2, swarm.max_speed: 0.1, swarm.ideal_sensor_range: 1.0,
-             swarm.max_acceleration: 0.1}
-  vicsek: {}
-  vasarhelyi: {vasarhelyi.propulsion: goal, vasarhelyi.v_flock: 0.1, swarm.max_speed: 0.12, vasarhelyi.r0_rep: 1.0,
-               vasarhelyi.r0_frict: 3.4, vasarhelyi.r0_shill: 0.3, vasarhelyi.max_acceleration: 0.2}
+                 swarm.max_speed: 0.1, swarm.max_acceleration: 0.1, olfati_saber.c1_gamma: 1.12635,
+                 olfati_saber.c1_alpha: 0.957637, olfati_saber.c1_beta: 2.99892}
+  # tune: flocksim tune scenarios/baselines/compare/dense2d.yaml --method reynolds --param
+  #    reynolds.look_ahead=1:12:log --param reynolds.avoid_margin=0.05:0.5 --param reynolds.scale=0.2:1.2
+  #    --param reynolds.w_sep=0.5:5 --set reynolds.look_ahead=2 --set reynolds.avoid_margin=0.2 --set
+  #    reynolds.scale=0.4 --set reynolds.w_sep=1.5 --set swarm.ideal_sensor_range=2 --budget 80 --runs 5
+  #    --holdout 20 --seed 1 (scripts/tune_worlds.sh)
+  # tune: default objective: start 0.33, best 0.619 (trial 60); held out (20 runs): start 0.405, best 0.437
+  reynolds: {reynolds.migration: goal, reynolds.w_mig: 1.0, reynolds.scale: 0.41225,
+             reynolds.avoid_margin: 0.242598, swarm.max_speed: 0.1, swarm.ideal_sensor_range: 2,
+             swarm.max_acceleration: 0.1, reynolds.look_ahead: 7.29136, reynolds.w_sep: 3.79394}
+  # tune: flocksim tune scenarios/baselines/compare/dense2d.yaml --method vicsek --param vicsek.eta=0:3 --param
+  #    swarm.comm_range=0.3:3 --set vicsek.eta=2 --set swarm.comm_range=1 --budget 80 --runs 5 --holdout 20
+  #    --seed 1 (scripts/tune_worlds.sh)
+  # tune: default objective: start 0.00135, best 0.005 (trial 7); held out (20 runs): start 0.00147, best 0.005
+  vicsek: {vicsek.eta: 0, swarm.comm_range: 1.97537}
+  # tune: flocksim tune scenarios/baselines/compare/dense2d.yaml --method vasarhelyi --param
+  #    vasarhelyi.p_rep=0.01:2:log --param vasarhelyi.r0_rep=0.3:2 --param vasarhelyi.r0_shill=0.05:0.6 --param
+  #    vasarhelyi.v_shill=0.02:2:log --set vasarhelyi.attraction=on --set vasarhelyi.p_rep=0.03 --set
+  #    vasarhelyi.r0_rep=1 --set vasarhelyi.r0_shill=0.3 --set vasarhelyi.v_shill=2 --budget 80 --runs 5
+  #    --holdout 20 --seed 1 (scripts/tune_worlds.sh)
+  # tune: default objective: start 0.000619, best 0.719 (trial 49); held out (20 runs): start 0.000586, best
+  #    0.72
+  vasarhelyi: {vasarhelyi.propulsion: goal, vasarhelyi.v_flock: 0.1, swarm.max_speed: 0.12,
+               vasarhelyi.r0_rep: 1.79538, vasarhelyi.r0_frict: 3.4, vasarhelyi.r0_shill: 0.132309,
+               vasarhelyi.max_acceleration: 0.2, vasarhelyi.attraction: on, vasarhelyi.p_rep: 0.0690928,
+               vasarhelyi.v_shill: 0.774344}
+  # tune: flocksim tune scenarios/baselines/compare/dense2d.yaml --method argos_flocking --param
+  #    argos_flocking.target_distance=0.3:1.5 --param argos_flocking.gain=0.02:0.5:log --set
+  #    argos_flocking.target_distance=0.75 --set argos_flocking.gain=0.1 --budget 80 --runs 5 --holdout 20
+  #    --seed 1 (scripts/tune_worlds.sh)
+  # tune: default objective: start 0.00524, best 0.00607 (trial 59); held out (20 runs): start 0.00538, best
+  #    0.0059
+  argos_flocking: {argos_flocking.target_distance: 0.753635, argos_flocking.gain: 0.0674308}

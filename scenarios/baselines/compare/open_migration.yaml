@@ -27,11 +27,34 @@ leader_flocking:
   follower_range: 10
   leader_range: 20
 compare:
-  leader_flocking: {leader_flocking.follower_range: 10, leader_flocking.leader_range: 20}
+  # tune: flocksim tune scenarios/baselines/compare/open_migration.yaml --method leader_flocking --param
+  #    leader_flocking.follower_range=6:15 --param leader_flocking.leader_range=16:30 --set
+  #    leader_flocking.follower_range=10 --set leader_flocking.leader_range=20 --budget 80 --runs 5 --holdout 20
+  #    --seed 1 (scripts/tune_worlds.sh)
+  # tune: default objective: start 0.527, best 0.73 (trial 52); held out (20 runs): start 0.499, best 0.628
+  leader_flocking: {leader_flocking.follower_range: 15, leader_flocking.leader_range: 16.6945}
   # The baselines (docs/comparison.md): the world's speed (3 m/s) and an
   # acceleration limit; each navigates to the goal its own way.
-  olfati_saber: {swarm.max_speed: 3.0, swarm.max_acceleration: 2.0}
-  reynolds: {reynolds.migration: goal, reynolds.w_mig: 1.0, reynolds.scale: 2.0, swarm.max_speed: 3.0, swarm.ideal_sensor_range: 8.0,
-             swarm.max_acceleration: 2.0}
+  # tune: flocksim tune scenarios/baselines/compare/open_migration.yaml --method olfati_saber --param
+  #    olfati_saber.c1_gamma=0.5:20:log --param olfati_saber.c1_alpha=0.3:30:log --set olfati_saber.c1_gamma=5
+  #    --set olfati_saber.c1_alpha=3 --budget 80 --runs 5 --holdout 20 --seed 1 (scripts/tune_worlds.sh)
+  # tune: default objective: start 0.557, best 0.789 (trial 36); held out (20 runs): start 0.557, best 0.789
+  olfati_saber: {swarm.max_speed: 3.0, swarm.max_acceleration: 2.0, olfati_saber.c1_gamma: 20,
+                 olfati_saber.c1_alpha: 0.89889}
+  # tune: flocksim tune scenarios/baselines/compare/open_migration.yaml --method reynolds --param
+  #    reynolds.scale=1:6 --param reynolds.w_sep=0.5:5 --param reynolds.w_coh=0.2:3 --set reynolds.scale=2 --set
+  #    reynolds.w_sep=1.5 --set reynolds.w_coh=1 --budget 80 --runs 5 --holdout 20 --seed 1
+  #    (scripts/tune_worlds.sh)
+  # tune: default objective: start 0.0554, best 0.814 (trial 41); held out (20 runs): start 0.0527, best 0.813
+  reynolds: {reynolds.migration: goal, reynolds.w_mig: 1.0, reynolds.scale: 3.90897, swarm.max_speed: 3.0,
+             swarm.ideal_sensor_range: 8.0, swarm.max_acceleration: 2.0, reynolds.w_sep: 1.32669,
+             reynolds.w_coh: 0.2}
   vicsek: {}
-  vasarhelyi: {vasarhelyi.propulsion: goal, vasarhelyi.v_flock: 3.0, swarm.max_speed: 3.5}
+  # tune: flocksim tune scenarios/baselines/compare/open_migration.yaml --method vasarhelyi --param
+  #    vasarhelyi.p_rep=0.01:2:log --param vasarhelyi.r0_rep=1:10 --param vasarhelyi.c_frict=0.01:1:log --set
+  #    vasarhelyi.attraction=on --set vasarhelyi.p_rep=0.03 --set vasarhelyi.r0_rep=10 --set
+  #    vasarhelyi.c_frict=0.05 --budget 80 --runs 5 --holdout 20 --seed 1 (scripts/tune_worlds.sh)
+  # tune: default objective: start 0.0855, best 0.847 (trial 74); held out (20 runs): start 0.0838, best 0.847
+  vasarhelyi: {vasarhelyi.propulsion: goal, vasarhelyi.v_flock: 3.0, swarm.max_speed: 3.5,
+               vasarhelyi.attraction: on, vasarhelyi.p_rep: 0.422936, vasarhelyi.r0_rep: 6.27868,
+               vasarhelyi.c_frict: 0.0703646}
