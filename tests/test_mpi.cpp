@@ -181,7 +181,7 @@ TEST(MpiSweep, BadInputIsExitTwoBeforeAnyRankWorks) {
 // `flocksim-mpi tune`: each generation's batches spread over the ranks; the
 // trials are the threaded tune's, and a tune whose rank dies resumes to them.
 std::string tune_args(const fs::path& out, int threads) {
-  return "tune " + test_util::source_path("scenarios/baselines/compare/open_migration.yaml") +
+  return "tune " + test_util::source_path("tests/data/tune/open_migration_untuned.yaml") +
          " --method vasarhelyi --set mission.goal=[60,0,0] --param vasarhelyi.p_rep=0.005:2:log"
          " --param vasarhelyi.r0_rep=0.5:6 --budget 12 --runs 3 --seed 5 --holdout 2 --threads " +
          std::to_string(threads) + " --out " + out.string();

@@ -82,9 +82,10 @@ TEST(TuneParamText, ParsesRangesAndScalesAndRefusesBadOnes) {
 
 // --- end to end ----------------------------------------------------------------
 
-// Vásárhelyi in the open-migration compare world with the goal 60 m away (a
-// run is ~20 s of flight, ~40 ms of CPU): the pile-up at the goal.
-const std::string kWorld = test_util::source_path("scenarios/baselines/compare/open_migration.yaml");
+// Vásárhelyi in the open-migration compare world (its untuned entries, frozen
+// in tests/data/tune/) with the goal 60 m away (a run is ~20 s of flight,
+// ~40 ms of CPU): the pile-up at the goal.
+const std::string kWorld = test_util::source_path("tests/data/tune/open_migration_untuned.yaml");
 const std::string kBase = "tune " + kWorld + " --method vasarhelyi --set mission.goal=[60,0,0] --runs 3 --seed 5";
 
 std::string tune_args(const std::string& extra, const fs::path& out, int threads) {

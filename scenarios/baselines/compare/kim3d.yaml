@@ -30,6 +30,8 @@ mission:
   stall_timeout: 300      # s
 # `flocksim run` of this file runs Kim's method with these parameters; compare
 # replaces the section by each method's defaults plus its compare: entry below.
+# These stay Kim's scenario-1 ranges, not the tuned entry: tests/test_method_b_claims.cpp
+# measures Kim's method on them.
 leader_flocking:
   follower_range: 10
   leader_range: 20

@@ -23,6 +23,8 @@ mission:
   goal: [300, 0, 0]
   goal_tolerance: 3.0     # m
   stall_timeout: 300      # s
+# `flocksim run` of this file: Kim's method at Kim's ranges (tests/test_method_b_claims.cpp
+# measures it on them); compare runs each method at its tuned entry below.
 leader_flocking:
   follower_range: 10
   leader_range: 20
