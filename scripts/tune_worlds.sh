@@ -6,14 +6,16 @@
 # same fixed seeds, then writes each best into the world's `compare:` section
 # (tune's best.yaml entry) with the exact tune command as a comment above it.
 #
-#   scripts/tune_worlds.sh [--only "WORLD:METHOD ..."] [--out DIR] [--no-write] [--list] [--summary]
+#   scripts/tune_worlds.sh [--only "WORLD:METHOD ..."] [--out DIR] [--no-write] [--list] [--summary] [--check]
 #
 # --only: these combos of the table below (default: all); --out: where the
 # tunes' directories go (default runs/tune_worlds; a rerun resumes the tunes
 # found there, docs/tune.md "Resuming"); --no-write: tune, leave the worlds
 # alone; --list: print the combos' tune commands and exit; --summary: print
 # the markdown table of the finished tunes in DIR (the start and the best on
-# the held-out runs, docs/comparison.md "Untuned and tuned") and exit.
+# the held-out runs, docs/comparison.md "Untuned and tuned") and exit;
+# --check: exit 1 unless every combo's entry in its world carries, as its
+# `# tune:` comment, the command this table gives (ctest tune_worlds_entries).
 # The binary: $FLOCKSIM_BIN, else build/release/flocksim; threads: $THREADS (2).
 #
 # The budget, the same for every combo (fairness: every method gets as many
@@ -68,6 +70,7 @@ only=""
 write=1
 list=0
 summary=0
+check=0
 while [[ $# -gt 0 ]]; do
   case $1 in
     --only) only=${2:?--only needs a list}; shift 2 ;;
@@ -75,7 +78,8 @@ while [[ $# -gt 0 ]]; do
     --no-write) write=0; shift ;;
     --list) list=1; shift ;;
     --summary) summary=1; shift ;;
-    *) echo "usage: $0 [--only \"WORLD:METHOD ...\"] [--out DIR] [--no-write] [--list] [--summary]" >&2; exit 2 ;;
+    --check) check=1; shift ;;
+    *) echo "usage: $0 [--only \"WORLD:METHOD ...\"] [--out DIR] [--no-write] [--list] [--summary] [--check]" >&2; exit 2 ;;
   esac
 done
 if [[ $summary == 1 ]]; then
@@ -111,7 +115,7 @@ for _, w, d in rows:
 PY
   exit 0
 fi
-[[ $list == 1 || -x $bin ]] || { echo "$0: no flocksim binary at $bin (build it, or set FLOCKSIM_BIN)" >&2; exit 2; }
+[[ $list == 1 || $check == 1 || -x $bin ]] || { echo "$0: no flocksim binary at $bin (build it, or set FLOCKSIM_BIN)" >&2; exit 2; }
 
 # WORLD METHOD | the tune arguments (--param ranges, then the start and any fixed key as --set).
 # Sa_flocking, vicsek and argos_flocking are planar: they run on the 2D worlds only.
@@ -151,6 +155,34 @@ command_text() {  # WORLD METHOD ARGS
   echo "flocksim tune scenarios/baselines/compare/$1.yaml --method $2 $3 --budget $BUDGET --runs $RUNS --holdout $HOLDOUT --seed $SEED"
 }
 
+if [[ $check == 1 ]]; then
+  bad=0
+  while IFS='|' read -r head args; do
+    read -r w m <<<"$head"
+    want="$(command_text "$w" "$m" "$(echo $args)") (scripts/tune_worlds.sh)"
+    got=$(/usr/bin/python3 - "$root/scenarios/baselines/compare/$w.yaml" "$m" <<'PY'
+import sys
+lines = open(sys.argv[1]).read().split("\n")
+at = next((i for i, l in enumerate(lines) if l.startswith(f"  {sys.argv[2]}:")), None)
+block = []
+i = -1 if at is None else at - 1
+while i >= 0 and lines[i].startswith(("  # tune:", "  #   ")):
+    block.insert(0, lines[i]); i -= 1
+# The first comment of the block is the command (wrapped); the second starts with "default objective".
+text = " ".join(l.split("#", 1)[1].replace("tune:", "", 1).strip() if l.startswith("  # tune:") else l.split("#", 1)[1].strip()
+                for l in block)
+print(text.split(" default objective:")[0].strip())
+PY
+)
+    if [[ $got != "$want" ]]; then
+      echo "$w.yaml: the $m entry's tune comment is not this table's command:" >&2
+      echo "  want: $want" >&2; echo "  got:  $got" >&2
+      bad=1
+    fi
+  done < <(selected)
+  [[ $bad == 0 ]] && echo "tune_worlds: every entry carries its tune command" >&2
+  exit $bad
+fi
 if [[ $list == 1 ]]; then
   selected | while IFS='|' read -r head args; do read -r w m <<<"$head"; command_text "$w" "$m" "$(echo $args)"; done
   exit 0

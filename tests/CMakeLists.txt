@@ -181,6 +181,9 @@ add_test(NAME doc_references
 add_test(NAME doc_references_self_test
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_doc_refs.py --self-test)
 set_tests_properties(doc_references doc_references_self_test PROPERTIES TIMEOUT 60 LABELS docs)
+# Each tuned compare: entry carries the tune command scripts/tune_worlds.sh's table gives (issue 21).
+add_test(NAME tune_worlds_entries COMMAND ${FLOCKSIM_BASH} ${PROJECT_SOURCE_DIR}/scripts/tune_worlds.sh --check)
+set_tests_properties(tune_worlds_entries PROPERTIES TIMEOUT 60 LABELS docs)
 
 # The replay viewer in headless Chromium (tests/browser/run.sh builds the
 # bundle first). Software WebGL shares the two cores: run it alone.
