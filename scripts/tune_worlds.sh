@@ -56,7 +56,9 @@
 #                 (the worlds have no light, so its light term is zero: no
 #                 goal-seeking, and no obstacle avoidance, by the ARGoS example)
 #   leader_flocking follower_range, leader_range, sonar_range (Kim's documented
-#                 ranges, docs/method-b.md §B.2/§B.6)
+#                 ranges, docs/method-b.md §B.2/§B.6); in the 2D worlds at the
+#                 baselines' 0.1 m/s (swarm.max_speed, leader_max_speed; the
+#                 untuned entry ran Kim's 3 m/s among 0.165 m bodies)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 bin=${FLOCKSIM_BIN:-$root/build/release/flocksim}
@@ -138,7 +140,7 @@ $w vicsek | --param vicsek.eta=0:3 --param swarm.comm_range=0.3:3 --set vicsek.e
 $w reynolds | --param reynolds.look_ahead=1:12:log --param reynolds.avoid_margin=0.05:0.5 --param reynolds.scale=0.2:1.2 --param reynolds.w_sep=0.5:5 --set reynolds.look_ahead=2 --set reynolds.avoid_margin=0.2 --set reynolds.scale=0.4 --set reynolds.w_sep=1.5 --set swarm.ideal_sensor_range=2
 $w vasarhelyi | --param vasarhelyi.p_rep=0.01:2:log --param vasarhelyi.r0_rep=0.3:2 --param vasarhelyi.r0_shill=0.05:0.6 --param vasarhelyi.v_shill=0.02:2:log --set vasarhelyi.attraction=on --set vasarhelyi.p_rep=0.03 --set vasarhelyi.r0_rep=1 --set vasarhelyi.r0_shill=0.3 --set vasarhelyi.v_shill=2
 $w argos_flocking | --param argos_flocking.target_distance=0.3:1.5 --param argos_flocking.gain=0.02:0.5:log --set argos_flocking.target_distance=0.75 --set argos_flocking.gain=0.1
-$w leader_flocking | --param leader_flocking.follower_range=1.5:3.5 --param leader_flocking.leader_range=3.6:8 --param leader_flocking.sonar_range=15:30 --set leader_flocking.follower_range=3 --set leader_flocking.leader_range=4 --set leader_flocking.sonar_range=15
+$w leader_flocking | --param leader_flocking.follower_range=1.5:3.5 --param leader_flocking.leader_range=3.6:8 --param leader_flocking.sonar_range=10:20 --set swarm.max_speed=0.1 --set swarm.leader_max_speed=0.1 --set leader_flocking.follower_range=3 --set leader_flocking.leader_range=4 --set leader_flocking.sonar_range=10
 EOF
   done
 }

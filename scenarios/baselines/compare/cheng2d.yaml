@@ -54,13 +54,14 @@ compare:
   # Its separation (docs/method-b.md §11) keeps 0.6 m between centres: two bodies and a margin.
   # tune: flocksim tune scenarios/baselines/compare/cheng2d.yaml --method leader_flocking --param
   #    leader_flocking.follower_range=1.5:3.5 --param leader_flocking.leader_range=3.6:8 --param
-  #    leader_flocking.sonar_range=15:30 --set leader_flocking.follower_range=3 --set
-  #    leader_flocking.leader_range=4 --set leader_flocking.sonar_range=15 --budget 80 --runs 5 --holdout 20
-  #    --seed 1 (scripts/tune_worlds.sh)
-  # tune: default objective: start 0.00012, best 0.000453 (trial 47); held out (20 runs): start 0.000261, best
-  #    0.000646
-  leader_flocking: {leader_flocking.follower_range: 1.75633, leader_flocking.leader_range: 5.78657,
-                    leader_flocking.sonar_range: 15.2791, leader_flocking.separation: {distance: 0.6}}
+  #    leader_flocking.sonar_range=10:20 --set swarm.max_speed=0.1 --set swarm.leader_max_speed=0.1 --set
+  #    leader_flocking.follower_range=3 --set leader_flocking.leader_range=4 --set
+  #    leader_flocking.sonar_range=10 --budget 80 --runs 5 --holdout 20 --seed 1 (scripts/tune_worlds.sh)
+  # tune: default objective: start 0.000559, best 0.000671 (trial 66); held out (20 runs): start 0.000508, best
+  #    0.00061
+  leader_flocking: {leader_flocking.follower_range: 2.36873, leader_flocking.leader_range: 3.76891,
+                    leader_flocking.sonar_range: 12.8329, leader_flocking.separation: {distance: 0.6},
+                    swarm.max_speed: 0.1, swarm.leader_max_speed: 0.1}
   # The baselines at the AmigoBots' scale (docs/comparison.md): spacing 1 m,
   # 0.1 m/s (twice Cheng & Wang's v_max), distances scaled by 1/7 (Olfati-Saber)
   # or 1/25 (Vásárhelyi's repulsion and friction ranges).

@@ -75,13 +75,14 @@ compare:
   # Its separation (docs/method-b.md §11) keeps 0.6 m between centres: two bodies and a margin.
   # tune: flocksim tune scenarios/baselines/compare/dense2d.yaml --method leader_flocking --param
   #    leader_flocking.follower_range=1.5:3.5 --param leader_flocking.leader_range=3.6:8 --param
-  #    leader_flocking.sonar_range=15:30 --set leader_flocking.follower_range=3 --set
-  #    leader_flocking.leader_range=4 --set leader_flocking.sonar_range=15 --budget 80 --runs 5 --holdout 20
-  #    --seed 1 (scripts/tune_worlds.sh)
-  # tune: default objective: start 0.000132, best 0.000509 (trial 78); held out (20 runs): start 0.000242, best
-  #    0.000439
-  leader_flocking: {leader_flocking.follower_range: 2.2044, leader_flocking.leader_range: 3.94781,
-                    leader_flocking.sonar_range: 16.1776, leader_flocking.separation: {distance: 0.6}}
+  #    leader_flocking.sonar_range=10:20 --set swarm.max_speed=0.1 --set swarm.leader_max_speed=0.1 --set
+  #    leader_flocking.follower_range=3 --set leader_flocking.leader_range=4 --set
+  #    leader_flocking.sonar_range=10 --budget 80 --runs 5 --holdout 20 --seed 1 (scripts/tune_worlds.sh)
+  # tune: default objective: start 0.000522, best 0.000712 (trial 12); held out (20 runs): start 0.000574, best
+  #    0.000766
+  leader_flocking: {leader_flocking.follower_range: 2.3542, leader_flocking.leader_range: 3.78346,
+                    leader_flocking.sonar_range: 10, leader_flocking.separation: {distance: 0.6},
+                    swarm.max_speed: 0.1, swarm.leader_max_speed: 0.1}
   # The baselines at the AmigoBots' scale (docs/comparison.md): spacing 1 m,
   # 0.1 m/s (twice Cheng & Wang's v_max), distances scaled by 1/7 (Olfati-Saber)
   # or 1/25 (Vásárhelyi's repulsion and friction ranges).
