@@ -75,6 +75,12 @@ SOFT = ("Not a limit of its model but no guarantee either: its separation is a s
         "now and then goes unstopped; the tuning's 5-run trials cannot see a rate this low.")
 for m in ("olfati_saber", "reynolds", "vasarhelyi"):
     WHY[m] = SOFT
+WHY["leader_flocking"] = (
+    "Obstacle contacts: Kim's followers have no obstacle sensing, by the paper (only the leader has a sonar, "
+    "docs/method-b.md §B.2), so a follower cutting toward its target can drive into an obstacle the leader went "
+    "around, and that ends the run. Robot–robot contacts: the paper's agents are points; the separation that "
+    "flocksim mode adds (docs/method-b.md §11) keeps d_s only from the robots a follower senses, and its "
+    "tuned ranges are the best of the budget, not a guarantee.")
 
 
 def num(v):
