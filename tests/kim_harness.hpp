@@ -56,6 +56,7 @@ class KimHarness {
   int size() const { return static_cast<int>(positions_.size()); }
   int leader_id() const { return size() - 1; }
   int step() const { return step_; }
+  double dt() const { return dt_; }
   KimLeader& leader() { return *leader_; }
   KimFollower& follower(int i) { return *followers_.at(static_cast<std::size_t>(i)); }
   std::vector<Vec3>& positions() { return positions_; }

@@ -377,8 +377,10 @@ TEST(NoOverlapDeployment, EveryDrawnRegionPlacesBodiesApart) {
       {"argos_flocking", "", "square_side: 3.1622776601683795, square_center: [1.58, 1.58]", 100, 0.085, ""},
       // The periodic box (Vicsek), 200 discs of 0.2 m in 10 × 10 m: bodies across the seam count.
       {"vicsek", "periodic: [10, 10]", "region: periodic_box", 200, 0.2, ""},
-      // The follower cube about the leader (Method B), redrawn until connected as before.
-      {"leader_flocking", "", "follower_half_width: 3", 30, 0.5, "mission: {goal: [100, 0, 0]}\n"},
+      // The follower cube about the leader (Method B), redrawn until connected as before. Kim's
+      // point agents (separation off): with the separation on, the option is implied (below).
+      {"leader_flocking", "", "follower_half_width: 3", 30, 0.5,
+       "mission: {goal: [100, 0, 0]}\nleader_flocking: {separation: {enabled: \"off\"}}\n"},
   };
   for (const Case& c : cases) {
     const std::string yaml = drawn(c.controller, c.world, c.deployment, c.count, c.radius, c.extra);
@@ -394,6 +396,23 @@ TEST(NoOverlapDeployment, EveryDrawnRegionPlacesBodiesApart) {
     EXPECT_EQ(a, draw_deployment(on.model, 3)) << "deterministic from the seed";
     EXPECT_NE(a, draw_deployment(on.model, 4));
   }
+}
+
+// Method B's separation (flocksim mode, docs/method-b.md §11) draws its cube
+// with no_overlap and a gap of 2σ of the process noise; paper mode's draws stay Kim's.
+TEST(NoOverlapDeployment, MethodBSeparationImpliesItWithANoiseGap) {
+  const std::string base = drawn("leader_flocking", "", "follower_half_width: 3", 30, 0.5, "mission: {goal: [100, 0, 0]}\n");
+  const Scenario on = load_scenario_text(base);
+  ASSERT_TRUE(on.model.deployment.no_overlap);
+  EXPECT_EQ(on.model.deployment.no_overlap_gap, 2.0 * on.model.process_noise_sigma);
+  for (std::uint64_t seed = 1; seed <= 5; ++seed)
+    EXPECT_GE(closest_pair(draw_deployment(on.model, seed), on.model.world), 1.0 + 2.0 * on.model.process_noise_sigma)
+        << "seed " << seed;
+  const Scenario paper = load_scenario_text(base + "leader_flocking: {mode: paper}\n");
+  const Scenario points = load_scenario_text(base + "leader_flocking: {separation: {enabled: \"off\"}}\n");
+  EXPECT_FALSE(paper.model.deployment.no_overlap);
+  EXPECT_EQ(draw_deployment(paper.model, 3), draw_deployment(points.model, 3));
+  EXPECT_LT(closest_pair(draw_deployment(paper.model, 3), paper.model.world), 1.0) << "Kim's cube lets points overlap";
 }
 
 TEST(NoOverlapDeployment, TooSmallARegionIsAClearError) {

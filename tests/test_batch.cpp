@@ -110,8 +110,9 @@ TEST(Outcomes, SuccessRulesAreTheRegistrysAndUnchangedForShippedRuns) {
   ASSERT_TRUE(find_method("sa_flocking")->robot_contact_fails);
   ASSERT_FALSE(find_method("leader_flocking")->robot_contact_fails);
   for (const auto& c : method_registry()) EXPECT_FALSE(c.success_rule.empty()) << c.name;
-  // A shipped Method B run has robot–robot contacts and still succeeds.
-  const Scenario b = load_scenario_file(kScenario2Path);
+  // A shipped Method B run with robot–robot contacts still succeeds: Kim's
+  // point agents (paper mode; flocksim mode keeps the bodies apart, docs/method-b.md §11).
+  const Scenario b = load_scenario_file(kScenario2Path, {{"leader_flocking.mode", "paper"}});
   const RunSummary rb = run_once(b, b.seed);
   EXPECT_TRUE(rb.success);
   EXPECT_EQ(rb.end_reason, "goal");

@@ -645,10 +645,20 @@ struct GatheringOutcome {
 // non-leaf follower moves before all its descendants have met it; then checks
 // eq. (2) on the snapshot the leader ended it on, and that everyone is back to
 // velocity matching a round later.
+//
+// With separation (flocksim mode, docs/method-b.md §11) a waiting follower may
+// still make room: its command is then only the separation correction, which
+// acts on a robot closer than d_s + max_change·dt and moves away from it. It
+// never travels: the descendants heading for it track its sensed position, so
+// Algorithm 2's meetings still happen. The harness senses no velocities, so
+// "closer" is the snapshot's distance, and a command with no such robot near,
+// or one that approaches every robot near, is a move Algorithm 2 forbids.
 GatheringOutcome run_gathering(KimHarness& h, const LeaderFlockingParams& p, int max_rounds,
                                bool lossless = true) {
   GatheringOutcome out;
   const int leader = h.leader_id();
+  const double reach = (p.separation_distance > 0.0 ? p.separation_distance : 0.5 * p.follower_range) +
+                       p.separation_max_change * h.dt();
   bool was_gathering = false;
   for (int k = 0; k < max_rounds; ++k) {
     const std::vector<Vec3> snapshot = h.positions();
@@ -660,8 +670,19 @@ GatheringOutcome run_gathering(KimHarness& h, const LeaderFlockingParams& p, int
       const std::vector<int> desc = f.descendants();
       const bool all_met = std::includes(f.met().begin(), f.met().end(), desc.begin(), desc.end());
       if (!all_met) {
-        EXPECT_EQ(h.commands()[static_cast<std::size_t>(i)], Vec3::Zero())
-            << "round " << k << ": follower " << i << " moves before all its descendants met it";
+        const Vec3& command = h.commands()[static_cast<std::size_t>(i)];
+        if (!p.separation) {
+          EXPECT_EQ(command, Vec3::Zero())
+              << "round " << k << ": follower " << i << " moves before all its descendants met it";
+          continue;
+        }
+        bool making_room = command == Vec3::Zero();
+        for (int j = 0; j < h.size() && !making_room; ++j) {
+          const Vec3 rel = snapshot[static_cast<std::size_t>(j)] - snapshot[static_cast<std::size_t>(i)];
+          making_room = j != i && rel.norm() < reach && command.dot(rel) < 0.0;
+        }
+        EXPECT_TRUE(making_room) << "round " << k << ": follower " << i
+                                 << " moves before all its descendants met it, and not to make room: " << command.transpose();
       }
     }
     if (h.leader().gathering()) was_gathering = true;
@@ -694,6 +715,18 @@ TEST(Gathering, ChainGathersWithoutMovingNonLeavesEarly) {
   const GatheringOutcome g = run_gathering(h, p, 300);
   EXPECT_TRUE(g.ended);
   EXPECT_EQ(g.end_epoch, 1) << "no rebuild in a static, noise-free world";
+}
+
+// Kim's points (separation off, as in paper mode): a waiting follower does not move at all.
+TEST(Gathering, ChainGathersWithoutMovingNonLeavesEarlyAsPointAgents) {
+  LeaderFlockingParams p = paper_params();
+  p.separation = false;
+  p.leader_lockstep = false;
+  KimHarness h(p, chain_deployment(), Vec3(300, 0, 0));
+  h.integrate = true;
+  const GatheringOutcome g = run_gathering(h, p, 300);
+  EXPECT_TRUE(g.ended);
+  EXPECT_EQ(g.end_epoch, 1);
 }
 
 TEST(Gathering, ChainGathersUnderSmallNoise) {

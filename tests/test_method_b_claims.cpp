@@ -32,9 +32,9 @@ Outcome fly(const std::string& scenario, int runs, bool separation) {
 class MethodBSeparationClaims : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(MethodBSeparationClaims, NoRobotTouchesAnotherAndEveryRunReachesTheGoal) {
-  const Outcome on = fly(GetParam(), 8, true);
-  ASSERT_EQ(on.runs, 8);
-  EXPECT_EQ(on.successes, 8);
+  const Outcome on = fly(GetParam(), 25, true);
+  ASSERT_EQ(on.runs, 25);
+  EXPECT_EQ(on.successes, 25);
   EXPECT_EQ(on.collision_runs, 0);
   EXPECT_EQ(on.contacts, 0) << "robot-robot contact onsets";
   EXPECT_EQ(on.contact_runs, 0);
@@ -53,8 +53,8 @@ INSTANTIATE_TEST_SUITE_P(Shipped, MethodBSeparationClaims,
 // The same seeds without the separation (flocksim mode before issue 21): the
 // followers pass through each other's bodies, so the test above can fail.
 TEST(MethodBSeparationClaims, WithoutItTheFollowersTouch) {
-  const Outcome off = fly("kim2023/scenario1", 8, false);
-  EXPECT_EQ(off.successes, 8);
+  const Outcome off = fly("kim2023/scenario1", 25, false);
+  EXPECT_EQ(off.successes, 25);
   EXPECT_GT(off.contact_runs, 0);
 }
 

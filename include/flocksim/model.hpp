@@ -149,8 +149,12 @@ struct Deployment {
   std::vector<Vec3> positions;        ///< explicit positions for every robot (overrides drawing) if non-empty
   /// Drawn positions (square_side, the follower cube, the periodic box) are redrawn robot
   /// by robot while they overlap an earlier robot's body (swarm.deployment.no_overlap; ARGoS's
-  /// distribute placement), up to max_redraws draws per robot
+  /// distribute placement), up to max_redraws draws per robot. Also set by a method whose
+  /// robots keep their bodies apart (Method B's separation, docs/method-b.md §11)
   bool no_overlap = false;
+  /// With no_overlap, drawn centres are also kept this much farther apart than r_i + r_j, m, >= 0.
+  /// Not a scenario key: Method B's separation sets it to 2σ of the process noise (docs/method-b.md §11)
+  double no_overlap_gap = 0.0;
   /// Explicit positions each moved by uniform [−j, j) per axis, drawn per run from its own
   /// stream (so every method of a comparison starts alike for a seed), m, >= 0; 0 = as written
   Vec3 position_jitter{0, 0, 0};
@@ -168,10 +172,6 @@ struct Deployment {
   std::vector<Vec3> velocities;
   DeploymentRegion region = DeploymentRegion::AroundLeader;  ///< how drawn positions are drawn
   bool random_headings = false;       ///< headings uniform in [−π, π), drawn per run (draw_headings); overrides `headings`
-  /// The follower cube is also redrawn while two bodies overlap. Not a scenario key: a
-  /// method whose robots keep their bodies apart sets it (Method B's separation,
-  /// docs/method-b.md §11); point agents may start inside each other (Kim's cube).
-  bool bodies_apart = false;
 };
 
 /// Mission given to the robot(s) that know it (the leader in Method B).

@@ -170,7 +170,8 @@ ordered_json deployment_json(const Deployment& d) {
                     {"region", d.region == DeploymentRegion::PeriodicBox ? "periodic_box" : "around_leader"},
                     {"random_headings", d.random_headings}};
   // Written only when set: model.json of runs without it is unchanged.
-  if (d.bodies_apart) j["bodies_apart"] = true;
+  if (d.no_overlap) j["no_overlap"] = true;
+  if (d.no_overlap_gap > 0.0) j["no_overlap_gap"] = num(d.no_overlap_gap);
   if (!d.velocities.empty()) j["velocities"] = vecs(d.velocities);
   if (d.initial_velocity)
     j["initial_velocity"] = {{"min", vec(d.initial_velocity->min)}, {"max", vec(d.initial_velocity->max)}};

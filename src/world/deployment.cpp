@@ -34,7 +34,8 @@ class PlacedBodies {
   explicit PlacedBodies(const Model& model) : model_(model) {
     double r = 0.0;
     for (const RobotSpec& spec : model.robots) r = std::max(r, spec.body_radius);
-    cell_ = r > 0.0 ? 2.0 * r : 1.0;
+    gap_ = model.deployment.no_overlap_gap;
+    cell_ = r > 0.0 || gap_ > 0.0 ? 2.0 * r + gap_ : 1.0;
     if (const PeriodicBox* box = model.world.periodic())
       for (int k = 0; k < 3; ++k)
         if (box->periodic(k)) wrap_[k] = std::max<long long>(1, static_cast<long long>(std::floor(box->size[k] / cell_)));
@@ -43,7 +44,7 @@ class PlacedBodies {
     cells_.clear();
     placed_.clear();
   }
-  /// True if robot i at p overlaps a placed body (centre distance < r_i + r_j).
+  /// True if robot i at p overlaps a placed body (centre distance < r_i + r_j + no_overlap_gap).
   bool overlaps(std::size_t i, const Vec3& p) const {
     const double ri = model_.robots[i].body_radius;
     const auto c = cell_of(p);
@@ -58,7 +59,7 @@ class PlacedBodies {
           const auto it = cells_.find(key);
           if (it == cells_.end()) continue;
           for (std::size_t j : it->second)
-            if (model_.world.offset(p, placed_[j].first).norm() < ri + model_.robots[placed_[j].second].body_radius)
+            if (model_.world.offset(p, placed_[j].first).norm() < ri + model_.robots[placed_[j].second].body_radius + gap_)
               return true;
         }
     return false;
@@ -85,6 +86,7 @@ class PlacedBodies {
   }
   const Model& model_;
   double cell_ = 1.0;
+  double gap_ = 0.0;  // m, Deployment::no_overlap_gap
   std::array<long long, 3> wrap_{0, 0, 0};
   std::unordered_map<std::uint64_t, std::vector<std::size_t>> cells_;
   std::vector<std::pair<Vec3, std::size_t>> placed_;
@@ -272,10 +274,6 @@ std::vector<Vec3> draw_deployment(const Model& model, std::uint64_t seed) {
     bool clear = true;
     for (std::size_t i = 0; i < n && clear; ++i)
       clear = model.world.clearance(positions[i]) > model.robots[i].body_radius;
-    for (std::size_t i = 0; i < n && clear && deployment.bodies_apart; ++i)
-      for (std::size_t m = 0; m < i && clear; ++m)
-        clear = model.world.offset(positions[i], positions[m]).norm() >
-                model.robots[i].body_radius + model.robots[m].body_radius;
     if (!clear) {
       ++collided;
       continue;
@@ -288,7 +286,7 @@ std::vector<Vec3> draw_deployment(const Model& model, std::uint64_t seed) {
   }
   deployment_error("swarm.deployment",
                    fmt::format("no connected, collision-free deployment found in {} draws (follower_half_width {} m, "
-                               "link range {} m): {} touched an obstacle or another body, {} were not connected",
+                               "link range {} m): {} touched an obstacle, {} were not connected",
                                deployment.max_redraws, half_width, link_range, collided, disconnected));
 }
 

@@ -422,8 +422,9 @@ KimFollower::KimFollower(const LeaderFlockingParams& params, const RobotSpec& se
       self_(self),
       leader_id_(leader_id),
       dt_(dt),
+      separation_distance_(params.separation_distance > 0.0 ? params.separation_distance : 0.5 * params.follower_range),
       meeting_distance_((params.meeting_distance > 0.0 ? params.meeting_distance : self.max_speed * dt) +
-                        (params.separation ? params.separation_distance : 0.0)) {}
+                        (params.separation ? separation_distance_ : 0.0)) {}
 
 std::vector<int> KimFollower::children() const { return {children_.begin(), children_.end()}; }
 
@@ -564,13 +565,17 @@ void KimFollower::update_tree_knowledge(const Observation& obs) {
     if (n.distance <= meeting_distance_ && descendants_.count(n.id)) met_.insert(n.id);
 }
 
-Vec3 KimFollower::approach(const Vec3& relative) const {
+Vec3 KimFollower::approach(const Vec3& relative, bool sensed) const {
   // docs/method-b.md §B.5: c = rel/‖rel‖, s = min(S_i, ‖rel‖/dt) — arrive exactly when close.
   const double dist = relative.norm();
   if (!(dist > 1e-12)) return Vec3::Zero();
-  // With bodies kept apart the robot stops d_s short of the one it goes to
-  // (the meeting radius grows by d_s to match).
-  const double travel = p_.separation ? std::max(0.0, dist - p_.separation_distance) : dist;
+  // With bodies kept apart the robot stops d_s short of a sensed robot it
+  // goes to (the meeting radius grows by d_s to match). An unsensed aim (a
+  // dead-reckoned or relayed position) is approached fully: the robot there
+  // is sensed from F_R > d_s on, well before the bodies meet, while stopping
+  // short of a wrong estimate could leave the robot standing out of range
+  // for good (measured: a stalled run of scenario 4).
+  const double travel = p_.separation && sensed ? std::max(0.0, dist - separation_distance_) : dist;
   return std::min(self_.max_speed, travel / dt_) * (relative / dist);
 }
 
@@ -587,7 +592,11 @@ Vec3 KimFollower::separate(const Observation& obs, const Vec3& task, const Vec3&
   // for the leader, which does not avoid, and while gathering, where the
   // other's motion is only estimated (a robot that has just set off looks
   // still). One Jacobi pass over the neighbours.
-  const double ds = p_.separation_distance;
+  // While gathering, robots move on their own and a neighbour's velocity
+  // may change by up to max_change·dt unforeseen within the step (as may
+  // ours): the projection keeps that much more than d_s (measured: the last
+  // contacts were two travellers converging on the same parent).
+  const double ds = separation_distance_ + (mode_ == FollowerMode::Flocking ? 0.0 : p_.separation_max_change * dt_);
   const bool lockstep = mode_ == FollowerMode::Flocking;
   Vec3 correction = Vec3::Zero();
   for (const NeighbourReading& n : obs.neighbours) {
@@ -620,13 +629,14 @@ Vec3 KimFollower::travel_velocity(const Observation& obs, bool& link_lost) {
   }
   Vec3 velocity = Vec3::Zero();
   bool aimed = false;
+  bool sensed = false;  // aim_ is a sensed robot's position (not relayed or dead-reckoned)
   // Walk along the path while the current hop is already met; bounded by the
   // path length (the number of robots we have heard from).
   for (std::size_t guard = 0; target_ >= 0 && guard <= announces_.size() + 1; ++guard) {
     const NeighbourReading* t = find_neighbour(obs.neighbours, target_);
     if (t && target_ == leader_id_) {
       aim_ = t->relative_position;
-      aimed = true;
+      aimed = sensed = true;
       aim_valid_ = true;
       if (t->distance <= meeting_distance_) {
         mode_ = FollowerMode::Holding;  // reached p_end = u_N: hold there
@@ -649,7 +659,7 @@ Vec3 KimFollower::travel_velocity(const Observation& obs, bool& link_lost) {
       }
       // Not met yet, or the next hop is not known yet: keep closing in.
       aim_ = t->relative_position;
-      aimed = true;
+      aimed = sensed = true;
       break;
     }
     // p_{j+1} not sensed: aim at it through the robot just met, which senses
@@ -679,7 +689,7 @@ Vec3 KimFollower::travel_velocity(const Observation& obs, bool& link_lost) {
     link_lost = true;
     if (!aim_valid_ || !p_.dead_reckoning) return Vec3::Zero();  // paper: the robot stops
   }
-  velocity = approach(aim_);
+  velocity = approach(aim_, sensed);
   aim_ -= dt_ * velocity;
   return velocity;
 }
@@ -751,7 +761,7 @@ Vec3 KimFollower::gathering_velocity(const Observation& obs, Decision& out) {
     // position.
     mode_ = FollowerMode::Building;
     lost_steps_ = 0;
-    if (p_.dead_reckoning && leader_estimate_valid_ && detached(obs)) return approach(leader_estimate_);
+    if (p_.dead_reckoning && leader_estimate_valid_ && detached(obs)) return approach(leader_estimate_, false);
     return Vec3::Zero();
   }
   out.outbox.push_back(broadcast(TreeReadyMsg{epoch_}));  // keep the flood alive under loss
@@ -771,7 +781,8 @@ Vec3 KimFollower::gathering_velocity(const Observation& obs, Decision& out) {
   link_lost = link_lost || parent_silent(obs);
   // Cut off from the tree altogether (no parent, e.g. a late joiner): head for
   // the leader's estimated position rather than drift.
-  if (p_.dead_reckoning && link_lost && leader_estimate_valid_ && detached(obs)) velocity = approach(leader_estimate_);
+  if (p_.dead_reckoning && link_lost && leader_estimate_valid_ && detached(obs))
+    velocity = approach(leader_estimate_, false);
 
   if (!link_lost) {
     lost_steps_ = 0;
@@ -889,10 +900,16 @@ Decision KimFollower::decide(const Observation& obs) {
     // slower gathering and more failures, docs/method-b.md §11.)
     const double max_change = p_.separation_max_change * dt_;
     const Vec3 own = v - shared, last_own = last_velocity_ - last_shared_;
-    const Vec3 change = own - last_own;
     // Braking stays free: a robot that must stop short of another cannot wait.
-    if (max_change > 0.0 && change.norm() > max_change && own.norm() > last_own.norm())
-      v -= change * (1.0 - max_change / change.norm());
+    // Braking is slowing down along the old direction, a point of the segment
+    // [0, last_own]; whatever lies beyond the closest such point (speeding
+    // up, and turning: a turn is not braking even when it loses speed) is the
+    // change the neighbours could not foresee, and is limited.
+    const double last_sq = last_own.squaredNorm();
+    const Vec3 brake = last_sq > 1e-12 ? Vec3(std::clamp(own.dot(last_own) / last_sq, 0.0, 1.0) * last_own)
+                                       : Vec3(Vec3::Zero());
+    const Vec3 change = own - brake;
+    if (max_change > 0.0 && change.norm() > max_change) v -= change * (1.0 - max_change / change.norm());
     const double speed = v.norm();
     if (speed > self_.max_speed) v *= self_.max_speed / speed;
     out.command.velocity = v;

@@ -151,6 +151,7 @@ class KimFollower final : public Controller {
   RobotSpec self_;
   int leader_id_;
   double dt_;
+  double separation_distance_;  // d_s resolved (0 = F_R/2), m
   double meeting_distance_;
   FollowerMode mode_ = FollowerMode::Flocking;
   int epoch_ = 0;
@@ -195,7 +196,8 @@ class KimFollower final : public Controller {
   bool detached(const Observation& obs) const;
   Vec3 gathering_velocity(const Observation& obs, Decision& out);
   Vec3 travel_velocity(const Observation& obs, bool& link_lost);
-  Vec3 approach(const Vec3& relative) const;
+  /// Toward `relative` (m) at up to S_i, m/s; with separation, stopping d_s short of it if it is a sensed robot.
+  Vec3 approach(const Vec3& relative, bool sensed) const;
   bool parent_silent(const Observation& obs) const;
   Vec3 cohesion_velocity(const Observation& obs) const;
   /// separation: `task` moved so that no sensed robot is predicted within d_s after the step, m/s;

@@ -42,8 +42,17 @@ void resolve(Model& model, const std::vector<std::string>& keys) {
   const double leader_speed = leader >= 0 ? model.robots[static_cast<std::size_t>(leader)].max_speed : follower_speed;
   if (!written(keys, "meeting_distance")) p.meeting_distance = follower_speed * model.dt;
   if (!written(keys, "circling_speed")) p.circling_speed = leader_speed;
-  // Bodies that keep apart cannot start inside each other (docs/method-b.md §11).
-  model.deployment.bodies_apart = p.separation;
+  // d_s follows F_R when unwritten, so a file that only shrinks F_R is not
+  // told about a key it never wrote (docs/method-b.md §11).
+  if (!(p.separation_distance > 0.0)) p.separation_distance = 0.5 * p.follower_range;
+  // Bodies that keep apart cannot start inside each other: the cube is then
+  // drawn robot by robot clear of the bodies placed, with a gap of 2σ, which
+  // the process noise alone rarely closes within the first step, before the
+  // separation has moved anyone (docs/method-b.md §11). Written positions stay as written.
+  if (p.separation && model.deployment.positions.empty()) {
+    model.deployment.no_overlap = true;
+    model.deployment.no_overlap_gap = 2.0 * model.process_noise_sigma;
+  }
   for (RobotSpec& r : model.robots) {
     r.sensing_range = r.comm_range = r.leader ? p.leader_range : p.follower_range;
     r.sonar_range = r.leader ? p.sonar_range : 0.0;

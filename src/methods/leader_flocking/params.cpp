@@ -39,9 +39,9 @@ void LeaderFlockingParams::visit(ParamVisitor& v) {
   v.section({.key = "separation", .unit = "", .doc = "collision avoidance between the robots' bodies (docs/method-b.md §11); flocksim: on, paper: off"},
             separation_section, [this](ParamVisitor& s) {
               visit_on_off(s, {.key = "enabled", .unit = "", .doc = "followers stop d_s short of the robot they approach and project their command so no sensed robot comes closer than d_s"}, separation);
-              s.number(positive({.key = "distance", .unit = "m", .doc = "d_s: centre distance kept from every sensed robot; the meeting radius of Algorithm 2 grows by it"}), separation_distance);
+              s.number(non_negative({.key = "distance", .unit = "m", .doc = "d_s: centre distance kept from every sensed robot; the meeting radius of Algorithm 2 grows by it; 0 = follower_range/2", .note = " (default: follower_range/2)"}), separation_distance);
               s.number(non_negative({.key = "leader_radius", .unit = "m", .doc = "a flocking follower farther than this from the sensed leader adds (d − radius)/(2·dt) toward it, against separation's outward push; 0 = never"}), separation_leader_radius);
-              s.number(non_negative({.key = "max_change", .unit = "m/s", .doc = "a follower's own velocity (its command minus the shared leader command) speeds up by at most this per step, so the neighbours' predictions hold (braking is free); 0 = unlimited"}), separation_max_change);
+              s.number(non_negative({.key = "max_change", .unit = "m/s", .doc = "a follower's own velocity (its command minus the shared leader command) changes by at most this per step beyond braking (slowing down along its direction is free), so the neighbours' predictions hold; while gathering, the separation keeps d_s + this·dt; 0 = unlimited"}), separation_max_change);
               visit_on_off(s, {.key = "leader_lockstep", .unit = "", .doc = "the leader moves with the command it broadcast the step before, in step with the followers (no eq. (26) lag)"}, leader_lockstep);
             });
 }
