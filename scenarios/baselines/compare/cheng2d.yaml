@@ -57,10 +57,10 @@ compare:
   #    leader_flocking.sonar_range=10:20 --set swarm.max_speed=0.1 --set swarm.leader_max_speed=0.1 --set
   #    leader_flocking.follower_range=3 --set leader_flocking.leader_range=4 --set
   #    leader_flocking.sonar_range=10 --budget 80 --runs 5 --holdout 20 --seed 1 (scripts/tune_worlds.sh)
-  # tune: default objective: start 0.000559, best 0.000671 (trial 66); held out (20 runs): start 0.000508, best
-  #    0.00061
-  leader_flocking: {leader_flocking.follower_range: 2.36873, leader_flocking.leader_range: 3.76891,
-                    leader_flocking.sonar_range: 12.8329, leader_flocking.separation: {distance: 0.6},
+  # tune: default objective: start 0.00038, best 0.000636 (trial 71); held out (20 runs): start 0.000581, best
+  #    0.000645
+  leader_flocking: {leader_flocking.follower_range: 2.18285, leader_flocking.leader_range: 5.16973,
+                    leader_flocking.sonar_range: 16.2953, leader_flocking.separation: {distance: 0.6},
                     swarm.max_speed: 0.1, swarm.leader_max_speed: 0.1}
   # The baselines at the AmigoBots' scale (docs/comparison.md): spacing 1 m,
   # 0.1 m/s (twice Cheng & Wang's v_max), distances scaled by 1/7 (Olfati-Saber)

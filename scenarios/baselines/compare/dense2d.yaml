@@ -78,10 +78,10 @@ compare:
   #    leader_flocking.sonar_range=10:20 --set swarm.max_speed=0.1 --set swarm.leader_max_speed=0.1 --set
   #    leader_flocking.follower_range=3 --set leader_flocking.leader_range=4 --set
   #    leader_flocking.sonar_range=10 --budget 80 --runs 5 --holdout 20 --seed 1 (scripts/tune_worlds.sh)
-  # tune: default objective: start 0.000522, best 0.000712 (trial 12); held out (20 runs): start 0.000574, best
-  #    0.000766
-  leader_flocking: {leader_flocking.follower_range: 2.3542, leader_flocking.leader_range: 3.78346,
-                    leader_flocking.sonar_range: 10, leader_flocking.separation: {distance: 0.6},
+  # tune: default objective: start 0.00036, best 0.000568 (trial 47); held out (20 runs): start 0.000549, best
+  #    0.000703
+  leader_flocking: {leader_flocking.follower_range: 2.1008, leader_flocking.leader_range: 4.02496,
+                    leader_flocking.sonar_range: 19.4395, leader_flocking.separation: {distance: 0.6},
                     swarm.max_speed: 0.1, swarm.leader_max_speed: 0.1}
   # The baselines at the AmigoBots' scale (docs/comparison.md): spacing 1 m,
   # 0.1 m/s (twice Cheng & Wang's v_max), distances scaled by 1/7 (Olfati-Saber)

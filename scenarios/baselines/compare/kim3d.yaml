@@ -42,9 +42,9 @@ compare:
   #    leader_flocking.sonar_range=40:80 --set leader_flocking.follower_range=10 --set
   #    leader_flocking.leader_range=20 --set leader_flocking.sonar_range=40 --budget 80 --runs 5 --holdout 20
   #    --seed 1 (scripts/tune_worlds.sh)
-  # tune: default objective: start 0.358, best 0.712 (trial 26); held out (20 runs): start 0.54, best 0.717
-  leader_flocking: {leader_flocking.follower_range: 14.402, leader_flocking.leader_range: 30,
-                    leader_flocking.sonar_range: 44.366}
+  # tune: default objective: start 0.44, best 0.55 (trial 70); held out (20 runs): start 0.53, best 0.517
+  leader_flocking: {leader_flocking.follower_range: 10.7151, leader_flocking.leader_range: 17.5367,
+                    leader_flocking.sonar_range: 44.25}
   # The baselines (docs/comparison.md): the world's speed (3 m/s) and an
   # acceleration limit; each navigates to the goal its own way.
   # tune: flocksim tune scenarios/baselines/compare/kim3d.yaml --method olfati_saber --param
