@@ -2,7 +2,7 @@
 # Regenerates the generated part of docs/comparison.md (between its
 # "<!-- BEGIN generated -->" and "<!-- END generated -->" markers) and
 # docs/figures/comparison/<world>.png: `flocksim compare` of every registered
-# method (from `flocksim list`) on the three shared worlds of
+# method (from `flocksim list`) on the four shared worlds of
 # scenarios/baselines/compare/. Builds nothing.
 #
 #   scripts/comparison.sh [--runs N] [--quick] [--worlds "W ..."]
@@ -17,7 +17,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 bin=${FLOCKSIM_BIN:-$root/build/release/flocksim}
 runs=""
 quick=0
-worlds="kim3d cheng2d open_migration"
+worlds="kim3d cheng2d open_migration dense2d"
 while [[ $# -gt 0 ]]; do
   case $1 in
     --runs) runs=${2:?--runs needs a number}; shift 2 ;;
@@ -51,6 +51,7 @@ FIXED = {"method", "reason", "runs", "successes", "success_rate", "success_ci95_
          "time_to_goal_mean_s", "time_to_goal_sd_s", "time_to_goal_runs", "min_interrobot_min_m",
          "min_interrobot_mean_m", "min_interrobot_sd_m", "robot_contacts_mean", "robot_contacts_sd",
          "runs_with_robot_contact", "obstacle_contacts_mean", "obstacle_contacts_sd", "runs_with_collision", "runs_diverged",
+         "successes_no_contact", "failure_reasons",
          "min_clearance_min_m", "min_clearance_mean_m", "min_clearance_sd_m", "wall_per_run_s", "information"}
 
 
@@ -58,6 +59,28 @@ LABEL = {"swarm_safety_min_mean": "safety (run min)", "swarm_safety_obs_min_mean
          "swarm_order_final_mean": "order (end)", "swarm_union_final_mean": "union (end)",
          "swarm_largest_cluster_final_mean": "largest cluster (end)", "swarm_speed_mean_mps_mean": "speed (m/s)"}
 SWARM = list(LABEL)
+
+# Why a method cannot be collision-free on these worlds, by its paper (printed under a
+# world's table for each method that had contacts there).
+WHY = {
+    "vicsek": "Vicsek particles have no avoidance, by the paper (Vicsek et al. 1995): each moves at a "
+              "constant speed along its neighbours' mean heading plus noise, and nothing in the model "
+              "senses a body or an obstacle.",
+    "argos_flocking": "ARGoS's foot-bot flocking example has no obstacle avoidance (its controller sees "
+                      "only the other robots' LEDs and a light) and keeps robots apart only by its "
+                      "Lennard-Jones term, which the hysteretic turning rule does not always obey.",
+}
+SOFT = ("Not a limit of its model but no guarantee either: its separation is a soft term (a steering or "
+        "velocity request under the world's acceleration limit), and at the tuned setting a close approach "
+        "now and then goes unstopped; the tuning's 5-run trials cannot see a rate this low.")
+for m in ("olfati_saber", "reynolds", "vasarhelyi"):
+    WHY[m] = SOFT
+WHY["leader_flocking"] = (
+    "Obstacle contacts: Kim's followers have no obstacle sensing, by the paper (only the leader has a sonar, "
+    "docs/method-b.md §B.2), so a follower cutting toward its target can drive into an obstacle the leader went "
+    "around, and that ends the run. Robot–robot contacts: the paper's agents are points; the separation that "
+    "flocksim mode adds (docs/method-b.md §11) keeps d_s only from the robots a follower senses, and its "
+    "tuned ranges are the best of the budget, not a guarantee.")
 
 
 def num(v):
@@ -73,6 +96,18 @@ def pm(row, mean, sd, digits=2, unit=""):
     return f"{m:.{digits}f} ± {s:.{digits}f}{unit}" if num(m) and num(s) else f(m, digits, unit)
 
 
+def clearance(r):
+    # A negative clearance is a body inside an obstacle: say so, do not print "-0.53".
+    lo = r.get("min_clearance_min_m")
+    if not num(lo):
+        return "— (no obstacle in range)"
+    worst = f"penetration {-lo:.2f} m" if lo < 0 else f"{lo:.2f} m"
+    mean = r.get("min_clearance_mean_m")
+    if num(mean) and mean < 0:
+        return f"{worst}; mean penetration {-mean:.2f} m"
+    return f"{worst}; {pm(r, 'min_clearance_mean_m', 'min_clearance_sd_m')} m"
+
+
 parts = []
 for w in worlds:
     data = json.load(open(f"{work}/{w}/comparison.json"))
@@ -80,7 +115,8 @@ for w in worlds:
     # The swarm metrics every method has (docs/metrics.md §M); comparison.csv/json keep every column.
     extra = [c for c in data["columns"] if c["name"] in SWARM and any(num(r.get(c["name"])) for r in rows)]
     extra.sort(key=lambda c: SWARM.index(c["name"]))
-    head = ["method", "success", "time to goal", "closest c-c (min; mean ± sd)", "robot contacts/run",
+    head = ["method", "success", "success with no contact", "failures (end_reason)", "time to goal",
+            "closest c-c (min; mean ± sd)", "robot contacts/run",
             "obstacle contacts/run", "min clearance (min; mean ± sd)"] + [LABEL[c["name"]] for c in extra] + ["wall/run", "information"]
     lines = [f"### {data['scenario']} (`scenarios/baselines/compare/{w}.yaml`)", "",
              f"{data['runs']} runs per method, seed {data['seed']}.", "",
@@ -91,15 +127,28 @@ for w in worlds:
         else:
             cells = [f"`{r['method']}`",
                      f"{int(r['successes'])}/{int(r['runs'])} [{f(r['success_ci95_low'])}, {f(r['success_ci95_high'])}]",
+                     f"{int(r['successes_no_contact'])}/{int(r['runs'])}",
+                     r.get("failure_reasons") or "none",
                      pm(r, "time_to_goal_mean_s", "time_to_goal_sd_s", 1, " s"),
                      f"{f(r['min_interrobot_min_m'], 3)}; {pm(r, 'min_interrobot_mean_m', 'min_interrobot_sd_m', 3)} m",
                      pm(r, "robot_contacts_mean", "robot_contacts_sd", 1),
                      pm(r, "obstacle_contacts_mean", "obstacle_contacts_sd", 2),
-                     f"{f(r['min_clearance_min_m'])}; {pm(r, 'min_clearance_mean_m', 'min_clearance_sd_m')} m"
-                     if num(r.get("min_clearance_min_m")) else "— (no obstacle in range)"]
+                     clearance(r)]
             cells += [f(r.get(c["name"]), 3) for c in extra]
             cells += [f(1e3 * r["wall_per_run_s"], 1, " ms") if num(r.get("wall_per_run_s")) else "—", r.get("information") or ""]
         lines.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
+    # Every method with contacts at its (tuned) setting says why it cannot be collision-free (issue 21).
+    why = []
+    for r in rows:
+        if r.get("reason"):
+            continue
+        rc, oc = r.get("robot_contacts_mean") or 0, r.get("obstacle_contacts_mean") or 0
+        if rc > 0 or oc > 0:
+            why.append(f"* `{r['method']}`: {rc:.2f} robot–robot and {oc:.2f} robot–obstacle contact onsets per run "
+                       f"(in {int(r['runs_with_robot_contact'])} and {int(r['runs_with_collision'])} of {int(r['runs'])} runs). "
+                       + WHY.get(r["method"], "No reason in its model: the best setting the tuning budget found still has them."))
+    if why:
+        lines += ["", "Contacts at the tuned setting, and why they remain:", ""] + why
     lines += ["", f"![{w}](figures/comparison/{w}.png)", ""]
     parts.append("\n".join(lines))
 
@@ -109,7 +158,7 @@ if BEGIN not in text or END not in text:
 head, rest = text.split(BEGIN, 1)
 old, tail = rest.split(END, 1)
 # The sections of the worlds not regenerated stay as they are (--worlds).
-ALL = ["kim3d", "cheng2d", "open_migration"]
+ALL = ["kim3d", "cheng2d", "open_migration", "dense2d"]
 kept = {}
 for sec in ("\n" + old).split("\n### ")[1:]:
     for w in ALL:

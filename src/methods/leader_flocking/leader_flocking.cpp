@@ -79,6 +79,8 @@ void apply_leader_flocking_mode(LeaderFlockingParams& p, LeaderFlockingMode mode
   p.cohere_when_leader_silent = on;    // paper: stop (the plain reading of eq. 26)
   p.circling_plane = on ? CirclingPlane::Fixed : CirclingPlane::Paper;  // paper livelocks in a goal's vertical shadow
   p.clear_line = on ? ClearLineTest::TangentPlanes : ClearLineTest::EchoPoints;
+  p.separation = on;       // Kim's agents are points: they pass through each other
+  p.leader_lockstep = on;  // paper: the leader moves at once, the followers a step later (eq. (26))
 }
 
 // ---------------------------------------------------------------------------
@@ -378,8 +380,16 @@ Decision KimLeader::decide(const Observation& obs) {
 
   if (!gathering_ && obs.position) velocity = guidance_.update(*obs.position, goal_, obs.obstacle_echoes);
 
-  // Velocity matching: broadcast this step's own command (eq. (26)).
-  out.command.velocity = velocity;
+  // Velocity matching: broadcast this step's own command (eq. (26)). The
+  // followers apply it one step late; in lockstep the leader does too, so a
+  // stop or a start no longer shifts the formation by S_N·dt toward the
+  // leader (docs/method-b.md §11).
+  if (p_.leader_lockstep) {
+    out.command.velocity = planned_;
+    planned_ = velocity;
+  } else {
+    out.command.velocity = velocity;
+  }
   out.outbox.push_back(broadcast(LeaderCommandMsg{step, velocity, gathering_, epoch_}));
   return out;
 }
@@ -412,7 +422,9 @@ KimFollower::KimFollower(const LeaderFlockingParams& params, const RobotSpec& se
       self_(self),
       leader_id_(leader_id),
       dt_(dt),
-      meeting_distance_(params.meeting_distance > 0.0 ? params.meeting_distance : self.max_speed * dt) {}
+      separation_distance_(params.separation_distance > 0.0 ? params.separation_distance : 0.5 * params.follower_range),
+      meeting_distance_((params.meeting_distance > 0.0 ? params.meeting_distance : self.max_speed * dt) +
+                        (params.separation ? separation_distance_ : 0.0)) {}
 
 std::vector<int> KimFollower::children() const { return {children_.begin(), children_.end()}; }
 
@@ -553,11 +565,59 @@ void KimFollower::update_tree_knowledge(const Observation& obs) {
     if (n.distance <= meeting_distance_ && descendants_.count(n.id)) met_.insert(n.id);
 }
 
-Vec3 KimFollower::approach(const Vec3& relative) const {
+Vec3 KimFollower::approach(const Vec3& relative, bool sensed) const {
   // docs/method-b.md §B.5: c = rel/‖rel‖, s = min(S_i, ‖rel‖/dt) — arrive exactly when close.
   const double dist = relative.norm();
   if (!(dist > 1e-12)) return Vec3::Zero();
-  return std::min(self_.max_speed, dist / dt_) * (relative / dist);
+  // With bodies kept apart the robot stops d_s short of a sensed robot it
+  // goes to (the meeting radius grows by d_s to match). An unsensed aim (a
+  // dead-reckoned or relayed position) is approached fully: the robot there
+  // is sensed from F_R > d_s on, well before the bodies meet, while stopping
+  // short of a wrong estimate could leave the robot standing out of range
+  // for good (measured: a stalled run of scenario 4).
+  const double travel = p_.separation && sensed ? std::max(0.0, dist - separation_distance_) : dist;
+  return std::min(self_.max_speed, travel / dt_) * (relative / dist);
+}
+
+Vec3 KimFollower::separate(const Observation& obs, const Vec3& task, const Vec3& shared) const {
+  // docs/method-b.md §11. Each sensed robot's position after this step is
+  // predicted from its tracked velocity of the last step, with the part every
+  // robot shares swapped for this step's: the leader command all of them
+  // apply in flocking (the leader too, in lockstep), nothing while gathering.
+  // So a stop or a start of the whole swarm is foreseen, and a traveller
+  // keeps its own motion. Where a prediction comes closer than d_s, the command is moved
+  // away along the predicted offset by the missing distance. In flocking, where
+  // only the noise moves robots relative to each other, half of it for a
+  // follower, which does the same for us (reciprocity, as in ORCA); all of it
+  // for the leader, which does not avoid, and while gathering, where the
+  // other's motion is only estimated (a robot that has just set off looks
+  // still). One Jacobi pass over the neighbours.
+  // While gathering, robots move on their own and a neighbour's velocity
+  // may change by up to max_change·dt unforeseen within the step (as may
+  // ours): the projection keeps that much more than d_s (measured: the last
+  // contacts were two travellers converging on the same parent).
+  const double ds = separation_distance_ + (mode_ == FollowerMode::Flocking ? 0.0 : p_.separation_max_change * dt_);
+  const bool lockstep = mode_ == FollowerMode::Flocking;
+  Vec3 correction = Vec3::Zero();
+  for (const NeighbourReading& n : obs.neighbours) {
+    const Vec3 velocity = n.velocity - last_shared_ + shared;
+    const Vec3 predicted = n.relative_position + (velocity - task) * dt_;
+    const double d = predicted.norm();
+    if (!(d < ds)) continue;
+    Vec3 away = d > 1e-9 ? Vec3(predicted / d) : Vec3(n.distance > 1e-9 ? Vec3(n.relative_position / n.distance) : kUp);
+    const double share = lockstep && n.id != leader_id_ ? 0.5 : 1.0;
+    correction -= share * (ds - d) / dt_ * away;
+  }
+  // Keeping apart comes first: the task velocity is scaled down, not the
+  // correction, when the sum exceeds S_i (the engine would scale both).
+  const double s = self_.max_speed;
+  const double c = correction.norm();
+  if (c >= s) return correction * (s / c);
+  Vec3 v = correction + task;
+  if (v.norm() <= s) return v;
+  const double a = task.squaredNorm(), b = 2.0 * correction.dot(task), k = correction.squaredNorm() - s * s;
+  const double alpha = (-b + std::sqrt(std::max(0.0, b * b - 4.0 * a * k))) / (2.0 * a);
+  return correction + std::clamp(alpha, 0.0, 1.0) * task;
 }
 
 Vec3 KimFollower::travel_velocity(const Observation& obs, bool& link_lost) {
@@ -569,13 +629,14 @@ Vec3 KimFollower::travel_velocity(const Observation& obs, bool& link_lost) {
   }
   Vec3 velocity = Vec3::Zero();
   bool aimed = false;
+  bool sensed = false;  // aim_ is a sensed robot's position (not relayed or dead-reckoned)
   // Walk along the path while the current hop is already met; bounded by the
   // path length (the number of robots we have heard from).
   for (std::size_t guard = 0; target_ >= 0 && guard <= announces_.size() + 1; ++guard) {
     const NeighbourReading* t = find_neighbour(obs.neighbours, target_);
     if (t && target_ == leader_id_) {
       aim_ = t->relative_position;
-      aimed = true;
+      aimed = sensed = true;
       aim_valid_ = true;
       if (t->distance <= meeting_distance_) {
         mode_ = FollowerMode::Holding;  // reached p_end = u_N: hold there
@@ -598,7 +659,7 @@ Vec3 KimFollower::travel_velocity(const Observation& obs, bool& link_lost) {
       }
       // Not met yet, or the next hop is not known yet: keep closing in.
       aim_ = t->relative_position;
-      aimed = true;
+      aimed = sensed = true;
       break;
     }
     // p_{j+1} not sensed: aim at it through the robot just met, which senses
@@ -628,7 +689,7 @@ Vec3 KimFollower::travel_velocity(const Observation& obs, bool& link_lost) {
     link_lost = true;
     if (!aim_valid_ || !p_.dead_reckoning) return Vec3::Zero();  // paper: the robot stops
   }
-  velocity = approach(aim_);
+  velocity = approach(aim_, sensed);
   aim_ -= dt_ * velocity;
   return velocity;
 }
@@ -700,7 +761,7 @@ Vec3 KimFollower::gathering_velocity(const Observation& obs, Decision& out) {
     // position.
     mode_ = FollowerMode::Building;
     lost_steps_ = 0;
-    if (p_.dead_reckoning && leader_estimate_valid_ && detached(obs)) return approach(leader_estimate_);
+    if (p_.dead_reckoning && leader_estimate_valid_ && detached(obs)) return approach(leader_estimate_, false);
     return Vec3::Zero();
   }
   out.outbox.push_back(broadcast(TreeReadyMsg{epoch_}));  // keep the flood alive under loss
@@ -720,7 +781,8 @@ Vec3 KimFollower::gathering_velocity(const Observation& obs, Decision& out) {
   link_lost = link_lost || parent_silent(obs);
   // Cut off from the tree altogether (no parent, e.g. a late joiner): head for
   // the leader's estimated position rather than drift.
-  if (p_.dead_reckoning && link_lost && leader_estimate_valid_ && detached(obs)) velocity = approach(leader_estimate_);
+  if (p_.dead_reckoning && link_lost && leader_estimate_valid_ && detached(obs))
+    velocity = approach(leader_estimate_, false);
 
   if (!link_lost) {
     lost_steps_ = 0;
@@ -804,6 +866,7 @@ Decision KimFollower::decide(const Observation& obs) {
   if (first_step_ < 0) first_step_ = obs.step;
   process_inbox(obs, out);
   update_leader_estimate(obs);
+  bool flocking_command = false;  // this step's command is the leader's (eq. 26)
   if (mode_ == FollowerMode::Flocking) {
     // eq. (26): apply the leader's command of step k − 1 (read now); keep the
     // last one through short outages, then stop rather than run away blind
@@ -815,11 +878,42 @@ Decision KimFollower::decide(const Observation& obs) {
     const long long since = p_.leader_lost_steps > 0 ? std::max(last_command_step_, first_step_) : last_command_step_;
     const int lost_after = p_.leader_lost_steps > 0 ? p_.leader_lost_steps : p_.command_timeout_steps;
     const bool lost = obs.step - since - 1 >= static_cast<long long>(lost_after) && !recent;
+    flocking_command = recent;
     out.command.velocity = recent                                 ? last_leader_velocity_
                            : (p_.cohere_when_leader_silent && lost) ? cohesion_velocity(obs)
                                                                     : Vec3::Zero();
+    // Separation pushes outward only; without a pull the formation spreads
+    // past η·F_R and eq. (3) calls gathering after gathering (docs/method-b.md §11).
+    const NeighbourReading* leader = find_neighbour(obs.neighbours, leader_id_);
+    const double keep = p_.separation_leader_radius;
+    if (p_.separation && recent && keep > 0.0 && leader && leader->distance > keep)
+      out.command.velocity += 0.5 * (leader->distance - keep) / dt_ * (leader->relative_position / leader->distance);
   } else {
     out.command.velocity = gathering_velocity(obs, out);
+  }
+  if (p_.separation) {
+    const Vec3 shared = mode_ == FollowerMode::Flocking && flocking_command ? last_leader_velocity_ : Vec3::Zero();
+    Vec3 v = separate(obs, out.command.velocity, shared);
+    // Neighbours predict us from our last velocity with the shared part
+    // swapped (separate above); what is our own must therefore change slowly.
+    // (Limiting only the task, before the avoidance, was measured worse:
+    // slower gathering and more failures, docs/method-b.md §11.)
+    const double max_change = p_.separation_max_change * dt_;
+    const Vec3 own = v - shared, last_own = last_velocity_ - last_shared_;
+    // Braking stays free: a robot that must stop short of another cannot wait.
+    // Braking is slowing down along the old direction, a point of the segment
+    // [0, last_own]; whatever lies beyond the closest such point (speeding
+    // up, and turning: a turn is not braking even when it loses speed) is the
+    // change the neighbours could not foresee, and is limited.
+    const double last_sq = last_own.squaredNorm();
+    const Vec3 brake = last_sq > 1e-12 ? Vec3(std::clamp(own.dot(last_own) / last_sq, 0.0, 1.0) * last_own)
+                                       : Vec3(Vec3::Zero());
+    const Vec3 change = own - brake;
+    if (max_change > 0.0 && change.norm() > max_change) v -= change * (1.0 - max_change / change.norm());
+    const double speed = v.norm();
+    if (speed > self_.max_speed) v *= self_.max_speed / speed;
+    out.command.velocity = v;
+    last_shared_ = shared;
   }
   last_velocity_ = out.command.velocity;
   return out;
