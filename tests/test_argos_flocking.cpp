@@ -401,18 +401,23 @@ TEST(NoOverlapDeployment, EveryDrawnRegionPlacesBodiesApart) {
 // Method B's separation (flocksim mode, docs/method-b.md §11) draws its cube
 // with no_overlap and a gap of 2σ of the process noise; paper mode's draws stay Kim's.
 TEST(NoOverlapDeployment, MethodBSeparationImpliesItWithANoiseGap) {
-  const std::string base = drawn("leader_flocking", "", "follower_half_width: 3", 30, 0.5, "mission: {goal: [100, 0, 0]}\n");
+  // Kim's scenario-1 cube: ten robots within ±5 m of the leader.
+  const std::string base = drawn("leader_flocking", "", "follower_half_width: 5", 10, 0.5, "mission: {goal: [100, 0, 0]}\n");
   const Scenario on = load_scenario_text(base);
   ASSERT_TRUE(on.model.deployment.no_overlap);
+  const double apart = 1.0 + 2.0 * on.model.process_noise_sigma;  // r_i + r_j + 2σ
   EXPECT_EQ(on.model.deployment.no_overlap_gap, 2.0 * on.model.process_noise_sigma);
-  for (std::uint64_t seed = 1; seed <= 5; ++seed)
-    EXPECT_GE(closest_pair(draw_deployment(on.model, seed), on.model.world), 1.0 + 2.0 * on.model.process_noise_sigma)
-        << "seed " << seed;
   const Scenario paper = load_scenario_text(base + "leader_flocking: {mode: paper}\n");
   const Scenario points = load_scenario_text(base + "leader_flocking: {separation: {enabled: \"off\"}}\n");
   EXPECT_FALSE(paper.model.deployment.no_overlap);
-  EXPECT_EQ(draw_deployment(paper.model, 3), draw_deployment(points.model, 3));
-  EXPECT_LT(closest_pair(draw_deployment(paper.model, 3), paper.model.world), 1.0) << "Kim's cube lets points overlap";
+  int paper_closer = 0;
+  for (std::uint64_t seed = 1; seed <= 30; ++seed) {
+    EXPECT_GE(closest_pair(draw_deployment(on.model, seed), on.model.world), apart) << "seed " << seed;
+    const std::vector<Vec3> kim = draw_deployment(paper.model, seed);
+    EXPECT_EQ(kim, draw_deployment(points.model, seed)) << "paper mode draws Kim's cube as before";
+    paper_closer += closest_pair(kim, paper.model.world) < apart;
+  }
+  EXPECT_GT(paper_closer, 0) << "the test is not vacuous: Kim's cube does place bodies closer";
 }
 
 TEST(NoOverlapDeployment, TooSmallARegionIsAClearError) {

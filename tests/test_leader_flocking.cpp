@@ -29,6 +29,19 @@ using test::KimHarness;
 
 LeaderFlockingParams paper_params() {
   LeaderFlockingParams p;  // docs/method-b.md §B.7: F_R = 10, L_R = 20, η = 1, ε = 1, sonar 40
+  // Kim's point agents: these cases check Algorithms 1–2 and eq. (26) exactly
+  // (a follower applies the leader's previous command, a waiting one stands
+  // still). The body separation of flocksim mode (docs/method-b.md §11) adds
+  // its correction on top; its cases use separation_params().
+  p.separation = false;
+  p.leader_lockstep = false;
+  return p;
+}
+
+LeaderFlockingParams separation_params() {
+  LeaderFlockingParams p = paper_params();
+  p.separation = true;
+  p.leader_lockstep = true;
   return p;
 }
 
@@ -717,16 +730,21 @@ TEST(Gathering, ChainGathersWithoutMovingNonLeavesEarly) {
   EXPECT_EQ(g.end_epoch, 1) << "no rebuild in a static, noise-free world";
 }
 
-// Kim's points (separation off, as in paper mode): a waiting follower does not move at all.
-TEST(Gathering, ChainGathersWithoutMovingNonLeavesEarlyAsPointAgents) {
-  LeaderFlockingParams p = paper_params();
-  p.separation = false;
-  p.leader_lockstep = false;
+// With the bodies kept apart (flocksim mode): a waiting follower only makes room (run_gathering).
+TEST(Gathering, ChainGathersWithSeparationWaitingFollowersOnlyMakeRoom) {
+  const LeaderFlockingParams p = separation_params();
   KimHarness h(p, chain_deployment(), Vec3(300, 0, 0));
   h.integrate = true;
   const GatheringOutcome g = run_gathering(h, p, 300);
   EXPECT_TRUE(g.ended);
   EXPECT_EQ(g.end_epoch, 1);
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    KimHarness noisy(p, chain_deployment(), Vec3(300, 0, 0));
+    noisy.integrate = true;
+    noisy.noise_sigma = 0.1;
+    noisy.seed(seed);
+    EXPECT_TRUE(run_gathering(noisy, p, 400).ended) << "seed " << seed;
+  }
 }
 
 TEST(Gathering, ChainGathersUnderSmallNoise) {
@@ -1085,7 +1103,9 @@ TEST(Modes, DeadReckoningIsOffInPaperMode) {
     if (mode == LeaderFlockingMode::Paper) {
       EXPECT_EQ(d.command.velocity, Vec3::Zero());
     } else {
-      EXPECT_NEAR(d.command.velocity.x(), 3.0, 1e-12);
+      // flocksim's separation lets a follower's own velocity grow by at most max_change per step.
+      EXPECT_NEAR(d.command.velocity.x(), std::min(3.0, p.separation_max_change), 1e-12);
+      EXPECT_GT(p.separation_max_change, 0.0);
     }
   }
 }
@@ -1193,11 +1213,16 @@ TEST(Modes, ScaledTimeoutsRestartAStuckGatheringLongBefore20NPlus60) {
 TEST(BigSwarm, ScenarioOneWorldAt30And100RobotsReachesTheGoal) {
   for (const auto& [n, runs] : {std::pair{30, 40}, std::pair{100, 20}}) {
     const double half_width = 5.0 * std::cbrt((n - 1) / 9.0);
+    // Without the body separation: §10's numbers were measured so, and with
+    // d_s = 5 m thirty bodies cannot all gather within η·F_R of the leader
+    // (docs/method-b.md §11, "Known limit").
     const Scenario s = load_scenario_file(std::string(FLOCKSIM_SOURCE_DIR) + "/scenarios/kim2023/scenario1.yaml",
                                           {parse_override("swarm.count=" + std::to_string(n)),
                                            parse_override("swarm.deployment.follower_half_width=" +
                                                           std::to_string(half_width)),
-                                           parse_override("leader_flocking.scaled_timeouts=on")});
+                                           parse_override("leader_flocking.scaled_timeouts=on"),
+                                           parse_override("leader_flocking.separation.enabled=off"),
+                                           parse_override("leader_flocking.separation.leader_lockstep=off")});
     const McSummary mc = run_batch(s, runs, 2026, 2);
     std::printf("[ big swarm] N = %d: %d/%d reached\n", n, mc.successes, mc.runs);
     // Fixed seeds, so deterministic: every run reaches the goal (docs/method-b.md,
