@@ -43,7 +43,11 @@ std::string trajectory_of(const Scenario& s, std::uint64_t seed, const std::stri
 }  // namespace
 
 TEST(Simulation, OpenWaterReachesGoalAndFollowersMatchLeaderWithOneStepDelay) {
-  const Scenario s = load_scenario_text(kOpenWater);
+  // Kim's point agents: eq. (26) exactly. flocksim mode's separation moves the
+  // leader in lockstep and adds its correction (docs/method-b.md §11).
+  const Scenario s = load_scenario_text(kOpenWater, "open-water",
+                                        {{"leader_flocking.separation.enabled", "off"},
+                                         {"leader_flocking.separation.leader_lockstep", "off"}});
   Simulation sim(s.model, 1, draw_deployment(s, 1));
   const int leader = s.model.leader_id();
   ASSERT_EQ(leader, 2);
