@@ -297,6 +297,7 @@ mission: {goal: [300, 0, 0]}
 leader_flocking:
   leader_silent: cohere
   leader_lost_steps: 0  # cohere right after the command timeout (the results this test pins)
+  separation: {enabled: "off", leader_lockstep: "off"}  # as measured in docs/robustness.md (before issue 21's separation)
 faults:
   disable: [{robot: leader, time: 20}]
   leader_loss_grace: 100

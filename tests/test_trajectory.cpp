@@ -44,6 +44,8 @@ swarm:
   deployment:
     positions: [[-2, 0, 0], [0, 2, 0], [0, 0, 0]]
 mission: {goal: [60, 0, 0]}
+# Kim's point agents: the run these cases pin (its length, 2 m starts) predates the body separation.
+leader_flocking: {separation: {enabled: "off", leader_lockstep: "off"}}
 )";
 
 struct Recorded {

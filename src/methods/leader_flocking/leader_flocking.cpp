@@ -878,7 +878,9 @@ Decision KimFollower::decide(const Observation& obs) {
     const long long since = p_.leader_lost_steps > 0 ? std::max(last_command_step_, first_step_) : last_command_step_;
     const int lost_after = p_.leader_lost_steps > 0 ? p_.leader_lost_steps : p_.command_timeout_steps;
     const bool lost = obs.step - since - 1 >= static_cast<long long>(lost_after) && !recent;
-    flocking_command = recent;
+    // Shared only once a command was heard (with the largest timeouts "recent"
+    // holds from the start: FuzzRegressions' max_command_timeout.yaml).
+    flocking_command = recent && last_command_step_ >= 0;
     out.command.velocity = recent                                 ? last_leader_velocity_
                            : (p_.cohere_when_leader_silent && lost) ? cohesion_velocity(obs)
                                                                     : Vec3::Zero();
@@ -886,7 +888,7 @@ Decision KimFollower::decide(const Observation& obs) {
     // past η·F_R and eq. (3) calls gathering after gathering (docs/method-b.md §11).
     const NeighbourReading* leader = find_neighbour(obs.neighbours, leader_id_);
     const double keep = p_.separation_leader_radius;
-    if (p_.separation && recent && keep > 0.0 && leader && leader->distance > keep)
+    if (p_.separation && flocking_command && keep > 0.0 && leader && leader->distance > keep)
       out.command.velocity += 0.5 * (leader->distance - keep) / dt_ * (leader->relative_position / leader->distance);
   } else {
     out.command.velocity = gathering_velocity(obs, out);
