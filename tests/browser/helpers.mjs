@@ -59,6 +59,13 @@ export function findCli() {
   return candidates[0];
 }
 
+/**
+ * A Method B run whose followers stray and gather, so that it has a BFS tree to
+ * draw: flocksim mode's body separation keeps scenario 4's three robots
+ * together (no tree ever forms), so the tree tests run it with the separation off.
+ */
+export const GATHERING_RUN = ['--set', 'leader_flocking.separation.enabled=off'];
+
 /** `flocksim run SCENARIO --out DIR [ARGS]` into a fresh directory; returns DIR. */
 export function simulate(scenario, prefix, args = []) {
   const out = join(tempDir(prefix), 'run');

@@ -13,7 +13,7 @@ import { after, before, describe, test } from 'node:test';
 import { execFileSync } from 'node:child_process';
 import { join } from 'node:path';
 import {
-  PYTHON, REPO, launchBrowser, makeReplay, openReplay, withReplay as withReplayIn, scrubTo, settle, shot, simulate, tempDir, viewer,
+  GATHERING_RUN, PYTHON, REPO, launchBrowser, makeReplay, openReplay, withReplay as withReplayIn, scrubTo, settle, shot, simulate, tempDir, viewer,
 } from './helpers.mjs';
 import { writeSyntheticRun } from './synth_run.mjs';
 
@@ -51,7 +51,7 @@ function firstFrameWith(page, name, from = 0) {
 describe('Method B replay (3D, leader_flocking)', { timeout: TIMEOUT }, () => {
   let html;
   before(() => {
-    html = process.env.FLOCKSIM_REPLAY || makeReplay(simulate('scenarios/kim2023/scenario4.yaml', 'view-b'));
+    html = process.env.FLOCKSIM_REPLAY || makeReplay(simulate('scenarios/kim2023/scenario4.yaml', 'view-b', GATHERING_RUN));
   });
 
   test('scrubbing from the start to the middle moves the robots', async () => {

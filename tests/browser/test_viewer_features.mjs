@@ -12,7 +12,7 @@ import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { after, before, describe, test } from 'node:test';
 import {
-  compareRun, launchBrowser, makeReplay, openReplay, withReplay as withReplayIn, readCsv, scrubTo, settle, shot, simulate, viewer,
+  GATHERING_RUN, compareRun, launchBrowser, makeReplay, openReplay, withReplay as withReplayIn, readCsv, scrubTo, settle, shot, simulate, viewer,
 } from './helpers.mjs';
 
 const TIMEOUT = 240_000;
@@ -234,7 +234,7 @@ describe('Method A with a sonar ring (2D)', { timeout: TIMEOUT }, () => {
 describe('Method B (3D, goal, spheres)', { timeout: TIMEOUT }, () => {
   let dir, html;
   before(() => {
-    dir = simulate('scenarios/kim2023/scenario4.yaml', 'feat-kim');
+    dir = simulate('scenarios/kim2023/scenario4.yaml', 'feat-kim', GATHERING_RUN);
     html = makeReplay(dir);
   });
 
