@@ -721,11 +721,21 @@ std::vector<Vec3> chain_deployment() {
   return {Vec3(7, 0, 0), Vec3(14, 1, 0), Vec3(21, 0, 1), Vec3(28, -1, 0), Vec3(9, 7, 0), Vec3(0, 0, 0)};
 }
 
-TEST(Gathering, ChainGathersWithoutMovingNonLeavesEarly) {
-  const LeaderFlockingParams p = paper_params();
+// The chain's gathering toward a goal 300 m along x, integrated; σ > 0 adds
+// position noise from `seed`.
+GatheringOutcome gather_chain(const LeaderFlockingParams& p, int max_rounds, double noise_sigma = 0.0,
+                              std::uint64_t seed = 0) {
   KimHarness h(p, chain_deployment(), Vec3(300, 0, 0));
   h.integrate = true;
-  const GatheringOutcome g = run_gathering(h, p, 300);
+  if (noise_sigma > 0.0) {
+    h.noise_sigma = noise_sigma;
+    h.seed(seed);
+  }
+  return run_gathering(h, p, max_rounds);
+}
+
+TEST(Gathering, ChainGathersWithoutMovingNonLeavesEarly) {
+  const GatheringOutcome g = gather_chain(paper_params(), 300);
   EXPECT_TRUE(g.ended);
   EXPECT_EQ(g.end_epoch, 1) << "no rebuild in a static, noise-free world";
 }
@@ -733,29 +743,16 @@ TEST(Gathering, ChainGathersWithoutMovingNonLeavesEarly) {
 // With the bodies kept apart (flocksim mode): a waiting follower only makes room (run_gathering).
 TEST(Gathering, ChainGathersWithSeparationWaitingFollowersOnlyMakeRoom) {
   const LeaderFlockingParams p = separation_params();
-  KimHarness h(p, chain_deployment(), Vec3(300, 0, 0));
-  h.integrate = true;
-  const GatheringOutcome g = run_gathering(h, p, 300);
+  const GatheringOutcome g = gather_chain(p, 300);
   EXPECT_TRUE(g.ended);
   EXPECT_EQ(g.end_epoch, 1);
-  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
-    KimHarness noisy(p, chain_deployment(), Vec3(300, 0, 0));
-    noisy.integrate = true;
-    noisy.noise_sigma = 0.1;
-    noisy.seed(seed);
-    EXPECT_TRUE(run_gathering(noisy, p, 400).ended) << "seed " << seed;
-  }
+  for (std::uint64_t seed = 1; seed <= 10; ++seed)
+    EXPECT_TRUE(gather_chain(p, 400, 0.1, seed).ended) << "seed " << seed;
 }
 
 TEST(Gathering, ChainGathersUnderSmallNoise) {
-  const LeaderFlockingParams p = paper_params();
-  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
-    KimHarness h(p, chain_deployment(), Vec3(300, 0, 0));
-    h.integrate = true;
-    h.noise_sigma = 0.1;
-    h.seed(seed);
-    EXPECT_TRUE(run_gathering(h, p, 400).ended) << "seed " << seed;
-  }
+  for (std::uint64_t seed = 1; seed <= 10; ++seed)
+    EXPECT_TRUE(gather_chain(paper_params(), 400, 0.1, seed).ended) << "seed " << seed;
 }
 
 TEST(Gathering, RandomDeploymentsGather) {
