@@ -38,7 +38,15 @@ for target in "${targets[@]}"; do
       dict=(-dict=fuzz/scenario.dict)
       while IFS= read -r -d '' f; do
         cp "$f" "$corpus/seed-$(echo "$f" | tr '/' '_')"
-      done < <(find scenarios tests/data/bad tests/data/fuzz -name '*.yaml' -print0 2>/dev/null)
+      done < <(find scenarios tests/data/bad tests/data/fuzz -name '*.yaml' -not -path 'scenarios/stress/argos_*' -print0 2>/dev/null)
+      # The ARGoS stress scenarios (10^2-10^5 robots) go in with their swarm
+      # at 48 robots: as shipped, every mutation of argos_100000 cost the loader
+      # 0.1-0.15 s of CPU (a hundred ordinary inputs) and no mutation of any of
+      # them reached the engine (over 64 robots). The loader's cost at large
+      # counts is a known limit with its own test (docs/fuzzing.md).
+      for f in scenarios/stress/argos_*.yaml; do
+        sed -E 's/^(  count: )[0-9]+$/\148/' "$f" > "$corpus/seed-$(echo "$f" | tr '/' '_' | sed 's/\.yaml$/-48.yaml/')"
+      done
       ;;
     fuzz_overrides)
       dict=(-dict=fuzz/scenario.dict)

@@ -33,11 +33,17 @@ std::size_t levenshtein(std::string_view a, std::string_view b) {
 
 std::optional<std::string> suggest(std::string_view word, const std::vector<std::string>& candidates) {
   const std::string w = lower(word);
+  const std::size_t allowed = std::max<std::size_t>(2, w.size() / 3);
   std::optional<std::string> best;
   std::size_t best_distance = SIZE_MAX;
   for (const auto& candidate : candidates) {
+    // The distance is at least the difference in length: a candidate that
+    // cannot be within `allowed` or beat the best is not worth the O(n·m)
+    // table. A long mistyped (or fuzzed, 8 KB) key then costs a length test
+    // per candidate, not a table each (docs/fuzzing.md, "Where an input's time goes").
+    const std::size_t gap = w.size() > candidate.size() ? w.size() - candidate.size() : candidate.size() - w.size();
+    if (gap > allowed || gap >= best_distance || gap >= w.size()) continue;
     const std::size_t d = levenshtein(w, lower(candidate));
-    const std::size_t allowed = std::max<std::size_t>(2, w.size() / 3);
     if (d <= allowed && d < w.size() && d < best_distance) {
       best = candidate;
       best_distance = d;
