@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <variant>
 
 #include <Eigen/Geometry>  // Vec3::cross (core.hpp brings only Eigen/Core)
@@ -59,7 +60,14 @@ LeaderGuidance::Params guidance_params(const LeaderFlockingParams& p, const Robo
 // and a parentless robot with no tree in sight as detached (scaled_timeouts):
 // a live wave adds robots every step or two, and a heartbeat lives
 // announce_expiry_steps, so twice that plus a margin is silence, whatever N.
-int stall_steps(const LeaderFlockingParams& p) { return 2 * std::max(1, p.announce_expiry_steps) + 4; }
+// Saturated at a quarter of int's range (about 5·10^8 steps, longer than any
+// run) so that it and the timeouts built on it stay in int: the loader accepts
+// any announce_expiry_steps an int holds (fuzz_scenario found 2 · 2147483447
+// overflowing, tests/data/fuzz/huge_announce_expiry.yaml).
+int stall_steps(const LeaderFlockingParams& p) {
+  constexpr long long kMaxStallSteps = std::numeric_limits<int>::max() / 4;
+  return static_cast<int>(std::min(kMaxStallSteps, 2LL * std::max(1, p.announce_expiry_steps) + 4));
+}
 
 }  // namespace
 
@@ -404,8 +412,10 @@ int KimLeader::gather_timeout() const {
   // link traversals. Twice that, plus the tree phase, is a stuck gathering.
   if (!tree_ready_) return std::min(20 * n + 60, 2 * n + 5 + stall_steps(p_));
   const double hop = p_.follower_range / std::max(1e-9, self_.max_speed * dt_);
-  const int travel = static_cast<int>(std::ceil(4.0 * (tree_height_ + 2) * hop)) + stall_steps(p_);
-  return (tree_ready_step_ - gather_start_step_) + travel;
+  // In double, saturated to int: a huge stall (above) or hop must not overflow it.
+  const double travel = std::ceil(4.0 * (tree_height_ + 2) * hop) + stall_steps(p_);
+  const double timeout = (tree_ready_step_ - gather_start_step_) + travel;
+  return static_cast<int>(std::min(timeout, static_cast<double>(std::numeric_limits<int>::max())));
 }
 
 void KimLeader::status(std::span<double> out) const {
