@@ -247,9 +247,9 @@ TEST(FuzzRegressions, LargestCommandTimeoutActsLikeAnyTimeoutWhileCommandsArrive
 // follower's patience, which this input reaches within its 20 steps. The
 // suite's build traps on signed overflow (UBSan, -fno-sanitize-recover), so
 // the run completing is the assertion. (Not compared with a smaller expiry:
-// measured with `flocksim run --set`, expiries of 10^5, 10^9 and 2147483647
-// each move robot 2 differently from 2147483447 within these 20 steps, so no
-// other value is "the same as never expiring" here.)
+// measured with `flocksim run --set`, expiries of 10^5, 536870911 and
+// 2147483647 each move robot 2 differently from 2147483447 within these 20
+// steps (10^9 and 2·10^9 do not), so no value is simply "never expires".)
 TEST(FuzzRegressions, HugeAnnounceExpiryRunsWithoutOverflow) {
   const fuzz::Outcome outcome = fuzz::exercise_scenario(read(fuzz_dir() / "huge_announce_expiry.yaml"));
   EXPECT_EQ(outcome.violation, "");
