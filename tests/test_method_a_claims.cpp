@@ -122,12 +122,27 @@ TEST(MethodAClaims, FamilyHeadingsConvergeInFlocksimMode) {
   print("flocksim", t);
   EXPECT_EQ(t.robot_contact_runs, 0) << list(t.failures);
   EXPECT_EQ(t.obstacle_contact_runs, 0);
-  // Measured 28/32 within 15°, median 4.3° (alignment_blocked off: 26/32, 5.3°; at a
-  // fixed 300 periods 22/32, 10.6° with it off 21/32). The 95 % is NOT reached:
-  // the 28-robot V ends at 15.0°, and paper-proposal grids of 8, 20 and 25 robots
-  // stop jammed in front of obstacles (docs/method-a.md §11, "The horizon question").
-  EXPECT_GE(t.aligned(), 28) << list(t.misaligned);
+  // Measured 31/32 within 15°, median 2.7° (alignment_stalled off: 28/32, 4.3°; alignment_blocked
+  // off as well: 26/32, 5.3°). The one failure is the 28-robot V, whose rim robots steer at the
+  // SA's cohesion target and end at 15.0° (docs/method-a.md §11, "What remains").
+  EXPECT_GE(t.aligned(), 31) << list(t.misaligned);
   EXPECT_LE(t.median_spread(), 5.0);
+}
+
+// The smallest of the grids the paper's proposal drives onto an obstacle pair (family case 1, 8
+// robots, 300 periods): the robots the obstacles stop keep the headings they arrived with unless
+// alignment_stalled turns them (docs/method-a.md §11, "Stalled beside an obstacle"). Measured:
+// 16.0° off, 3.9° on, no contact either way.
+TEST(MethodAClaims, RobotsStoppedBesideAnObstacleTurnToTheFlock) {
+  const auto cases = method_a_family::generate(2, 2026, kFamilySteps, "", true);
+  const method_a_family::Case& grid = cases.at(1);
+  ASSERT_NE(grid.label.find("grid of 8"), std::string::npos) << grid.label;
+  const auto on = method_a_family::run({grid}, 1, 2, {"sa_flocking.mode=flocksim"});
+  const auto off = method_a_family::run({grid}, 1, 2, {"sa_flocking.mode=flocksim", "sa_flocking.alignment_stalled=off"});
+  EXPECT_EQ(on.robot_contact_runs + on.obstacle_contact_runs, 0);
+  EXPECT_EQ(off.robot_contact_runs + off.obstacle_contact_runs, 0);
+  EXPECT_GT(off.spreads.at(0), kAligned);
+  EXPECT_LE(on.spreads.at(0), 5.0);
 }
 
 // Measures the same family without the alignment law (by hand, with
@@ -140,7 +155,8 @@ TEST(MethodAClaims, DISABLED_FamilyWithoutAlignment) {
 
 // Per-case measurement of the family (by hand, with --gtest_also_run_disabled_tests):
 // FAMILY_SETS holds ';'-separated --set overrides added to flocksim mode, FAMILY_STEPS
-// the horizon in periods (default: each case's contraction_horizon), FAMILY_MATCH a label substring, FAMILY_DUMP set prints each scenario. docs/method-a.md §11.
+// the horizon in periods (default: each case's contraction_horizon), FAMILY_MATCH a label substring, FAMILY_DUMP set
+// prints each scenario, FAMILY_CASES the family's size (default 32). scripts/method_a_family.sh runs it. docs/method-a.md §11.
 TEST(MethodAClaims, DISABLED_FamilyPerCase) {
   const char* sets = std::getenv("FAMILY_SETS");
   const char* steps = std::getenv("FAMILY_STEPS");
@@ -150,8 +166,11 @@ TEST(MethodAClaims, DISABLED_FamilyPerCase) {
     if (const std::string one = rest.substr(0, cut); !one.empty()) o.push_back(one);
     rest = cut == std::string::npos ? "" : rest.substr(cut + 1);
   }
-  const auto cases = steps ? method_a_family::generate(kFamilyCases, 2026, std::atoi(steps))
-                           : method_a_family::generate(kFamilyCases, 2026, kFamilySteps, "", true);
+  // FAMILY_CASES: a larger family from the same seed (its first 32 cases are the claims test's).
+  const char* count = std::getenv("FAMILY_CASES");
+  const int n_cases = count ? std::atoi(count) : kFamilyCases;
+  const auto cases = steps ? method_a_family::generate(n_cases, 2026, std::atoi(steps))
+                           : method_a_family::generate(n_cases, 2026, kFamilySteps, "", true);
   method_a_family::Tally all;
   const char* match = std::getenv("FAMILY_MATCH");  // only the cases whose label contains it
   for (const auto& c : cases) {

@@ -60,6 +60,8 @@ void SaFlockingParams::visit(ParamVisitor& v) {
                    .note = " (off: it keeps facing its unreachable target)"}, alignment_blocked);
   v.integer({.key = "alignment_blocked_periods", .unit = "", .doc = "decisions in a row a robot must be held before it counts as blocked", .min = 1.0, .max = 1e6}, alignment_blocked_periods);
   v.number(non_negative({.key = "alignment_blocked_speed", .unit = "m/s", .doc = "commanded speed below which a robot with a target beyond rho_min counts as held"}), alignment_blocked_speed);
+  visit_on_off(v, {.key = "alignment_stalled", .unit = "", .doc = "a robot stopped (speed below alignment_blocked_speed) beside an obstacle (V_β above alignment_obstacle_hold) counts as held by alignment_blocked even with its SA target within rho_min",
+                   .note = " (off: it keeps the heading the obstacle stopped it with)"}, alignment_stalled);
   v.number(non_negative({.key = "alignment_c_agent", .unit = "", .doc = "weight of the c-agent's direction in the alignment heading, against the neighbours' mean heading"}), alignment_c_agent);
   v.section({.key = "c_agent", .unit = "", .doc = "group objective: a virtual c-agent the flock follows (docs/method-a.md §A.5); absent = off"}, c_agent,
             [this](ParamVisitor& c) {

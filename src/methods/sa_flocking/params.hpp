@@ -67,6 +67,11 @@ struct SaFlockingParams {
   bool alignment_blocked = false;
   int alignment_blocked_periods = 10;     ///< decisions in a row, >= 1
   double alignment_blocked_speed = 0.01;  ///< m/s, >= 0
+  /// Flocksim: a robot stopped (commanded speed below alignment_blocked_speed) beside an obstacle (V_β above
+  /// alignment_obstacle_hold) counts as held even with its SA target within rho_min, so it turns toward the
+  /// neighbours' mean heading after alignment_blocked_periods decisions instead of keeping the heading it had
+  /// when the obstacle stopped it (docs/method-a.md §11, "Stalled beside an obstacle")
+  bool alignment_stalled = false;
   bool obstacle_distance_surface = false;  ///< V_β distances from the robot's surface instead of its centre (resolve() sets search.obstacle_surface_offset)
   bool c_agent = false;             ///< group objective on (docs/method-a.md §A.5); off for the paper reproduction
   double c_agent_speed = 0.0;       ///< v_r, m/s, >= 0

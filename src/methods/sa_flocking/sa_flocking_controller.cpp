@@ -75,6 +75,7 @@ SaFlockingParams sa_flocking_defaults(SaMode mode) {
   p.alignment_jitter = 8.0;
   p.alignment_gate_symmetric = false;
   p.alignment_blocked = true;
+  p.alignment_stalled = true;
   return p;
 }
 
@@ -218,7 +219,12 @@ Decision SaFlockingController::decide(const Observation& obs) {
     // A robot the safety layer holds short of its SA target (as the search chose it,
     // before safe_target pulled it back) cannot reach it; facing it only fans the
     // jammed flock's headings out. A unicycle can still turn in place.
-    const bool held = out.command.forward_speed < p_.alignment_blocked_speed && sa_reach >= p_.rho_min;
+    // Stopped beside an obstacle with nothing better to go to (r* within the dead band),
+    // eq. (15) keeps whatever heading the obstacle stopped it with, and the alignment
+    // law holds off there (alignment_obstacle_hold): with alignment_stalled it is held too.
+    const bool stopped = out.command.forward_speed < p_.alignment_blocked_speed;
+    const bool held = stopped && (sa_reach >= p_.rho_min ||
+                                  (p_.alignment_stalled && potential_.beta > p_.alignment_obstacle_hold));
     held_decisions_ = held ? held_decisions_ + 1 : 0;
     if (held_decisions_ >= p_.alignment_blocked_periods && !heard_.empty()) {
       double c = 0.0, s = 0.0;
