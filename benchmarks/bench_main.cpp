@@ -12,6 +12,7 @@
 #include "flocksim/batch.hpp"
 #include "flocksim/output.hpp"
 #include "flocksim/simulation.hpp"
+#include "flocksim/spatial_grid.hpp"
 #include "flocksim/swarm_metrics.hpp"
 #include "methods/sa_flocking/params.hpp"
 #include "methods/sa_flocking/sa_flocking.hpp"
@@ -69,6 +70,43 @@ void BM_VicsekRun(benchmark::State& state) {
   state.counters["particle-steps/s"] = benchmark::Counter(static_cast<double>(particle_steps), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_VicsekRun)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// SpatialGrid::query as the engine asks it (docs/performance.md "Third pass"):
+// every point of Vicsek's swarm (N = 400 uniform in a periodic 10 × 10 box,
+// radius = cell = 1) queried once. Arg 0: periodic, indices only; 1: periodic
+// with the offsets (what update_metrics asks); 2: the same points in an open world.
+void BM_GridQuery(benchmark::State& state) {
+  const int mode = static_cast<int>(state.range(0));
+  flocksim::Rng rng(7);
+  std::vector<flocksim::Vec3> points(400);
+  for (auto& p : points) {
+    const double x = rng.uniform(0.0, 10.0);
+    const double y = rng.uniform(0.0, 10.0);
+    p = flocksim::Vec3(x, y, 0.0);
+  }
+  flocksim::PeriodicBox box;
+  box.size = flocksim::Vec3(10.0, 10.0, 0.0);
+  flocksim::SpatialGrid grid;
+  grid.build(points, 1.0, mode == 2 ? nullptr : &box);
+  std::vector<int> out;
+  std::vector<flocksim::Vec3> offsets;
+  long long found = 0;
+  for (auto _ : state) {
+    for (const auto& p : points) {
+      out.clear();
+      if (mode == 1)
+        grid.query(p, 1.0, out, &offsets);
+      else
+        grid.query(p, 1.0, out);
+      found += static_cast<long long>(out.size());
+    }
+  }
+  benchmark::DoNotOptimize(found);
+  state.counters["queries/s"] =
+      benchmark::Counter(static_cast<double>(points.size()), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_GridQuery)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+
 
 // The 20-run Monte-Carlo batch of the README's main job.
 void BM_KimBatch20(benchmark::State& state) {

@@ -559,6 +559,55 @@ TEST(PeriodicGrid, MatchesMinimumImageBruteForce) {
   }
 }
 
+// The offsets the query hands out (update_metrics keeps them for sensing) are
+// PeriodicBox::offset's bits, also for points moved after the build (across the
+// seam, as Simulation::resolve_contacts moves them) and for a query point far
+// outside the box; the indices are those of the query without offsets.
+TEST(PeriodicGrid, QueryOffsetsAreMinimumImageBitForBit) {
+  for (const Vec3& size : {Vec3(10, 10, 0), Vec3(10, 7, 13), Vec3(3, 3, 0)}) {
+    const PeriodicBox box{size};
+    Rng rng(5);
+    std::vector<Vec3> start(300);
+    for (Vec3& p : start)
+      p = Vec3(rng.uniform(0, size.x()), rng.uniform(0, size.y()), size.z() > 0 ? rng.uniform(0, size.z()) : 0.0);
+    for (const double cell : {0.5, 1.0, 2.5}) {
+      std::vector<Vec3> pts = start;
+      SpatialGrid grid;
+      grid.build(pts, cell, &box);
+      for (int pass = 0; pass < 2; ++pass) {
+        if (pass == 1) {  // every point nudged by up to half a cell, some across the seam, no rebuild
+          for (Vec3& p : pts) p += Vec3(rng.uniform(-0.5, 0.5), rng.uniform(-0.5, 0.5), 0.0) * cell;
+        }
+        for (const double radius : {0.3, 1.0, 2.0}) {
+          for (int q = 0; q < 60; ++q) {
+            const Vec3 p = q < 50 ? pts[static_cast<std::size_t>(q)] : Vec3(rng.uniform(-40, 40), 1e3 * q, 0.0);
+            std::vector<int> plain, got{-7};
+            std::vector<Vec3> offsets;
+            grid.query(p, radius, plain);
+            grid.query(p, radius, got, &offsets);
+            ASSERT_EQ(got.size(), offsets.size());
+            EXPECT_EQ(got[0], -7);
+            got.erase(got.begin());
+            offsets.erase(offsets.begin());
+            EXPECT_EQ(got, plain);
+            // (Moved points are looked for in their old cells: only the unmoved pass is exhaustive.)
+            if (pass == 0) {
+              EXPECT_EQ(got, brute_force_periodic(pts, p, radius, box)) << "cell " << cell << " radius " << radius;
+            }
+            for (std::size_t c = 0; c < got.size(); ++c) {
+              const Vec3 want = box.offset(p, pts[static_cast<std::size_t>(got[c])]);
+              for (int k = 0; k < 3; ++k) {
+                EXPECT_EQ(std::signbit(offsets[c][k]), std::signbit(want[k]));
+                EXPECT_EQ(offsets[c][k], want[k]);
+              }
+            }
+          }
+        }
+      }
+    }
+  }
+}
+
 TEST(PeriodicSensing, NeighbourAcrossTheSeamAtTheShortOffset) {
   const std::vector<Vec3> pos = {Vec3(9.5, 5, 0), Vec3(0.5, 5.5, 0), Vec3(5, 5, 0)};
   World w;

@@ -69,6 +69,7 @@ class CsvTrajectoryWriter final : public TrajectoryWriter {
   bool header_written_ = false;
   std::string buffer_;
   std::string prefix_;  // write_step: "step,time," of the rows being written
+  std::string rows_;    // write_step: the step's rows, written through a cursor (its size is room, not content)
   std::string metrics_path_, metrics_partial_;
   std::FILE* metrics_file_ = nullptr;
 };

@@ -30,9 +30,11 @@ void sense_neighbours(int i, double range, const std::vector<Vec3>& positions, c
 /// a grid query's result): every j ≠ i with a clear line of sight, in that order.
 /// `blocked`, if given, is parallel to candidates: 1 or 0 where
 /// world.sight_blocked(p_i, p_j) is already known on these positions, −1 where not.
+/// `offsets`, if given, is parallel to candidates: world.offset(p_i, p_j) already
+/// computed, m (SpatialGrid::query's offsets).
 void read_neighbours(int i, std::span<const int> candidates, const std::vector<Vec3>& positions, const World& world,
                      std::vector<NeighbourReading>& out, const std::vector<Vec3>* velocities = nullptr,
-                     bool line_of_sight = true, const signed char* blocked = nullptr);
+                     bool line_of_sight = true, const signed char* blocked = nullptr, const Vec3* offsets = nullptr);
 
 /// sense_neighbours where robot j is also hidden when the segment from robot i to
 /// robot j passes through the body of a third robot m (a ball of radii[m], m, about

@@ -180,6 +180,8 @@ class Simulation {
   // next step's broadcasts from a robot whose comm range is G's link range reach
   // exactly these robots (Medium::send's audience), so the medium need not search.
   mutable bool links_current_ = false;
+  mutable std::vector<char> bfs_seen_;  // graph_connected's search, kept between steps (no allocation per step)
+  mutable std::vector<int> bfs_queue_;
   // update_metrics' grid query of each robot (all j with ‖p_j − p_i‖ < near_reach_,
   // ascending), kept for the next step's sensing: positions and grid do not change
   // between the two, so sensing filters it instead of querying again. 0: none kept.
@@ -187,6 +189,8 @@ class Simulation {
   // Parallel to near_of_: world.sight_blocked(p_i, p_j) where update_metrics
   // tested it (1 blocked, 0 clear), −1 where it did not; sensing reuses it.
   std::vector<std::vector<signed char>> sight_of_;
+  // Parallel to near_of_: world.offset(p_i, p_j), m, from the same query.
+  std::vector<std::vector<Vec3>> near_offsets_of_;
   double near_reach_ = 0.0;
 };
 

@@ -36,6 +36,11 @@ class SpatialGrid {
   /// radius may exceed the cell size (more cells are visited).
   void query(const Vec3& p, double radius, std::vector<int>& out) const;
 
+  /// query, and also sets `offsets` (if given) to out's length with, parallel
+  /// to out, each point's displacement from p, m: bit for bit
+  /// PeriodicBox::offset(p, q) in a periodic grid, q − p otherwise.
+  void query(const Vec3& p, double radius, std::vector<int>& out, std::vector<Vec3>* offsets) const;
+
   /// True if points[j] passes query's test at p for `radius` (m): ‖points[j] − p‖
   /// < radius, minimum-image in a periodic grid. Filtering query(p, R) by it
   /// with radius ≤ R gives query(p, radius) exactly, so one query serves both.

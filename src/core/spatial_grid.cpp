@@ -13,39 +13,9 @@ namespace {
 // always be converted to long long and the cell loops cannot overflow.
 constexpr double kMaxCellCoord = 4.0e18;
 
-// A query's runs (one per non-empty visited cell) are merged pairwise; past
-// this many runs (a radius of many cells) one sort is cheaper than the levels.
-constexpr std::size_t kMaxMergedRuns = 64;
-
-// Merges the ascending runs out[bounds[r], bounds[r + 1]) into one ascending
-// range in place. Bottom-up, through a per-thread buffer: query is const and
-// runs on several threads at once.
-void merge_runs(std::vector<int>& out, std::vector<std::size_t>& bounds) {
-  thread_local std::vector<int> buffer;
-  const std::size_t first = bounds.front();
-  buffer.resize(out.size() - first);
-  while (bounds.size() > 2) {
-    std::size_t w = 0;  // bounds rewritten in place: merged run r/2 starts at bounds[r]
-    std::size_t r = 0;
-    for (; r + 2 < bounds.size(); r += 2) {
-      std::merge(out.begin() + static_cast<std::ptrdiff_t>(bounds[r]),
-                 out.begin() + static_cast<std::ptrdiff_t>(bounds[r + 1]),
-                 out.begin() + static_cast<std::ptrdiff_t>(bounds[r + 1]),
-                 out.begin() + static_cast<std::ptrdiff_t>(bounds[r + 2]),
-                 buffer.begin() + static_cast<std::ptrdiff_t>(bounds[r] - first));
-      bounds[w++] = bounds[r];
-    }
-    if (r + 2 == bounds.size()) {  // an odd run left over: copied as is
-      std::copy(out.begin() + static_cast<std::ptrdiff_t>(bounds[r]),
-                out.begin() + static_cast<std::ptrdiff_t>(bounds[r + 1]),
-                buffer.begin() + static_cast<std::ptrdiff_t>(bounds[r] - first));
-      bounds[w++] = bounds[r];
-    }
-    bounds[w++] = bounds.back();
-    bounds.resize(w);
-    std::copy(buffer.begin(), buffer.end(), out.begin() + static_cast<std::ptrdiff_t>(first));
-  }
-}
+// A query's runs (one per non-empty visited cell) are sorted into one ascending
+// list: by insertion up to this many indices (a swarm's query), else std::sort.
+constexpr std::size_t kInsertionSortMax = 48;
 
 }  // namespace
 
@@ -177,16 +147,24 @@ void SpatialGrid::build(const std::vector<Vec3>& points, double cell_size, const
   cell_start_.clear();
 }
 
-void SpatialGrid::query(const Vec3& p, double radius, std::vector<int>& out) const {
-  if (points_ == nullptr || entries_.empty() || !(radius > 0.0) || !is_finite(p)) return;
+void SpatialGrid::query(const Vec3& p, double radius, std::vector<int>& out) const { query(p, radius, out, nullptr); }
+
+void SpatialGrid::query(const Vec3& p, double radius, std::vector<int>& out, std::vector<Vec3>* offsets) const {
   const std::size_t first = out.size();
+  if (offsets) offsets->resize(first);
+  if (points_ == nullptr || entries_.empty() || !(radius > 0.0) || !is_finite(p)) return;
 
   // Positions are read from the caller's vector, not copied at build: a caller
   // may move points between build and query (Simulation::resolve_contacts does),
   // and the distance test is on where they are now.
   const std::vector<Vec3>& points = *points_;
   auto accept = [&](int j) {
-    if (within(p, j, radius)) out.push_back(j);
+    const Vec3& q = points[static_cast<std::size_t>(j)];
+    const Vec3 d = periodic_ ? box_.offset(p, q) : Vec3(q - p);
+    if (d.norm() < radius) {
+      out.push_back(j);
+      if (offsets) offsets->push_back(d);
+    }
   };
 
   // The padding covers rounding in p ± radius, so a point whose computed
@@ -217,53 +195,193 @@ void SpatialGrid::query(const Vec3& p, double radius, std::vector<int>& out) con
   // shorter than the period never meets the same cell twice. The choice of scan
   // above is made on the unclipped range, as it always was: with points moved
   // since the build the scan and the cells can differ, and that must not change.
-  thread_local std::vector<long long> axis[3];
+  // A few cells per axis (every swarm query) live on the stack: no thread_local
+  // lookup per query.
+  constexpr long long kStackCells = 16;
+  long long axis_buf[3][kStackCells];
+  // Per visited cell, the period multiple s its points' minimum image subtracts
+  // (see visit below): w − c over the period for the raw coordinate c wrapped
+  // to w; NaN past one period, which sends those points to the exact test.
+  double shift_buf[3][kStackCells];
+  thread_local std::vector<long long> axis_heap[3];
+  thread_local std::vector<double> shift_heap[3];
+  const long long* axis[3];
+  const double* shift[3];
+  std::size_t axis_n[3];
   for (int k = 0; k < 3; ++k) {
-    axis[k].clear();
     if (cells_[k] == 0) {
       // An open axis: cells beyond the occupied box hold nothing.
       lo[k] = std::max(lo[k], lo_[k]);
       hi[k] = std::min(hi[k], hi_[k]);
     }
+    const bool small = hi[k] - lo[k] + 1 <= kStackCells;
+    long long* ax = small ? axis_buf[k] : nullptr;
+    double* sh = small ? shift_buf[k] : nullptr;
+    if (!small) {
+      axis_heap[k].clear();
+      shift_heap[k].clear();
+    }
+    std::size_t count = 0;
+    const bool wraps = periodic_ && box_.periodic(k);
     for (long long c = lo[k]; c <= hi[k]; ++c) {
       const long long w = wrap_coord(c, k);
-      if (w >= lo_[k] && w <= hi_[k]) axis[k].push_back(w);
+      if (w < lo_[k] || w > hi_[k]) continue;
+      const long long m = wraps ? (w - c) / cells_[k] : 0;
+      const double sm = m >= -1 && m <= 1 ? static_cast<double>(m) : std::numeric_limits<double>::quiet_NaN();
+      if (small) {
+        ax[count] = w;
+        sh[count] = sm;
+      } else {
+        axis_heap[k].push_back(w);
+        shift_heap[k].push_back(sm);
+      }
+      ++count;
     }
-    if (axis[k].empty()) return;
+    if (count == 0) return;
+    axis[k] = small ? ax : axis_heap[k].data();
+    shift[k] = small ? sh : shift_heap[k].data();
+    axis_n[k] = count;
   }
 
-  thread_local std::vector<std::size_t> bounds;  // starts of the non-empty runs in out, then its end
-  bounds.clear();
-  auto visit = [&](int begin, int end) {
-    const std::size_t run = out.size();
-    for (int e = begin; e < end; ++e) accept(entries_[static_cast<std::size_t>(e)]);
-    if (out.size() > run) bounds.push_back(run);
+  // Points are appended cell by cell (each cell ascending) and the runs are
+  // sorted at the end: a few dozen indices sort faster by insertion than they
+  // merge run by run.
+  const bool wrap0 = periodic_ && box_.periodic(0), wrap1 = periodic_ && box_.periodic(1),
+             wrap2 = periodic_ && box_.periodic(2);
+  const double limit0 = 0.4 * box_.size[0], limit1 = 0.4 * box_.size[1], limit2 = 0.4 * box_.size[2];
+  // The visited cells' entry ranges first, then one pass over their points
+  // written through raw pointers into room made once (no push_back, whose
+  // possible reallocation would make every captured value be reloaded per point).
+  struct Cell {
+    int begin, end;
+    double l0, l1, l2;  // L·s per axis, −0 at s = 0 (see below)
+  };
+  constexpr std::size_t kStackVisited = 64;
+  Cell cell_buf[kStackVisited];
+  thread_local std::vector<Cell> cell_heap;
+  const std::size_t visited_max = axis_n[0] * axis_n[1] * axis_n[2];
+  Cell* cells_visited = cell_buf;
+  if (visited_max > kStackVisited) {
+    cell_heap.resize(visited_max);
+    cells_visited = cell_heap.data();
+  }
+  std::size_t visited = 0, total = 0;
+  auto add = [&](int begin, int end, double s0, double s1, double s2) {
+    if (end <= begin) return;
+    const auto times_period = [&](int k, double shift_k) { return shift_k == 0.0 ? -0.0 : box_.size[k] * shift_k; };
+    cells_visited[visited++] = Cell{begin, end, times_period(0, s0), times_period(1, s1), times_period(2, s2)};
+    total += static_cast<std::size_t>(end - begin);
   };
   if (dense_) {
     const long long ey = hi_[1] - lo_[1] + 1, ez = hi_[2] - lo_[2] + 1;
-    for (const long long cx : axis[0])
-      for (const long long cy : axis[1]) {
-        const long long row = ((cx - lo_[0]) * ey + (cy - lo_[1])) * ez - lo_[2];
-        for (const long long cz : axis[2]) {
-          const std::size_t c = static_cast<std::size_t>(row + cz);
-          visit(cell_start_[c], cell_start_[c + 1]);
+    for (std::size_t a = 0; a < axis_n[0]; ++a)
+      for (std::size_t b = 0; b < axis_n[1]; ++b) {
+        const long long row = ((axis[0][a] - lo_[0]) * ey + (axis[1][b] - lo_[1])) * ez - lo_[2];
+        for (std::size_t c = 0; c < axis_n[2]; ++c) {
+          const std::size_t cell = static_cast<std::size_t>(row + axis[2][c]);
+          add(cell_start_[cell], cell_start_[cell + 1], shift[0][a], shift[1][b], shift[2][c]);
         }
       }
   } else {
-    for (const long long cx : axis[0])
-      for (const long long cy : axis[1])
-        for (const long long cz : axis[2])
-          if (const Slot* slot = find_slot(key_of(cx, cy, cz))) visit(slot->begin, slot->end);
+    for (std::size_t a = 0; a < axis_n[0]; ++a)
+      for (std::size_t b = 0; b < axis_n[1]; ++b)
+        for (std::size_t c = 0; c < axis_n[2]; ++c)
+          if (const Slot* slot = find_slot(key_of(axis[0][a], axis[1][b], axis[2][c])))
+            add(slot->begin, slot->end, shift[0][a], shift[1][b], shift[2][c]);
   }
-  if (bounds.size() <= 1) return;  // one run is ascending already
-  if (bounds.size() > kMaxMergedRuns) {
-    std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
-  } else {
-    bounds.push_back(out.size());
-    merge_runs(out, bounds);
+  if (total == 0) return;
+  out.resize(first + total);
+  if (offsets) offsets->resize(first + total);
+  int* const out_j = out.data() + first;
+  Vec3* const out_d = offsets ? offsets->data() + first : nullptr;
+  const int* const entries = entries_.data();
+  const Vec3* const pts = points.data();
+  std::size_t found = 0, runs = 0;
+  const double px = p[0], py = p[1], pz = p[2];
+  for (std::size_t v = 0; v < visited; ++v) {
+    const Cell cell = cells_visited[v];
+    const std::size_t run = found;
+    // PeriodicBox::offset without its division and rounding per axis. A point
+    // of a cell visited at shift s (its image near p is s periods away) has
+    // round((q − p) / L) = s as long as the shifted component is within 0.4 L
+    // (rounding moves the quotient by far less than the 0.1 to spare), and
+    // then offset's own arithmetic is d − L·s, or d − L·(±0) at s = 0, which
+    // is d − (−0) bit for bit (−0 becomes +0 either way): the same bits. A
+    // point farther out (moved since the build, or a p far outside the box)
+    // takes the exact offset.
+    // Scalars, not a Vec3 patched per component (its partial stores stalled
+    // the wide reload of the norm), and a branch-free append: about a third of
+    // the candidates pass, at random. sqrt((x² + y²) + z²) is Eigen's norm()
+    // of a Vec3 operation for operation.
+    for (int e = cell.begin; e < cell.end; ++e) {
+      const int j = entries[e];
+      const Vec3& q = pts[j];
+      double dx = q[0] - px, dy = q[1] - py, dz = q[2] - pz;
+      if (wrap0) dx -= cell.l0;
+      if (wrap1) dy -= cell.l1;
+      if (wrap2) dz -= cell.l2;
+      if ((wrap0 && !(std::abs(dx) <= limit0)) || (wrap1 && !(std::abs(dy) <= limit1)) ||
+          (wrap2 && !(std::abs(dz) <= limit2))) [[unlikely]] {
+        const Vec3 d = box_.offset(p, q);
+        dx = d[0];
+        dy = d[1];
+        dz = d[2];
+      }
+      const double dist = std::sqrt((dx * dx + dy * dy) + dz * dz);
+      out_j[found] = j;
+      if (out_d) out_d[found] = Vec3(dx, dy, dz);
+      found += dist < radius ? 1 : 0;
+    }
+    if (found > run) ++runs;
   }
-  // Two visited cells whose keys collide share a slot, which is then reported twice.
-  if (!dense_) out.erase(std::unique(out.begin() + static_cast<std::ptrdiff_t>(first), out.end()), out.end());
+  out.resize(first + found);
+  if (offsets) offsets->resize(first + found);
+  if (runs > 1) {
+    const auto begin = out.begin() + static_cast<std::ptrdiff_t>(first);
+    if (out.size() - first <= kInsertionSortMax) {
+      Vec3* d = offsets ? offsets->data() + first : nullptr;
+      int* v = out.data() + first;
+      const std::size_t count = out.size() - first;
+      for (std::size_t i = 1; i < count; ++i) {
+        const int key = v[i];
+        std::size_t hole = i;
+        if (d) {
+          const Vec3 dk = d[i];
+          for (; hole > 0 && v[hole - 1] > key; --hole) {
+            v[hole] = v[hole - 1];
+            d[hole] = d[hole - 1];
+          }
+          d[hole] = dk;
+        } else {
+          for (; hole > 0 && v[hole - 1] > key; --hole) v[hole] = v[hole - 1];
+        }
+        v[hole] = key;
+      }
+    } else if (!offsets) {
+      std::sort(begin, out.end());
+    } else {
+      thread_local std::vector<std::pair<int, Vec3>> pairs;
+      pairs.clear();
+      for (std::size_t i = first; i < out.size(); ++i) pairs.emplace_back(out[i], (*offsets)[i]);
+      std::sort(pairs.begin(), pairs.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+      for (std::size_t i = first; i < out.size(); ++i) {
+        out[i] = pairs[i - first].first;
+        (*offsets)[i] = pairs[i - first].second;
+      }
+    }
+    // Two visited cells whose keys collide share a slot, which is then reported twice.
+    if (!dense_) {
+      std::size_t w = first;
+      for (std::size_t i = first; i < out.size(); ++i) {
+        if (i > first && out[i] == out[w - 1]) continue;
+        out[w] = out[i];
+        if (offsets) (*offsets)[w] = (*offsets)[i];
+        ++w;
+      }
+      out.resize(w);
+      if (offsets) offsets->resize(w);
+    }
+  }
 }
 
 }  // namespace flocksim

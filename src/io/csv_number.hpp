@@ -14,21 +14,31 @@
 
 namespace flocksim::csv {
 
+/// Room a number of this file may need in a write_* buffer (fmt's "{:.6f}" of
+/// the largest double is 316 characters).
+constexpr std::size_t kMaxNumberChars = 352;
+
+/// Writes the decimal form of the integer `v` (as fmt's "{}") at w; returns the end.
+template <class Int>
+inline char* write_int(char* w, Int v) {
+  return std::to_chars(w, w + 24, v).ptr;
+}
+
 /// Appends the decimal form of the integer `v` (as fmt's "{}").
 template <class Int>
 inline void append_int(std::string& out, Int v) {
   char buf[24];
-  const auto res = std::to_chars(buf, buf + sizeof buf, v);
-  out.append(buf, res.ptr);
+  out.append(buf, write_int(buf, v));
 }
 
-/// Appends `x` with `Digits` (1..9) decimals, byte for byte as fmt's "{:.Nf}"
-/// (correctly rounded, ties to even on the exact binary value). The fast path
-/// rounds the exact product x·10^N (an fma gives its rounding error) when it is
-/// not within 10⁻⁹ of a tie; a tie, a huge or non-finite value and a negative
-/// value that rounds to zero go to fmt itself.
+/// Writes `x` with `Digits` (1..9) decimals at w (kMaxNumberChars of room),
+/// byte for byte as fmt's "{:.Nf}" (correctly rounded, ties to even on the
+/// exact binary value); returns the end. The fast path rounds the exact
+/// product x·10^N (an fma gives its rounding error) when it is not within
+/// 10⁻⁹ of a tie; a tie, a huge or non-finite value and a negative value that
+/// rounds to zero go to fmt itself.
 template <int Digits>
-inline void append_fixed(std::string& out, double x) {
+inline char* write_fixed(char* w, double x) {
   static_assert(Digits >= 1 && Digits <= 9);
   constexpr double kScale = [] {
     double s = 1.0;
@@ -46,35 +56,44 @@ inline void append_fixed(std::string& out, double x) {
       const std::uint64_t q = static_cast<std::uint64_t>(n) + (frac > 0.5 ? 1 : 0);
       const bool negative = std::signbit(x);
       if (!(negative && q == 0)) {
-        char buf[40];
-        char* w = buf;
         if (negative) *w++ = '-';
-        w = std::to_chars(w, buf + 24, q / kScaleInt).ptr;
+        w = std::to_chars(w, w + 24, q / kScaleInt).ptr;
         *w++ = '.';
         std::uint64_t f = q % kScaleInt;
         for (int k = Digits - 1; k >= 0; --k) {
           w[k] = static_cast<char>('0' + f % 10);
           f /= 10;
         }
-        out.append(buf, w + Digits);
-        return;
+        return w + Digits;
       }
     }
   }
   if constexpr (Digits == 6)
-    fmt::format_to(std::back_inserter(out), FMT_COMPILE("{:.6f}"), x);
+    return fmt::format_to(w, FMT_COMPILE("{:.6f}"), x);
   else
-    fmt::format_to(std::back_inserter(out), "{:.{}f}", x, Digits);
+    return fmt::format_to(w, "{:.{}f}", x, Digits);
 }
 
-/// Appends `x` as fmt's "{:g}" (six significant digits); an integer of at most
-/// six digits (a count, a flag, an id: most status columns) is printed directly.
+/// Appends `x` as write_fixed writes it.
+template <int Digits>
+inline void append_fixed(std::string& out, double x) {
+  char buf[kMaxNumberChars];
+  out.append(buf, write_fixed<Digits>(buf, x));
+}
+
+/// Writes `x` as fmt's "{:g}" (six significant digits) at w; returns the end. An
+/// integer of at most six digits (a count, a flag, an id: most status columns)
+/// is printed directly.
+inline char* write_general(char* w, double x) {
+  if (std::abs(x) < 999999.5 && x == std::floor(x) && !(x == 0.0 && std::signbit(x)))
+    return write_int(w, static_cast<long long>(x));
+  return fmt::format_to(w, FMT_COMPILE("{:g}"), x);
+}
+
+/// Appends `x` as write_general writes it.
 inline void append_general(std::string& out, double x) {
-  if (std::abs(x) < 999999.5 && x == std::floor(x) && !(x == 0.0 && std::signbit(x))) {
-    append_int(out, static_cast<long long>(x));
-    return;
-  }
-  fmt::format_to(std::back_inserter(out), FMT_COMPILE("{:g}"), x);
+  char buf[kMaxNumberChars];
+  out.append(buf, write_general(buf, x));
 }
 
 }  // namespace flocksim::csv

@@ -284,11 +284,13 @@ void CsvTrajectoryWriter::write_metrics(const Simulation& sim, const std::vector
 }
 
 void CsvTrajectoryWriter::write_step(const Simulation& sim) {
-  buffer_.clear();
+  std::size_t used = 0;  // rows_ keeps its size between steps: the bytes written are rows_[0, used)
   if (!header_written_) {
-    buffer_ += "step,time,robot,leader,x,y,z,heading,vx,vy,vz,speed,clearance";
-    for (const auto& c : sim.status_columns()) buffer_ += "," + c;
-    buffer_ += '\n';
+    std::string header = "step,time,robot,leader,x,y,z,heading,vx,vy,vz,speed,clearance";
+    for (const auto& c : sim.status_columns()) header += "," + c;
+    header += '\n';
+    if (rows_.size() < header.size()) rows_.resize(header.size());
+    used = static_cast<std::size_t>(std::copy(header.begin(), header.end(), rows_.data()) - rows_.data());
     header_written_ = true;
   }
   const auto& robots = sim.model().robots;
@@ -300,29 +302,39 @@ void CsvTrajectoryWriter::write_step(const Simulation& sim) {
   step_prefix += ',';
   csv::append_fixed<3>(step_prefix, sim.time());
   step_prefix += ',';
+  // Rows are written through a cursor into room made once per row for its
+  // longest possible form (every number at most csv::kMaxNumberChars): no
+  // capacity check per number.
+  const std::size_t status_count = sim.status_columns().size();
+  const std::size_t row_max = step_prefix.size() + 32 + (9 + status_count) * (csv::kMaxNumberChars + 1);
   for (std::size_t i = 0; i < sim.positions().size(); ++i) {
+    if (rows_.size() - used < row_max) rows_.resize(std::max(2 * rows_.size(), used + row_max));
+    char* const row = rows_.data() + used;
+    char* w = row;
     const Vec3& p = sim.positions()[i];
     const Vec3& v = sim.velocities()[i];
     const double clearance = world.clearance(p) - robots[i].body_radius;
     // "{},{:.3f},{},{},{:.6f}×8," (csv_number.hpp writes fmt's bytes without the format string).
-    buffer_ += step_prefix;
-    csv::append_int(buffer_, i);
-    buffer_ += robots[i].leader ? ",1," : ",0,";
+    w = std::copy(step_prefix.begin(), step_prefix.end(), w);
+    w = csv::write_int(w, i);
+    *w++ = ',';
+    *w++ = robots[i].leader ? '1' : '0';
+    *w++ = ',';
     for (const double value : {p.x(), p.y(), p.z(), sim.headings()[i], v.x(), v.y(), v.z(), v.norm()}) {
-      csv::append_fixed<6>(buffer_, value);
-      buffer_ += ',';
+      w = csv::write_fixed<6>(w, value);
+      *w++ = ',';
     }
     // No obstacle at all: clearance is unbounded, logged as empty.
-    if (std::isfinite(clearance)) csv::append_fixed<6>(buffer_, clearance);
+    if (std::isfinite(clearance)) w = csv::write_fixed<6>(w, clearance);
     // A non-finite status (a controller's diagnostic, not the state) is an empty cell, as clearance is.
     for (double s : sim.status(static_cast<int>(i))) {
-      buffer_ += ',';
-      if (std::isfinite(s)) csv::append_general(buffer_, s);
+      *w++ = ',';
+      if (std::isfinite(s)) w = csv::write_general(w, s);
     }
-    buffer_ += '\n';
+    *w++ = '\n';
+    used += static_cast<std::size_t>(w - row);
   }
-  if (std::fwrite(buffer_.data(), 1, buffer_.size(), file_) != buffer_.size())
-    throw std::runtime_error("error writing " + partial_);
+  if (std::fwrite(rows_.data(), 1, used, file_) != used) throw std::runtime_error("error writing " + partial_);
 }
 
 void CsvTrajectoryWriter::commit() {

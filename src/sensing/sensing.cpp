@@ -26,7 +26,7 @@ void sense_neighbours(int i, double range, const std::vector<Vec3>& positions, c
 
 void read_neighbours(int i, std::span<const int> candidates, const std::vector<Vec3>& positions, const World& world,
                      std::vector<NeighbourReading>& out, const std::vector<Vec3>* velocities, bool line_of_sight,
-                     const signed char* blocked) {
+                     const signed char* blocked, const Vec3* offsets) {
   out.clear();
   const Vec3& self = positions[static_cast<std::size_t>(i)];
   // Obstacles are the only thing a sight line can meet here; an empty world skips the test.
@@ -40,7 +40,7 @@ void read_neighbours(int i, std::span<const int> candidates, const std::vector<V
     if (test_sight && (blocked && blocked[c] >= 0 ? blocked[c] == 1 : world.sight_blocked(self, other))) continue;
     NeighbourReading& r = out.emplace_back();
     r.id = j;
-    r.relative_position = world.offset(self, other);
+    r.relative_position = offsets ? offsets[c] : world.offset(self, other);
     r.distance = r.relative_position.norm();
     if (velocities) r.velocity = (*velocities)[static_cast<std::size_t>(j)];
   }

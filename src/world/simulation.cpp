@@ -207,21 +207,27 @@ void Simulation::sense(int i, Observation& obs) const {
   if (!spec.occluded_by_robots && near_reach_ >= spec.sensing_range) {
     // The grid query update_metrics made on this same snapshot, filtered with the
     // grid's own test: exactly the query to sensing_range (SpatialGrid::within).
+    // Its offsets are world.offset's bits, and their norms the grid's test.
     const std::vector<int>& near = near_of_[static_cast<std::size_t>(i)];
     const std::vector<signed char>& sight = sight_of_[static_cast<std::size_t>(i)];
+    const std::vector<Vec3>& offsets = near_offsets_of_[static_cast<std::size_t>(i)];
     if (near_reach_ == spec.sensing_range) {
-      read_neighbours(i, near, positions_, model_.world, obs.neighbours, &velocities_, spec.line_of_sight, sight.data());
+      read_neighbours(i, near, positions_, model_.world, obs.neighbours, &velocities_, spec.line_of_sight, sight.data(),
+                      offsets.data());
     } else {
       thread_local std::vector<signed char> known;
+      thread_local std::vector<Vec3> known_offsets;
       scratch.clear();
       known.clear();
+      known_offsets.clear();
       for (std::size_t c = 0; c < near.size(); ++c)
-        if (grid_.within(positions_[i], near[c], spec.sensing_range)) {
+        if (offsets[c].norm() < spec.sensing_range) {
           scratch.push_back(near[c]);
           known.push_back(sight[c]);
+          known_offsets.push_back(offsets[c]);
         }
       read_neighbours(i, scratch, positions_, model_.world, obs.neighbours, &velocities_, spec.line_of_sight,
-                      known.data());
+                      known.data(), known_offsets.data());
     }
   } else {
     sense_neighbours(i, spec.sensing_range, positions_, model_.world, grid_, scratch, obs.neighbours, &velocities_,
@@ -646,7 +652,8 @@ bool Simulation::graph_connected(bool links_listed) const {
   const int n = static_cast<int>(positions_.size());
   const double link = link_range(model_);
   // Disabled robots are not part of G: they relay nothing.
-  std::vector<char> seen(disabled_.begin(), disabled_.end());
+  std::vector<char>& seen = bfs_seen_;
+  seen.assign(disabled_.begin(), disabled_.end());
   const int active = n - static_cast<int>(std::count(seen.begin(), seen.end(), 1));
   if (active <= 1) return true;
   // Every robot's links are found first, each on its own slot and spread over
@@ -655,7 +662,9 @@ bool Simulation::graph_connected(bool links_listed) const {
   // the answer cannot depend on the thread count. With an unlimited radio range
   // the lists would be N² long, so that case keeps the search's own queries.
   const bool listed = std::isfinite(link);
-  auto linked = [&](int u, int v) { return !cut(u, v) && !model_.world.sight_blocked(positions_[u], positions_[v]); };
+  auto linked = [&](int u, int v) {
+    return (active_cuts_.empty() || !cut(u, v)) && !model_.world.sight_blocked(positions_[u], positions_[v]);
+  };
   if (listed && !links_listed) {
     links_of_.resize(static_cast<std::size_t>(n));
     parallel_for(n, bookkeeping_threads(n), [&](int u) {
@@ -670,7 +679,8 @@ bool Simulation::graph_connected(bool links_listed) const {
     links_current_ = true;
   }
   const int start = static_cast<int>(std::find(seen.begin(), seen.end(), 0) - seen.begin());
-  std::vector<int> queue{start};
+  std::vector<int>& queue = bfs_queue_;
+  queue.assign(1, start);
   seen[start] = 1;
   int reached = 1;
   for (std::size_t head = 0; head < queue.size(); ++head) {
@@ -712,14 +722,18 @@ void Simulation::update_metrics() {
   if (share_links) links_of_.resize(static_cast<std::size_t>(n));
   near_of_.resize(static_cast<std::size_t>(n));
   sight_of_.resize(static_cast<std::size_t>(n));
+  near_offsets_of_.resize(static_cast<std::size_t>(n));
   parallel_for(n, bookkeeping_threads(n), [&](int i) {
     const std::size_t si = static_cast<std::size_t>(i);
     if (!disabled_[si]) clearance_[si] = model_.world.clearance(positions_[i]) - model_.robots[i].body_radius;
     // Closest pair and body contacts, via the grid (pairs farther than a cell
     // are never the minimum of interest, nor in contact).
+    // The query's offsets (world.offset's bits) give every distance below
+    // and sensing's readings: grid_.within(p_i, j, r) is offsets[c].norm() < r.
     std::vector<int>& near = near_of_[si];
+    std::vector<Vec3>& offsets = near_offsets_of_[si];
     near.clear();
-    grid_.query(positions_[i], reach, near);
+    grid_.query(positions_[i], reach, near, &offsets);
     std::vector<signed char>& sight = sight_of_[si];
     sight.assign(near.size(), -1);
     if (share_links) {
@@ -729,10 +743,12 @@ void Simulation::update_metrics() {
       if (!disabled_[si])
         for (std::size_t c = 0; c < near.size(); ++c) {
           const int v = near[c];
-          if (v == i || disabled_[static_cast<std::size_t>(v)] || !(reach == link || grid_.within(positions_[i], v, link)) ||
-              cut(i, v))
+          if (v == i || disabled_[static_cast<std::size_t>(v)] || !(reach == link || offsets[c].norm() < link) ||
+              (!active_cuts_.empty() && cut(i, v)))
             continue;
-          const bool blocked = model_.world.sight_blocked(positions_[i], positions_[v]);
+          // (sight_blocked is false in an empty world; the call is skipped there.)
+          const bool blocked =
+              model_.world.obstacle_count() > 0 && model_.world.sight_blocked(positions_[i], positions_[v]);
           sight[c] = blocked ? 1 : 0;
           if (!blocked) links.push_back(v);
         }
@@ -740,9 +756,12 @@ void Simulation::update_metrics() {
     double nearest = kInfinity;
     std::vector<int>& touching = contacts_of_[si];
     touching.clear();
-    for (int j : near) {
-      if (j <= i || (reach != grid_cell_ && !grid_.within(positions_[i], j, grid_cell_))) continue;
-      const double d = model_.world.offset(positions_[j], positions_[i]).norm();
+    for (std::size_t c = 0; c < near.size(); ++c) {
+      const int j = near[c];
+      if (j <= i) continue;
+      // world.offset(p_j, p_i) is −offsets[c] component for component: the same norm.
+      const double d = offsets[c].norm();
+      if (reach != grid_cell_ && !(d < grid_cell_)) continue;
       nearest = std::min(nearest, d);
       if (d < model_.robots[i].body_radius + model_.robots[j].body_radius + kContactSlop) touching.push_back(j);
     }
