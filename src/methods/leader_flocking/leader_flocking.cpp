@@ -896,6 +896,20 @@ Decision KimFollower::decide(const Observation& obs) {
   if (p_.separation) {
     const Vec3 shared = mode_ == FollowerMode::Flocking && flocking_command ? last_leader_velocity_ : Vec3::Zero();
     Vec3 v = separate(obs, out.command.velocity, shared);
+    // A follower that stands for the tree (building, or waiting for its
+    // descendants) makes room, but not by backing away from a parent it is
+    // already far from: that broke the link (a rebuild) or left it beyond
+    // η·F_R of the leader, and open migration's gatherings took 14 % longer
+    // (docs/method-b.md §11). It then gives way sideways or toward the parent.
+    const double hold = p_.separation_parent_hold;
+    if (hold > 0.0 && (mode_ == FollowerMode::Building || mode_ == FollowerMode::Waiting) && parent_ >= 0) {
+      const NeighbourReading* parent = find_neighbour(obs.neighbours, parent_);
+      if (parent && parent->distance > hold) {
+        const Vec3 toward = parent->relative_position / parent->distance;
+        const double along = v.dot(toward);
+        if (along < 0.0) v -= along * toward;
+      }
+    }
     // Neighbours predict us from our last velocity with the shared part
     // swapped (separate above); what is our own must therefore change slowly.
     // (Limiting only the task, before the avoidance, was measured worse:

@@ -42,6 +42,7 @@ void LeaderFlockingParams::visit(ParamVisitor& v) {
               s.number(non_negative({.key = "distance", .unit = "m", .doc = "d_s: centre distance kept from every sensed robot; the meeting radius of Algorithm 2 grows by it; 0 = follower_range/2", .note = " (default: follower_range/2)"}), separation_distance);
               s.number(non_negative({.key = "leader_radius", .unit = "m", .doc = "a flocking follower farther than this from the sensed leader adds (d − radius)/(2·dt) toward it, against separation's outward push; 0 = never"}), separation_leader_radius);
               s.number(non_negative({.key = "max_change", .unit = "m/s", .doc = "a follower's own velocity (its command minus the shared leader command) changes by at most this per step beyond braking (slowing down along its direction is free), so the neighbours' predictions hold; while gathering, the separation keeps d_s + this·dt; 0 = unlimited"}), separation_max_change);
+              s.number(non_negative({.key = "parent_hold", .unit = "m", .doc = "a follower standing for the tree (building, or waiting for its descendants) farther than this from its sensed parent drops the part of its separation command that leads away from the parent; 0 = never"}), separation_parent_hold);
               visit_on_off(s, {.key = "leader_lockstep", .unit = "", .doc = "the leader moves with the command it broadcast the step before, in step with the followers (no eq. (26) lag)"}, leader_lockstep);
             });
 }
