@@ -901,6 +901,7 @@ Decision KimFollower::decide(const Observation& obs) {
     // already far from: that broke the link (a rebuild) or left it beyond
     // η·F_R of the leader, and open migration's gatherings took 14 % longer
     // (docs/method-b.md §11). It then gives way sideways or toward the parent.
+    // Off by default: at 8 m one batch seed of three still gets a contact.
     const double hold = p_.separation_parent_hold;
     if (hold > 0.0 && (mode_ == FollowerMode::Building || mode_ == FollowerMode::Waiting) && parent_ >= 0) {
       const NeighbourReading* parent = find_neighbour(obs.neighbours, parent_);
