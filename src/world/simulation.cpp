@@ -256,6 +256,8 @@ void Simulation::sense(int i, Observation& obs) const {
 }
 
 bool Simulation::cut(int a, int b) const {
+  // Most runs cut no link: no search per candidate pair then.
+  if (active_cuts_.empty()) return false;
   return std::binary_search(active_cuts_.begin(), active_cuts_.end(), std::pair<int, int>(std::min(a, b), std::max(a, b)));
 }
 
@@ -663,7 +665,7 @@ bool Simulation::graph_connected(bool links_listed) const {
   // the lists would be N² long, so that case keeps the search's own queries.
   const bool listed = std::isfinite(link);
   auto linked = [&](int u, int v) {
-    return (active_cuts_.empty() || !cut(u, v)) && !model_.world.sight_blocked(positions_[u], positions_[v]);
+    return !cut(u, v) && !model_.world.sight_blocked(positions_[u], positions_[v]);
   };
   if (listed && !links_listed) {
     links_of_.resize(static_cast<std::size_t>(n));
@@ -744,11 +746,9 @@ void Simulation::update_metrics() {
         for (std::size_t c = 0; c < near.size(); ++c) {
           const int v = near[c];
           if (v == i || disabled_[static_cast<std::size_t>(v)] || !(reach == link || offsets[c].norm() < link) ||
-              (!active_cuts_.empty() && cut(i, v)))
+              cut(i, v))
             continue;
-          // (sight_blocked is false in an empty world; the call is skipped there.)
-          const bool blocked =
-              model_.world.obstacle_count() > 0 && model_.world.sight_blocked(positions_[i], positions_[v]);
+          const bool blocked = model_.world.sight_blocked(positions_[i], positions_[v]);
           sight[c] = blocked ? 1 : 0;
           if (!blocked) links.push_back(v);
         }
