@@ -62,6 +62,10 @@ struct LinkCandidates {
 /// when it does not.
 bool link_graph_from_candidates(const std::vector<Vec3>& positions, const LinkOptions& options,
                                 const LinkCandidates& candidates, LinkGraph& graph);
+/// Same, its rows on up to `threads` threads (the caller's worker pool), into
+/// `graph`'s own storage; the graph does not depend on `threads`.
+bool link_graph_from_candidates(const std::vector<Vec3>& positions, const LinkOptions& options,
+                                const LinkCandidates& candidates, LinkGraph& graph, int threads);
 
 /// Connected components of G; labels are numbered in order of their smallest agent.
 struct Components {
@@ -216,6 +220,7 @@ struct SwarmMetricsOptions {
   FiedlerTracker* tracker = nullptr; ///< set: λ₂ by this tracker (warm-started; its own options) instead of `eigen`
   int threads = 1;                   ///< threads sharing G and the per-agent sums; the values do not depend on it
   LinkCandidates candidates;         ///< set: G filtered from these lists (link_graph_from_candidates) when it can be
+  LinkGraph* graph = nullptr;        ///< set: G built into this (its storage reused from call to call); else a local G
 };
 
 /// Every metric of M for one snapshot.

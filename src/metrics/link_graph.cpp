@@ -194,34 +194,54 @@ LinkGraph build_link_graph(const std::vector<Vec3>& positions, const LinkOptions
 
 bool link_graph_from_candidates(const std::vector<Vec3>& positions, const LinkOptions& options,
                                 const LinkCandidates& candidates, LinkGraph& graph) {
+  return link_graph_from_candidates(positions, options, candidates, graph, 1);
+}
+
+bool link_graph_from_candidates(const std::vector<Vec3>& positions, const LinkOptions& options,
+                                const LinkCandidates& candidates, LinkGraph& graph, int threads) {
   const int n = static_cast<int>(positions.size());
   if (candidates.lists == nullptr || static_cast<int>(candidates.lists->size()) != n || options.k_nearest != 0 ||
       !std::isfinite(options.range) || !(options.range <= candidates.reach))
     return false;
-  LinkGraph g;
-  g.offsets.assign(static_cast<std::size_t>(n) + 1, 0);
-  if (n > 0 && options.range > 0.0) {
-    const double r = options.range;
-    const PeriodicBox& box = options.box;
-    const bool periodic = is_periodic(box);
-    std::size_t total = 0;
-    for (const std::vector<int>& near : *candidates.lists) total += near.size();
-    g.adjacency.reserve(total);
-    // At r = reach every candidate passed this very test already (the ARGoS workload:
-    // sensing, radio and link ranges alike), so only i itself is dropped.
-    const bool all_in = r == candidates.reach;
-    for (int i = 0; i < n; ++i) {
-      const Vec3& p = positions[static_cast<std::size_t>(i)];
-      // SpatialGrid::within's test: filtering query(p, reach) by it is query(p, r) exactly.
-      for (int j : (*candidates.lists)[static_cast<std::size_t>(i)]) {
-        if (j == i) continue;
-        const Vec3& q = positions[static_cast<std::size_t>(j)];
-        if (all_in || (periodic ? box.offset(p, q).norm() : (q - p).norm()) < r) g.adjacency.push_back(j);
-      }
-      g.offsets[static_cast<std::size_t>(i) + 1] = static_cast<int>(g.adjacency.size());
-    }
-  }
-  graph = std::move(g);
+  // Written into `graph` in place: a run calls this every step at the same N,
+  // and a fresh G of 10⁴ robots was megabytes of new pages each time.
+  graph.offsets.assign(static_cast<std::size_t>(n) + 1, 0);
+  graph.adjacency.clear();
+  if (n == 0 || !(options.range > 0.0)) return true;
+  const double r = options.range;
+  const PeriodicBox& box = options.box;
+  const bool periodic = is_periodic(box);
+  const auto& lists = *candidates.lists;
+  // At r = reach every candidate passed this very test already (the ARGoS workload:
+  // sensing, radio and link ranges alike), so only i itself is dropped.
+  const bool all_in = r == candidates.reach;
+  // SpatialGrid::within's test: filtering query(p, reach) by it is query(p, r) exactly.
+  const auto linked = [&](int i, int j) {
+    if (j == i) return false;
+    if (all_in) return true;
+    const Vec3& p = positions[static_cast<std::size_t>(i)];
+    const Vec3& q = positions[static_cast<std::size_t>(j)];
+    return (periodic ? box.offset(p, q).norm() : (q - p).norm()) < r;
+  };
+  // Two passes over the rows, each spread over the threads: the row lengths,
+  // then (after their prefix sums) each row written at its place. The graph
+  // cannot depend on the thread count.
+  parallel_for(n, threads, [&](int i) {
+    const std::vector<int>& near = lists[static_cast<std::size_t>(i)];
+    int k = 0;
+    if (all_in)  // the list less i itself, found by bisection (the lists ascend)
+      k = static_cast<int>(near.size()) - (std::binary_search(near.begin(), near.end(), i) ? 1 : 0);
+    else
+      for (int j : near) k += linked(i, j) ? 1 : 0;
+    graph.offsets[static_cast<std::size_t>(i) + 1] = k;
+  });
+  for (int i = 0; i < n; ++i) graph.offsets[static_cast<std::size_t>(i) + 1] += graph.offsets[static_cast<std::size_t>(i)];
+  graph.adjacency.resize(static_cast<std::size_t>(graph.offsets[static_cast<std::size_t>(n)]));
+  parallel_for(n, threads, [&](int i) {
+    int* out = graph.adjacency.data() + graph.offsets[static_cast<std::size_t>(i)];
+    for (int j : lists[static_cast<std::size_t>(i)])
+      if (linked(i, j)) *out++ = j;
+  });
   return true;
 }
 

@@ -124,6 +124,7 @@ class SwarmProbe final : public RunProbe {
     options_.threads = sim.threads();
     // G from the engine's own grid query of this state (no second neighbour search).
     options_.candidates = LinkCandidates{&sim.neighbour_candidates(), sim.neighbour_reach()};
+    options_.graph = &graph_;
     computed_now_ = connectivity;
     now_ = swarm_metrics(sim.positions(), sim.velocities(), obstacles_, options_);
     order_.add(now_.order);
@@ -146,6 +147,7 @@ class SwarmProbe final : public RunProbe {
   MetricsConfig::Connectivity schedule_ = MetricsConfig::Connectivity::kScheduled;
   bool computed_now_ = false;
   FiedlerTracker tracker_;
+  LinkGraph graph_;  // G of the last step measured: its storage serves the next
   SwarmMetrics now_;
   Track order_, polarisation_, safety_, safety_obs_, union_, connectivity_, deviation_, cohesion_, cluster_, speed_;
 };

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "flocksim/spatial_grid.hpp"
+#include "world/parallel_for.hpp"
 
 namespace flocksim {
 
@@ -19,25 +20,83 @@ constexpr double kTinySpeed = 1e-12;
 
 }  // namespace
 
-double order(const LinkGraph& graph, const std::vector<Vec3>& velocities) {
+namespace {
+
+// Per-call buffers kept per calling thread: a run measures every step at the
+// same N, and fresh arrays of 10⁴ robots' links were new pages each time.
+struct Scratch {
+  std::vector<Vec3> heading;
+  std::vector<double> term;
+  std::vector<long long> upper;
+  std::vector<double> link_value;
+};
+Scratch& scratch() {
+  thread_local Scratch s;
+  return s;
+}
+
+// Σ f(i, j) over G's links j > i, i ascending and each row in its order: the
+// terms are found on up to `threads` threads, the sum taken serially in that
+// order, so it is bit for bit the one-thread loop's `sum += f(i, j)`.
+// value(i, j, count) may add to `count`, an integer total (any order). Returns {sum, count}.
+template <class Value>
+std::pair<double, long long> upper_link_sum(const LinkGraph& graph, int threads, Value&& value) {
+  const int n = graph.size();
+  Scratch& s = scratch();
+  s.upper.assign(static_cast<std::size_t>(n) + 1, 0);
+  std::vector<long long> counted(static_cast<std::size_t>(n), 0);
+  parallel_for(n, threads, [&](int i) {
+    long long k = 0;
+    for (int e = graph.offsets[i]; e < graph.offsets[i + 1]; ++e) k += graph.adjacency[e] > i ? 1 : 0;
+    s.upper[static_cast<std::size_t>(i) + 1] = k;
+  });
+  for (int i = 0; i < n; ++i) s.upper[static_cast<std::size_t>(i) + 1] += s.upper[static_cast<std::size_t>(i)];
+  s.link_value.resize(static_cast<std::size_t>(s.upper[static_cast<std::size_t>(n)]));
+  parallel_for(n, threads, [&](int i) {
+    double* out = s.link_value.data() + s.upper[static_cast<std::size_t>(i)];
+    long long c = 0;
+    for (int e = graph.offsets[i]; e < graph.offsets[i + 1]; ++e) {
+      const int j = graph.adjacency[e];
+      if (j <= i) continue;  // each undirected link once
+      *out++ = value(i, j, c);
+    }
+    counted[static_cast<std::size_t>(i)] = c;
+  });
+  double sum = 0.0;
+  for (const double v : s.link_value) sum += v;
+  long long total = 0;
+  for (const long long c : counted) total += c;
+  return {sum, total};
+}
+
+double order_on(const LinkGraph& graph, const std::vector<Vec3>& velocities, int threads) {
   const int n = graph.size();
   if (static_cast<int>(velocities.size()) != n) throw std::invalid_argument("order: one velocity per agent");
   if (n == 0) return 1.0;
-  std::vector<Vec3> heading(n);
-  for (int i = 0; i < n; ++i) heading[i] = safe_normalized(velocities[i], Vec3::Zero(), kTinySpeed);
-  double total = 0.0;
-  for (int i = 0; i < n; ++i) {
+  Scratch& s = scratch();
+  s.heading.resize(static_cast<std::size_t>(n));
+  s.term.resize(static_cast<std::size_t>(n));
+  parallel_for(n, threads, [&](int i) { s.heading[i] = safe_normalized(velocities[i], Vec3::Zero(), kTinySpeed); });
+  // Each agent's mean cosine on the threads, their total in index order (the
+  // one-thread loop's sums, bit for bit).
+  parallel_for(n, threads, [&](int i) {
     const int k = graph.degree(i);
     if (k == 0) {
-      total += 1.0;
-      continue;
+      s.term[i] = 1.0;
+      return;
     }
     double sum = 0.0;
-    for (int e = graph.offsets[i]; e < graph.offsets[i + 1]; ++e) sum += heading[i].dot(heading[graph.adjacency[e]]);
-    total += sum / k;
-  }
+    for (int e = graph.offsets[i]; e < graph.offsets[i + 1]; ++e) sum += s.heading[i].dot(s.heading[graph.adjacency[e]]);
+    s.term[i] = sum / k;
+  });
+  double total = 0.0;
+  for (int i = 0; i < n; ++i) total += s.term[i];
   return std::clamp(total / n, -1.0, 1.0);
 }
+
+}  // namespace
+
+double order(const LinkGraph& graph, const std::vector<Vec3>& velocities) { return order_on(graph, velocities, 1); }
 
 double polarisation(const std::vector<Vec3>& velocities) {
   Vec3 sum = Vec3::Zero();
@@ -102,20 +161,27 @@ ObstacleSafety obstacle_safety(const std::vector<Vec3>& positions, const Obstacl
   return out;
 }
 
-double deviation_energy(const LinkGraph& graph, const std::vector<Vec3>& positions, double d,
-                        const PeriodicBox& box) {
+namespace {
+
+double deviation_energy_on(const LinkGraph& graph, const std::vector<Vec3>& positions, double d, const PeriodicBox& box,
+                           int threads) {
   const int n = graph.size();
   if (static_cast<int>(positions.size()) != n) throw std::invalid_argument("deviation_energy: one position per agent");
-  double sum = 0.0;
-  for (int i = 0; i < n; ++i) {
-    for (int e = graph.offsets[i]; e < graph.offsets[i + 1]; ++e) {
-      const int j = graph.adjacency[e];
-      if (j <= i) continue;  // each undirected link once
-      const double dev = box.offset(positions[i], positions[j]).norm() - d;
-      sum += dev * dev;
-    }
-  }
+  const double sum = upper_link_sum(
+                         graph, threads,
+                         [&](int i, int j, long long&) {
+                           const double dev = box.offset(positions[i], positions[j]).norm() - d;
+                           return dev * dev;
+                         })
+                         .first;
   return sum / (static_cast<double>(graph.edge_count()) + 1.0);
+}
+
+}  // namespace
+
+double deviation_energy(const LinkGraph& graph, const std::vector<Vec3>& positions, double d,
+                        const PeriodicBox& box) {
+  return deviation_energy_on(graph, positions, d, box, 1);
 }
 
 double cohesion_radius(const std::vector<Vec3>& positions) {
@@ -167,22 +233,18 @@ std::pair<double, double> safety_and_deviation(const LinkGraph& graph, const std
   const long long n = static_cast<long long>(positions.size());
   if (n < 2 || !(r_body > 0.0) || !std::isfinite(r_body) || options.link.k_nearest != 0 || !(contact <= options.link.range))
     return {safety(positions, r_body, options.link.box),
-            deviation_energy(graph, positions, options.desired_distance, options.link.box)};
+            deviation_energy_on(graph, positions, options.desired_distance, options.link.box, options.threads)};
   const PeriodicBox& box = options.link.box;
   const double d = options.desired_distance;
-  long long collisions = 0;
-  double sum = 0.0;
-  for (int i = 0; i < static_cast<int>(n); ++i) {
-    const Vec3& p = positions[static_cast<std::size_t>(i)];
-    for (int e = graph.offsets[i]; e < graph.offsets[i + 1]; ++e) {
-      const int j = graph.adjacency[e];
-      if (j <= i) continue;  // each undirected link once
-      const double length = box.offset(p, positions[static_cast<std::size_t>(j)]).norm();
-      collisions += length < contact ? 1 : 0;
-      const double dev = length - d;
-      sum += dev * dev;
-    }
-  }
+  // Each link's length once for both; the contacts counted beside the energy's terms.
+  const auto [sum, collisions] =
+      upper_link_sum(graph, options.threads, [&](int i, int j, long long& contacts) {
+        const double length =
+            box.offset(positions[static_cast<std::size_t>(i)], positions[static_cast<std::size_t>(j)]).norm();
+        contacts += length < contact ? 1 : 0;
+        const double dev = length - d;
+        return dev * dev;
+      });
   const double pairs = 0.5 * static_cast<double>(n) * static_cast<double>(n - 1);
   return {1.0 - static_cast<double>(collisions) / pairs, sum / (static_cast<double>(graph.edge_count()) + 1.0)};
 }
@@ -195,11 +257,12 @@ SwarmMetrics swarm_metrics(const std::vector<Vec3>& positions, const std::vector
     throw std::invalid_argument("swarm_metrics: one velocity per position");
   }
   SwarmMetrics m;
-  LinkGraph graph;
-  if (!link_graph_from_candidates(positions, options.link, options.candidates, graph))
+  LinkGraph local;
+  LinkGraph& graph = options.graph != nullptr ? *options.graph : local;
+  if (!link_graph_from_candidates(positions, options.link, options.candidates, graph, options.threads))
     graph = build_link_graph(positions, options.link, options.threads);
   const Components components = connected_components(graph);
-  m.order = order(graph, velocities);
+  m.order = order_on(graph, velocities, options.threads);
   m.polarisation = polarisation(velocities);
   std::tie(m.safety, m.deviation_energy) = safety_and_deviation(graph, positions, options);
   m.obstacles = obstacle_safety(positions, obstacles, options.r_body);
