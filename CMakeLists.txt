@@ -148,13 +148,29 @@ add_library(flocksim::flocksim ALIAS flocksim)
 
 # `flocksim tune` (docs/tune.md): pagmo2's CMA-ES (Debian: libpagmo-dev). Without
 # it the command says how to get it; everything else is built as before.
+# pagmo lives in a module of its own, flocksim_cmaes.so, which the first tune
+# loads (src/batch/cmaes.hpp): linked into flocksim, libpagmo's static
+# initialisers were 70 % of every command's process start (docs/performance.md).
 find_package(Pagmo QUIET)
 set(FLOCKSIM_WITH_TUNE OFF)
 if(Pagmo_FOUND)
   set(FLOCKSIM_WITH_TUNE ON)
-  target_sources(flocksim PRIVATE src/batch/tune.cpp)
-  target_link_libraries(flocksim PRIVATE Pagmo::pagmo)
+  target_sources(flocksim PRIVATE src/batch/tune.cpp src/batch/cmaes_loader.cpp)
+  target_link_libraries(flocksim PRIVATE ${CMAKE_DL_LIBS})
   set_source_files_properties(src/batch/tune_spec.cpp PROPERTIES COMPILE_DEFINITIONS FLOCKSIM_WITH_TUNE)
+  add_library(flocksim_cmaes MODULE src/batch/cmaes_pagmo.cpp)
+  # Beside the executables (build tree), in lib/flocksim/ (installed): cmaes_loader.cpp looks in both.
+  set_target_properties(flocksim_cmaes PROPERTIES PREFIX "" OUTPUT_NAME flocksim_cmaes
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  target_include_directories(flocksim_cmaes PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(flocksim_cmaes PRIVATE Pagmo::pagmo)
+  # Whatever runs a tune needs the module built.
+  add_dependencies(flocksim flocksim_cmaes)
+  set(FLOCKSIM_INSTALL_CMAESDIR ${CMAKE_INSTALL_LIBDIR}/flocksim)
+  flocksim_from_bindir(FLOCKSIM_REL_CMAES ${FLOCKSIM_INSTALL_CMAESDIR})
+  set_source_files_properties(src/batch/cmaes_loader.cpp PROPERTIES COMPILE_DEFINITIONS
+    "FLOCKSIM_INSTALLED_CMAES_DIR=\"${FLOCKSIM_REL_CMAES}\"")
+  install(TARGETS flocksim_cmaes LIBRARY DESTINATION ${FLOCKSIM_INSTALL_CMAESDIR})
 endif()
 
 # One line per method: its folder src/methods/<name>/ holds all of it, and
@@ -201,6 +217,9 @@ set(FLOCKSIM_WARNINGS -Wall -Wextra -Wpedantic
   $<$<CXX_COMPILER_ID:GNU>:-Wno-missing-field-initializers> $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 target_compile_options(flocksim PRIVATE ${FLOCKSIM_WARNINGS}
   $<$<BOOL:${FLOCKSIM_WARNINGS_AS_ERRORS}>:-Werror>)
+if(TARGET flocksim_cmaes)
+  target_compile_options(flocksim_cmaes PRIVATE ${FLOCKSIM_WARNINGS} $<$<BOOL:${FLOCKSIM_WARNINGS_AS_ERRORS}>:-Werror>)
+endif()
 set_target_properties(flocksim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # Only data_paths.cpp carries the tree's paths, so every other object is the
 # same in any checkout of the same sources (and a compiler cache can share it).

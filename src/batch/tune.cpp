@@ -20,15 +20,12 @@
 #include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
-#include <pagmo/algorithm.hpp>
-#include <pagmo/algorithms/cmaes.hpp>
-#include <pagmo/population.hpp>
-#include <pagmo/problem.hpp>
 #include <random>
 #include <sstream>
 #include <tuple>
 #include <yaml-cpp/yaml.h>
 
+#include "batch/cmaes.hpp"
 #include "flocksim/build.hpp"
 #include "flocksim/core.hpp"
 #include "flocksim/engine_params.hpp"
@@ -135,25 +132,6 @@ double unit_of(const TuneParam& p, double v) {
   if (p.scale == TuneParam::Scale::Log) return (std::log(v) - std::log(p.lo)) / (std::log(p.hi) - std::log(p.lo));
   return (v - p.lo) / (p.hi - p.lo);
 }
-
-/// What the optimiser's problem asks: known points answered, unknown ones recorded.
-struct Oracle {
-  std::map<std::vector<double>, double> known;  ///< unit-cube point -> pagmo fitness (minimised)
-  std::vector<std::vector<double>> asked;       ///< every point asked for in this pass, in order
-};
-
-struct TuneProblem {
-  std::shared_ptr<Oracle> oracle;
-  std::size_t dim = 1;
-  pagmo::vector_double fitness(const pagmo::vector_double& u) const {
-    oracle->asked.push_back(u);
-    const auto it = oracle->known.find(u);
-    return {it == oracle->known.end() ? 0.0 : it->second};
-  }
-  std::pair<pagmo::vector_double, pagmo::vector_double> get_bounds() const {
-    return {pagmo::vector_double(dim, 0.0), pagmo::vector_double(dim, 1.0)};
-  }
-};
 
 /// pagmo minimises; an undefined objective ranks below every defined one.
 double pagmo_fitness(const std::optional<double>& objective) { return objective ? -*objective : 1e300; }
@@ -396,7 +374,7 @@ TuneResult run_tune(const TuneSpec& spec, const TuneOptions& options) {
   EvalStore store(spec, options);
 
   // Evaluates `points` as trials of `generation` (one batch for those not known yet).
-  auto oracle = std::make_shared<Oracle>();
+  auto oracle = std::make_shared<CmaesOracle>();
   std::size_t best = 0;
   const auto ask = [&](const std::vector<std::vector<double>>& points, int generation) {
     std::vector<std::vector<std::string>> values;
@@ -456,26 +434,19 @@ TuneResult run_tune(const TuneSpec& spec, const TuneOptions& options) {
   ask(initial, 0);
 
   if (result.trials.size() < budget && initial.size() == lambda) {
-    pagmo::problem problem{TuneProblem{oracle, dim}};
-    pagmo::population pop{problem, 0u, static_cast<unsigned>(derive_seed(spec.seed, kStreamTuneCmaes))};
-    for (const auto& u : initial) pop.push_back(u);
-    // One generation per evolve() call, its state kept between calls (memory);
-    // no tolerance stop (xtol, ftol < 0): the budget ends the search.
-    pagmo::algorithm algo{pagmo::cmaes(1u, -1, -1, -1, -1, 0.3, -1.0, -1.0, true, true,
-                                       static_cast<unsigned>(derive_seed(spec.seed, kStreamTuneCmaes) >> 32))};
+    const std::unique_ptr<CmaesSearch> search =
+        make_cmaes_search(*oracle, dim, initial, static_cast<unsigned>(derive_seed(spec.seed, kStreamTuneCmaes)),
+                          static_cast<unsigned>(derive_seed(spec.seed, kStreamTuneCmaes) >> 32));
     for (int generation = 1; result.trials.size() < budget; ++generation) {
-      pagmo::algorithm probe = algo;
-      pagmo::population scratch = pop;
       oracle->asked.clear();
-      scratch = probe.evolve(scratch);
-      std::vector<std::vector<double>> points = oracle->asked;
+      std::vector<std::vector<double>> points = search->probe();
       if (points.empty()) break;  // nothing more to ask (cannot happen without a tolerance stop)
       const bool last = result.trials.size() + points.size() >= budget;
       points.resize(std::min(points.size(), budget - result.trials.size()));
       ask(points, generation);
       if (last) break;
       oracle->asked.clear();
-      pop = algo.evolve(pop);
+      search->advance();
     }
   }
   result.best = best;
