@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-#include <tuple>
 #include <utility>
 
 #include "flocksim/spatial_grid.hpp"
@@ -20,83 +19,25 @@ constexpr double kTinySpeed = 1e-12;
 
 }  // namespace
 
-namespace {
-
-// Per-call buffers kept per calling thread: a run measures every step at the
-// same N, and fresh arrays of 10⁴ robots' links were new pages each time.
-struct Scratch {
-  std::vector<Vec3> heading;
-  std::vector<double> term;
-  std::vector<long long> upper;
-  std::vector<double> link_value;
-};
-Scratch& scratch() {
-  thread_local Scratch s;
-  return s;
-}
-
-// Σ f(i, j) over G's links j > i, i ascending and each row in its order: the
-// terms are found on up to `threads` threads, the sum taken serially in that
-// order, so it is bit for bit the one-thread loop's `sum += f(i, j)`.
-// value(i, j, count) may add to `count`, an integer total (any order). Returns {sum, count}.
-template <class Value>
-std::pair<double, long long> upper_link_sum(const LinkGraph& graph, int threads, Value&& value) {
-  const int n = graph.size();
-  Scratch& s = scratch();
-  s.upper.assign(static_cast<std::size_t>(n) + 1, 0);
-  std::vector<long long> counted(static_cast<std::size_t>(n), 0);
-  parallel_for(n, threads, [&](int i) {
-    long long k = 0;
-    for (int e = graph.offsets[i]; e < graph.offsets[i + 1]; ++e) k += graph.adjacency[e] > i ? 1 : 0;
-    s.upper[static_cast<std::size_t>(i) + 1] = k;
-  });
-  for (int i = 0; i < n; ++i) s.upper[static_cast<std::size_t>(i) + 1] += s.upper[static_cast<std::size_t>(i)];
-  s.link_value.resize(static_cast<std::size_t>(s.upper[static_cast<std::size_t>(n)]));
-  parallel_for(n, threads, [&](int i) {
-    double* out = s.link_value.data() + s.upper[static_cast<std::size_t>(i)];
-    long long c = 0;
-    for (int e = graph.offsets[i]; e < graph.offsets[i + 1]; ++e) {
-      const int j = graph.adjacency[e];
-      if (j <= i) continue;  // each undirected link once
-      *out++ = value(i, j, c);
-    }
-    counted[static_cast<std::size_t>(i)] = c;
-  });
-  double sum = 0.0;
-  for (const double v : s.link_value) sum += v;
-  long long total = 0;
-  for (const long long c : counted) total += c;
-  return {sum, total};
-}
-
-double order_on(const LinkGraph& graph, const std::vector<Vec3>& velocities, int threads) {
+double order(const LinkGraph& graph, const std::vector<Vec3>& velocities) {
   const int n = graph.size();
   if (static_cast<int>(velocities.size()) != n) throw std::invalid_argument("order: one velocity per agent");
   if (n == 0) return 1.0;
-  Scratch& s = scratch();
-  s.heading.resize(static_cast<std::size_t>(n));
-  s.term.resize(static_cast<std::size_t>(n));
-  parallel_for(n, threads, [&](int i) { s.heading[i] = safe_normalized(velocities[i], Vec3::Zero(), kTinySpeed); });
-  // Each agent's mean cosine on the threads, their total in index order (the
-  // one-thread loop's sums, bit for bit).
-  parallel_for(n, threads, [&](int i) {
+  std::vector<Vec3> heading(n);
+  for (int i = 0; i < n; ++i) heading[i] = safe_normalized(velocities[i], Vec3::Zero(), kTinySpeed);
+  double total = 0.0;
+  for (int i = 0; i < n; ++i) {
     const int k = graph.degree(i);
     if (k == 0) {
-      s.term[i] = 1.0;
-      return;
+      total += 1.0;
+      continue;
     }
     double sum = 0.0;
-    for (int e = graph.offsets[i]; e < graph.offsets[i + 1]; ++e) sum += s.heading[i].dot(s.heading[graph.adjacency[e]]);
-    s.term[i] = sum / k;
-  });
-  double total = 0.0;
-  for (int i = 0; i < n; ++i) total += s.term[i];
+    for (int e = graph.offsets[i]; e < graph.offsets[i + 1]; ++e) sum += heading[i].dot(heading[graph.adjacency[e]]);
+    total += sum / k;
+  }
   return std::clamp(total / n, -1.0, 1.0);
 }
-
-}  // namespace
-
-double order(const LinkGraph& graph, const std::vector<Vec3>& velocities) { return order_on(graph, velocities, 1); }
 
 double polarisation(const std::vector<Vec3>& velocities) {
   Vec3 sum = Vec3::Zero();
@@ -161,27 +102,20 @@ ObstacleSafety obstacle_safety(const std::vector<Vec3>& positions, const Obstacl
   return out;
 }
 
-namespace {
-
-double deviation_energy_on(const LinkGraph& graph, const std::vector<Vec3>& positions, double d, const PeriodicBox& box,
-                           int threads) {
-  const int n = graph.size();
-  if (static_cast<int>(positions.size()) != n) throw std::invalid_argument("deviation_energy: one position per agent");
-  const double sum = upper_link_sum(
-                         graph, threads,
-                         [&](int i, int j, long long&) {
-                           const double dev = box.offset(positions[i], positions[j]).norm() - d;
-                           return dev * dev;
-                         })
-                         .first;
-  return sum / (static_cast<double>(graph.edge_count()) + 1.0);
-}
-
-}  // namespace
-
 double deviation_energy(const LinkGraph& graph, const std::vector<Vec3>& positions, double d,
                         const PeriodicBox& box) {
-  return deviation_energy_on(graph, positions, d, box, 1);
+  const int n = graph.size();
+  if (static_cast<int>(positions.size()) != n) throw std::invalid_argument("deviation_energy: one position per agent");
+  double sum = 0.0;
+  for (int i = 0; i < n; ++i) {
+    for (int e = graph.offsets[i]; e < graph.offsets[i + 1]; ++e) {
+      const int j = graph.adjacency[e];
+      if (j <= i) continue;  // each undirected link once
+      const double dev = box.offset(positions[i], positions[j]).norm() - d;
+      sum += dev * dev;
+    }
+  }
+  return sum / (static_cast<double>(graph.edge_count()) + 1.0);
 }
 
 double cohesion_radius(const std::vector<Vec3>& positions) {
@@ -220,33 +154,126 @@ SpeedStats speed_stats(const std::vector<Vec3>& velocities, double v_flock) {
 
 namespace {
 
-// Safety and the deviation energy from one pass over G's links when every contact
-// pair is a link (2 r_body ≤ r_link, all of an r-disk G): the same pairs as
-// safety()'s own grid, counted exactly, without a second grid, and each link's
-// length computed once for both (box.offset(p, q).norm() is, in an open world,
-// bit for bit the (q − p).norm() of SpatialGrid::within). Otherwise safety() and
-// deviation_energy() themselves. Returns {safety, deviation energy}.
-std::pair<double, double> safety_and_deviation(const LinkGraph& graph, const std::vector<Vec3>& positions,
-                                               const SwarmMetricsOptions& options) {
-  const double r_body = options.r_body;
-  const double contact = 2.0 * r_body;
-  const long long n = static_cast<long long>(positions.size());
-  if (n < 2 || !(r_body > 0.0) || !std::isfinite(r_body) || options.link.k_nearest != 0 || !(contact <= options.link.range))
-    return {safety(positions, r_body, options.link.box),
-            deviation_energy_on(graph, positions, options.desired_distance, options.link.box, options.threads)};
+// G's rows for graph_pass: ascending neighbour indices, which may hold the row's
+// own index (it is skipped). Either G itself or the engine's neighbour lists
+// when those are G exactly (an r-disk G at r = their reach), so that a step
+// whose λ₂ is not due needs no G at all.
+struct Rows {
+  const LinkGraph* graph = nullptr;
+  const std::vector<std::vector<int>>* lists = nullptr;
+  std::pair<const int*, const int*> row(int i) const {
+    if (graph != nullptr) {
+      const int* a = graph->adjacency.data();
+      return {a + graph->offsets[i], a + graph->offsets[i + 1]};
+    }
+    const std::vector<int>& l = (*lists)[static_cast<std::size_t>(i)];
+    return {l.data(), l.data() + l.size()};
+  }
+};
+
+struct GraphFigures {
+  double order = 1.0;
+  double deviation_sum = 0.0;  // Σ (‖p_j − p_i‖ − d)² over the links
+  long long contacts = 0;      // links shorter than 2 r_body (when counted)
+  long long links = 0;         // |E|
+  Components components;
+};
+
+// Per-call buffers kept per calling thread: a run measures every step at the
+// same N, and fresh arrays of 10⁴ robots' links were new pages each time.
+struct Scratch {
+  std::vector<Vec3> heading;
+  std::vector<double> term, link_value;
+  std::vector<long long> upper, contacts;
+  std::vector<int> degree, queue;
+};
+
+// Order, the deviation energy's sum, the contacts on the links (with
+// `count_contacts`), |E| and the components, from one pass over G's rows spread
+// over `threads` threads, then the totals taken serially in index order (and
+// each row's in its own order): bit for bit the one-thread loops of order(),
+// deviation_energy() and connected_components() on G, at any thread count.
+GraphFigures graph_pass(const Rows& rows, int n, const std::vector<Vec3>& positions, const std::vector<Vec3>& velocities,
+                        const SwarmMetricsOptions& options, bool count_contacts) {
+  GraphFigures f;
+  if (n == 0) return f;
+  // A reference: the lambdas below run on other threads, where the name of a
+  // thread_local would be that thread's own copy.
+  thread_local Scratch mine;
+  Scratch& s = mine;
   const PeriodicBox& box = options.link.box;
-  const double d = options.desired_distance;
-  // Each link's length once for both; the contacts counted beside the energy's terms.
-  const auto [sum, collisions] =
-      upper_link_sum(graph, options.threads, [&](int i, int j, long long& contacts) {
-        const double length =
-            box.offset(positions[static_cast<std::size_t>(i)], positions[static_cast<std::size_t>(j)]).norm();
-        contacts += length < contact ? 1 : 0;
-        const double dev = length - d;
-        return dev * dev;
-      });
-  const double pairs = 0.5 * static_cast<double>(n) * static_cast<double>(n - 1);
-  return {1.0 - static_cast<double>(collisions) / pairs, sum / (static_cast<double>(graph.edge_count()) + 1.0)};
+  const double d = options.desired_distance, contact = 2.0 * options.r_body;
+  const int threads = options.threads;
+  s.heading.resize(static_cast<std::size_t>(n));
+  s.term.resize(static_cast<std::size_t>(n));
+  s.upper.assign(static_cast<std::size_t>(n) + 1, 0);
+  s.contacts.resize(static_cast<std::size_t>(n));
+  s.degree.resize(static_cast<std::size_t>(n));
+  // The rows ascend: a row's links j > i are its tail after i, found by bisection.
+  parallel_for(n, threads, [&](int i) {
+    const auto [b, e] = rows.row(i);
+    const int* tail = std::upper_bound(b, e, i);
+    const bool self = tail != b && *(tail - 1) == i;
+    s.degree[static_cast<std::size_t>(i)] = static_cast<int>(e - b) - (self ? 1 : 0);
+    s.upper[static_cast<std::size_t>(i) + 1] = e - tail;
+    s.heading[static_cast<std::size_t>(i)] = safe_normalized(velocities[i], Vec3::Zero(), kTinySpeed);
+  });
+  for (int i = 0; i < n; ++i) s.upper[static_cast<std::size_t>(i) + 1] += s.upper[static_cast<std::size_t>(i)];
+  s.link_value.resize(static_cast<std::size_t>(s.upper[static_cast<std::size_t>(n)]));
+  parallel_for(n, threads, [&](int i) {
+    const std::size_t si = static_cast<std::size_t>(i);
+    const auto [b, e] = rows.row(i);
+    const int k = s.degree[si];
+    if (k == 0) {
+      s.term[si] = 1.0;
+    } else {
+      double sum = 0.0;
+      for (const int* j = b; j != e; ++j)
+        if (*j != i) sum += s.heading[si].dot(s.heading[static_cast<std::size_t>(*j)]);
+      s.term[si] = sum / k;
+    }
+    double* out = s.link_value.data() + s.upper[si];
+    long long touching = 0;
+    const Vec3& p = positions[si];
+    for (const int* j = e - (s.upper[si + 1] - s.upper[si]); j != e; ++j) {
+      const double length = box.offset(p, positions[static_cast<std::size_t>(*j)]).norm();
+      touching += count_contacts && length < contact ? 1 : 0;
+      const double dev = length - d;
+      *out++ = dev * dev;
+    }
+    s.contacts[si] = touching;
+  });
+  double total = 0.0;
+  long long degrees = 0;
+  for (int i = 0; i < n; ++i) {
+    total += s.term[static_cast<std::size_t>(i)];
+    degrees += s.degree[static_cast<std::size_t>(i)];
+    f.contacts += s.contacts[static_cast<std::size_t>(i)];
+  }
+  f.order = std::clamp(total / n, -1.0, 1.0);
+  for (const double v : s.link_value) f.deviation_sum += v;
+  f.links = degrees / 2;
+  // connected_components' search on the same rows (a row's own index is already labelled).
+  Components& c = f.components;
+  c.label.assign(static_cast<std::size_t>(n), -1);
+  s.queue.reserve(static_cast<std::size_t>(n));
+  for (int root = 0; root < n; ++root) {
+    if (c.label[root] >= 0) continue;
+    s.queue.clear();
+    s.queue.push_back(root);
+    c.label[root] = c.count;
+    for (std::size_t head = 0; head < s.queue.size(); ++head) {
+      const auto [b, e] = rows.row(s.queue[head]);
+      for (const int* j = b; j != e; ++j)
+        if (c.label[*j] < 0) {
+          c.label[*j] = c.count;
+          s.queue.push_back(*j);
+        }
+    }
+    c.largest = std::max(c.largest, static_cast<int>(s.queue.size()));
+    ++c.count;
+  }
+  return f;
 }
 
 }  // namespace
@@ -257,15 +284,42 @@ SwarmMetrics swarm_metrics(const std::vector<Vec3>& positions, const std::vector
     throw std::invalid_argument("swarm_metrics: one velocity per position");
   }
   SwarmMetrics m;
+  const int n = static_cast<int>(positions.size());
+  const LinkCandidates& candidates = options.candidates;
+  // The engine's lists are G itself at r = their reach (r-disk): without λ₂ due
+  // this step, G is not built at all.
+  const bool lists_are_graph = candidates.lists != nullptr && static_cast<int>(candidates.lists->size()) == n &&
+                               options.link.k_nearest == 0 && options.link.range > 0.0 &&
+                               std::isfinite(options.link.range) && options.link.range == candidates.reach;
   LinkGraph local;
   LinkGraph& graph = options.graph != nullptr ? *options.graph : local;
-  if (!link_graph_from_candidates(positions, options.link, options.candidates, graph, options.threads))
-    graph = build_link_graph(positions, options.link, options.threads);
-  const Components components = connected_components(graph);
-  m.order = order_on(graph, velocities, options.threads);
+  Rows rows;
+  if (lists_are_graph && !options.connectivity) {
+    rows.lists = candidates.lists;
+  } else {
+    if (!link_graph_from_candidates(positions, options.link, candidates, graph, options.threads))
+      graph = build_link_graph(positions, options.link, options.threads);
+    rows.graph = &graph;
+  }
+  // Contacts on G's links when every contact pair is a link (2 r_body ≤ r_link,
+  // an r-disk G): the same pairs as safety()'s own grid, counted exactly, each
+  // link's length computed once for both (box.offset(p, q).norm() is, in an
+  // open world, bit for bit the (q − p).norm() of SpatialGrid::within).
+  const double r_body = options.r_body;
+  const bool contacts_on_links = n >= 2 && r_body > 0.0 && std::isfinite(r_body) && options.link.k_nearest == 0 &&
+                                 2.0 * r_body <= options.link.range;
+  const GraphFigures g = graph_pass(rows, n, positions, velocities, options, contacts_on_links);
+  m.order = g.order;
   m.polarisation = polarisation(velocities);
-  std::tie(m.safety, m.deviation_energy) = safety_and_deviation(graph, positions, options);
+  if (contacts_on_links) {
+    const double pairs = 0.5 * static_cast<double>(n) * static_cast<double>(n - 1);
+    m.safety = 1.0 - static_cast<double>(g.contacts) / pairs;
+  } else {
+    m.safety = safety(positions, r_body, options.link.box);
+  }
+  m.deviation_energy = g.deviation_sum / (static_cast<double>(g.links) + 1.0);
   m.obstacles = obstacle_safety(positions, obstacles, options.r_body);
+  const Components& components = g.components;
   m.union_fraction = union_fraction(components);
   m.components = components.count;
   m.largest_cluster_fraction = largest_cluster_fraction(components);
@@ -273,7 +327,7 @@ SwarmMetrics swarm_metrics(const std::vector<Vec3>& positions, const std::vector
     m.algebraic_connectivity = options.tracker != nullptr ? options.tracker->algebraic_connectivity(graph)
                                                           : algebraic_connectivity(graph, options.eigen);
   m.cohesion_radius = cohesion_radius(positions);
-  m.links = graph.edge_count();
+  m.links = g.links;
   m.speed = speed_stats(velocities, options.v_flock);
   return m;
 }
