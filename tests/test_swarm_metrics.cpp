@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -332,6 +333,59 @@ TEST(SwarmMetrics, SafetyFromTheGraphAndThreadsChangeNothing) {
     EXPECT_EQ(a.offsets, b.offsets);
     EXPECT_EQ(a.adjacency, b.adjacency);
   }
+}
+
+// swarm_metrics takes order, the deviation energy, |E| and the components from
+// one pass over G on threads, into a G kept between calls: bit for bit the
+// one-thread public functions on build_link_graph's G, for an open r-disk G,
+// a periodic one, a k-nearest one and from the engine-style candidate lists,
+// at 1 and 3 threads, with the same storage reused across differently sized calls.
+TEST(SwarmMetrics, OnePassOnThreadsIsEachMetricsOwnLoop) {
+  const PeriodicBox box{Vec3(6.0, 6.0, 0.0)};
+  struct Case {
+    int n;
+    LinkOptions link;
+    bool candidates;
+  };
+  const std::vector<Case> cases = {{700, {0.6, 0, {}}, false},
+                                   {500, {0.5, 0, box}, false},
+                                   {400, {0.9, 4, {}}, false},
+                                   {800, {0.45, 0, {}}, true},
+                                   {300, {0.45, 0, box}, true}};
+  LinkGraph kept;
+  int most_components = 0;
+  for (const Case& c : cases) {
+    // Sparse enough (300 agents in the 6 m box) to leave G in pieces.
+    const auto q = random_points(c.n, c.n == 300 ? 6.0 : 10.0, 40 + c.n, true);
+    const auto v = random_points(c.n, 1.0, 41 + c.n, false);
+    SpatialGrid grid;
+    grid.build(q, 0.45, is_periodic(c.link.box) ? &c.link.box : nullptr);
+    std::vector<std::vector<int>> lists(q.size());
+    for (std::size_t i = 0; i < q.size(); ++i) grid.query(q[i], 0.45, lists[i]);
+    const LinkGraph g = build_link_graph(q, c.link);
+    const Components comp = connected_components(g);
+    for (const int threads : {1, 3}) {
+      SwarmMetricsOptions o;
+      o.link = c.link;
+      o.r_body = 0.1;
+      o.desired_distance = 0.4;
+      o.connectivity = false;
+      o.threads = threads;
+      o.graph = &kept;
+      if (c.candidates) o.candidates = {&lists, 0.45};
+      const SwarmMetrics m = swarm_metrics(q, v, {}, o);
+      EXPECT_EQ(m.order, order(g, v)) << c.n << " " << threads;
+      EXPECT_EQ(m.deviation_energy, deviation_energy(g, q, 0.4, c.link.box)) << c.n << " " << threads;
+      EXPECT_EQ(m.links, g.edge_count());
+      EXPECT_EQ(m.components, comp.count);
+      EXPECT_EQ(m.largest_cluster_fraction, largest_cluster_fraction(comp));
+      EXPECT_EQ(m.safety, safety(q, 0.1, c.link.box)) << c.n << " " << threads;
+      EXPECT_EQ(kept.adjacency, g.adjacency);
+      EXPECT_GT(m.links, 0);
+    }
+    most_components = std::max(most_components, comp.count);
+  }
+  EXPECT_GT(most_components, 1);
 }
 
 // ---- Obstacles ----

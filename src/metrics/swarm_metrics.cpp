@@ -154,23 +154,6 @@ SpeedStats speed_stats(const std::vector<Vec3>& velocities, double v_flock) {
 
 namespace {
 
-// G's rows for graph_pass: ascending neighbour indices, which may hold the row's
-// own index (it is skipped). Either G itself or the engine's neighbour lists
-// when those are G exactly (an r-disk G at r = their reach), so that a step
-// whose λ₂ is not due needs no G at all.
-struct Rows {
-  const LinkGraph* graph = nullptr;
-  const std::vector<std::vector<int>>* lists = nullptr;
-  std::pair<const int*, const int*> row(int i) const {
-    if (graph != nullptr) {
-      const int* a = graph->adjacency.data();
-      return {a + graph->offsets[i], a + graph->offsets[i + 1]};
-    }
-    const std::vector<int>& l = (*lists)[static_cast<std::size_t>(i)];
-    return {l.data(), l.data() + l.size()};
-  }
-};
-
 struct GraphFigures {
   double order = 1.0;
   double deviation_sum = 0.0;  // Σ (‖p_j − p_i‖ − d)² over the links
@@ -193,9 +176,14 @@ struct Scratch {
 // over `threads` threads, then the totals taken serially in index order (and
 // each row's in its own order): bit for bit the one-thread loops of order(),
 // deviation_energy() and connected_components() on G, at any thread count.
-GraphFigures graph_pass(const Rows& rows, int n, const std::vector<Vec3>& positions, const std::vector<Vec3>& velocities,
+GraphFigures graph_pass(const LinkGraph& graph, const std::vector<Vec3>& positions, const std::vector<Vec3>& velocities,
                         const SwarmMetricsOptions& options, bool count_contacts) {
   GraphFigures f;
+  const int n = graph.size();
+  const auto row = [&](int i) -> std::pair<const int*, const int*> {
+    const int* a = graph.adjacency.data();
+    return {a + graph.offsets[i], a + graph.offsets[i + 1]};
+  };
   if (n == 0) return f;
   // A reference: the lambdas below run on other threads, where the name of a
   // thread_local would be that thread's own copy.
@@ -209,27 +197,25 @@ GraphFigures graph_pass(const Rows& rows, int n, const std::vector<Vec3>& positi
   s.upper.assign(static_cast<std::size_t>(n) + 1, 0);
   s.contacts.resize(static_cast<std::size_t>(n));
   s.degree.resize(static_cast<std::size_t>(n));
-  // The rows ascend: a row's links j > i are its tail after i, found by bisection.
+  // G's rows ascend (as every builder writes them): a row's links j > i are its
+  // tail after i, found by bisection.
   parallel_for(n, threads, [&](int i) {
-    const auto [b, e] = rows.row(i);
-    const int* tail = std::upper_bound(b, e, i);
-    const bool self = tail != b && *(tail - 1) == i;
-    s.degree[static_cast<std::size_t>(i)] = static_cast<int>(e - b) - (self ? 1 : 0);
-    s.upper[static_cast<std::size_t>(i) + 1] = e - tail;
+    const auto [b, e] = row(i);
+    s.degree[static_cast<std::size_t>(i)] = static_cast<int>(e - b);
+    s.upper[static_cast<std::size_t>(i) + 1] = e - std::upper_bound(b, e, i);
     s.heading[static_cast<std::size_t>(i)] = safe_normalized(velocities[i], Vec3::Zero(), kTinySpeed);
   });
   for (int i = 0; i < n; ++i) s.upper[static_cast<std::size_t>(i) + 1] += s.upper[static_cast<std::size_t>(i)];
   s.link_value.resize(static_cast<std::size_t>(s.upper[static_cast<std::size_t>(n)]));
   parallel_for(n, threads, [&](int i) {
     const std::size_t si = static_cast<std::size_t>(i);
-    const auto [b, e] = rows.row(i);
+    const auto [b, e] = row(i);
     const int k = s.degree[si];
     if (k == 0) {
       s.term[si] = 1.0;
     } else {
       double sum = 0.0;
-      for (const int* j = b; j != e; ++j)
-        if (*j != i) sum += s.heading[si].dot(s.heading[static_cast<std::size_t>(*j)]);
+      for (const int* j = b; j != e; ++j) sum += s.heading[si].dot(s.heading[static_cast<std::size_t>(*j)]);
       s.term[si] = sum / k;
     }
     double* out = s.link_value.data() + s.upper[si];
@@ -253,7 +239,7 @@ GraphFigures graph_pass(const Rows& rows, int n, const std::vector<Vec3>& positi
   f.order = std::clamp(total / n, -1.0, 1.0);
   for (const double v : s.link_value) f.deviation_sum += v;
   f.links = degrees / 2;
-  // connected_components' search on the same rows (a row's own index is already labelled).
+  // connected_components' search.
   Components& c = f.components;
   c.label.assign(static_cast<std::size_t>(n), -1);
   s.queue.reserve(static_cast<std::size_t>(n));
@@ -263,7 +249,7 @@ GraphFigures graph_pass(const Rows& rows, int n, const std::vector<Vec3>& positi
     s.queue.push_back(root);
     c.label[root] = c.count;
     for (std::size_t head = 0; head < s.queue.size(); ++head) {
-      const auto [b, e] = rows.row(s.queue[head]);
+      const auto [b, e] = row(s.queue[head]);
       for (const int* j = b; j != e; ++j)
         if (c.label[*j] < 0) {
           c.label[*j] = c.count;
@@ -285,22 +271,13 @@ SwarmMetrics swarm_metrics(const std::vector<Vec3>& positions, const std::vector
   }
   SwarmMetrics m;
   const int n = static_cast<int>(positions.size());
-  const LinkCandidates& candidates = options.candidates;
-  // The engine's lists are G itself at r = their reach (r-disk): without λ₂ due
-  // this step, G is not built at all.
-  const bool lists_are_graph = candidates.lists != nullptr && static_cast<int>(candidates.lists->size()) == n &&
-                               options.link.k_nearest == 0 && options.link.range > 0.0 &&
-                               std::isfinite(options.link.range) && options.link.range == candidates.reach;
+  // G in storage kept from call to call (a run's probe), filtered from the
+  // engine's own neighbour lists when it can be (parallel, contiguous: its
+  // rows are walked three times below, faster than the lists themselves).
   LinkGraph local;
   LinkGraph& graph = options.graph != nullptr ? *options.graph : local;
-  Rows rows;
-  if (lists_are_graph && !options.connectivity) {
-    rows.lists = candidates.lists;
-  } else {
-    if (!link_graph_from_candidates(positions, options.link, candidates, graph, options.threads))
-      graph = build_link_graph(positions, options.link, options.threads);
-    rows.graph = &graph;
-  }
+  if (!link_graph_from_candidates(positions, options.link, options.candidates, graph, options.threads))
+    graph = build_link_graph(positions, options.link, options.threads);
   // Contacts on G's links when every contact pair is a link (2 r_body ≤ r_link,
   // an r-disk G): the same pairs as safety()'s own grid, counted exactly, each
   // link's length computed once for both (box.offset(p, q).norm() is, in an
@@ -308,7 +285,7 @@ SwarmMetrics swarm_metrics(const std::vector<Vec3>& positions, const std::vector
   const double r_body = options.r_body;
   const bool contacts_on_links = n >= 2 && r_body > 0.0 && std::isfinite(r_body) && options.link.k_nearest == 0 &&
                                  2.0 * r_body <= options.link.range;
-  const GraphFigures g = graph_pass(rows, n, positions, velocities, options, contacts_on_links);
+  const GraphFigures g = graph_pass(graph, positions, velocities, options, contacts_on_links);
   m.order = g.order;
   m.polarisation = polarisation(velocities);
   if (contacts_on_links) {
