@@ -339,7 +339,8 @@ TEST(SwarmMetrics, SafetyFromTheGraphAndThreadsChangeNothing) {
 // one pass over G on threads, into a G kept between calls: bit for bit the
 // one-thread public functions on build_link_graph's G, for an open r-disk G,
 // a periodic one, a k-nearest one and from the engine-style candidate lists,
-// at 1 and 3 threads, with the same storage reused across differently sized calls.
+// at 1 and 3 threads (and from 2048 agents the totals and the components' search
+// side by side), with the same storage reused across differently sized calls.
 TEST(SwarmMetrics, OnePassOnThreadsIsEachMetricsOwnLoop) {
   const PeriodicBox box{Vec3(6.0, 6.0, 0.0)};
   struct Case {
@@ -351,7 +352,8 @@ TEST(SwarmMetrics, OnePassOnThreadsIsEachMetricsOwnLoop) {
                                    {500, {0.5, 0, box}, false},
                                    {400, {0.9, 4, {}}, false},
                                    {800, {0.45, 0, {}}, true},
-                                   {300, {0.45, 0, box}, true}};
+                                   {300, {0.45, 0, box}, true},
+                                   {2500, {0.3, 0, {}}, false}};  // ≥ 2048: the totals beside the search
   LinkGraph kept;
   int most_components = 0;
   for (const Case& c : cases) {

@@ -229,35 +229,50 @@ GraphFigures graph_pass(const LinkGraph& graph, const std::vector<Vec3>& positio
     }
     s.contacts[si] = touching;
   });
-  double total = 0.0;
-  long long degrees = 0;
-  for (int i = 0; i < n; ++i) {
-    total += s.term[static_cast<std::size_t>(i)];
-    degrees += s.degree[static_cast<std::size_t>(i)];
-    f.contacts += s.contacts[static_cast<std::size_t>(i)];
-  }
-  f.order = std::clamp(total / n, -1.0, 1.0);
-  for (const double v : s.link_value) f.deviation_sum += v;
-  f.links = degrees / 2;
-  // connected_components' search.
-  Components& c = f.components;
-  c.label.assign(static_cast<std::size_t>(n), -1);
-  s.queue.reserve(static_cast<std::size_t>(n));
-  for (int root = 0; root < n; ++root) {
-    if (c.label[root] >= 0) continue;
-    s.queue.clear();
-    s.queue.push_back(root);
-    c.label[root] = c.count;
-    for (std::size_t head = 0; head < s.queue.size(); ++head) {
-      const auto [b, e] = row(s.queue[head]);
-      for (const int* j = b; j != e; ++j)
-        if (c.label[*j] < 0) {
-          c.label[*j] = c.count;
-          s.queue.push_back(*j);
-        }
+  // The totals (serial, in index order) and the components' search are
+  // independent: with a second thread they run side by side.
+  const auto totals = [&] {
+    double total = 0.0;
+    long long degrees = 0;
+    for (int i = 0; i < n; ++i) {
+      total += s.term[static_cast<std::size_t>(i)];
+      degrees += s.degree[static_cast<std::size_t>(i)];
+      f.contacts += s.contacts[static_cast<std::size_t>(i)];
     }
-    c.largest = std::max(c.largest, static_cast<int>(s.queue.size()));
-    ++c.count;
+    f.order = std::clamp(total / n, -1.0, 1.0);
+    for (const double v : s.link_value) f.deviation_sum += v;
+    f.links = degrees / 2;
+  };
+  // connected_components' search.
+  const auto search = [&] {
+    Components& c = f.components;
+    c.label.assign(static_cast<std::size_t>(n), -1);
+    s.queue.reserve(static_cast<std::size_t>(n));
+    for (int root = 0; root < n; ++root) {
+      if (c.label[root] >= 0) continue;
+      s.queue.clear();
+      s.queue.push_back(root);
+      c.label[root] = c.count;
+      for (std::size_t head = 0; head < s.queue.size(); ++head) {
+        const auto [b, e] = row(s.queue[head]);
+        for (const int* j = b; j != e; ++j)
+          if (c.label[*j] < 0) {
+            c.label[*j] = c.count;
+            s.queue.push_back(*j);
+          }
+      }
+      c.largest = std::max(c.largest, static_cast<int>(s.queue.size()));
+      ++c.count;
+    }
+  };
+  if (threads >= 2 && n >= 2048 && !WorkerPool::inside_a_part()) {
+    WorkerPool::for_this_thread(1).run([&](int part) {
+      if (part == 0) search();
+      if (part == 1) totals();
+    });
+  } else {
+    totals();
+    search();
   }
   return f;
 }
