@@ -238,8 +238,15 @@ bool link_graph_from_candidates(const std::vector<Vec3>& positions, const LinkOp
   for (int i = 0; i < n; ++i) graph.offsets[static_cast<std::size_t>(i) + 1] += graph.offsets[static_cast<std::size_t>(i)];
   graph.adjacency.resize(static_cast<std::size_t>(graph.offsets[static_cast<std::size_t>(n)]));
   parallel_for(n, threads, [&](int i) {
+    const std::vector<int>& near = lists[static_cast<std::size_t>(i)];
     int* out = graph.adjacency.data() + graph.offsets[static_cast<std::size_t>(i)];
-    for (int j : lists[static_cast<std::size_t>(i)])
+    if (all_in) {  // the list around i itself: two block copies
+      const auto self = std::lower_bound(near.begin(), near.end(), i);
+      out = std::copy(near.begin(), self, out);
+      std::copy(self != near.end() && *self == i ? self + 1 : self, near.end(), out);
+      return;
+    }
+    for (int j : near)
       if (linked(i, j)) *out++ = j;
   });
   return true;
