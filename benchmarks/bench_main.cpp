@@ -258,6 +258,28 @@ void BM_SwarmMetricsAll(benchmark::State& state) {
 }
 BENCHMARK(BM_SwarmMetricsAll)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
 
+// As a run's probe computes them each step (issue 22): G from the engine's own
+// neighbour lists at their reach (here a SpatialGrid query at r_link, as
+// Simulation::neighbour_candidates gives them), into a G kept between calls,
+// without λ₂ (on its metrics.every schedule); range(1) threads.
+void BM_SwarmMetricsInARun(benchmark::State& state) {
+  const auto& s = metrics_snapshot(static_cast<int>(state.range(0)));
+  auto o = metrics_options(false);
+  flocksim::SpatialGrid grid;
+  grid.build(s.positions, o.link.range);
+  std::vector<std::vector<int>> lists(s.positions.size());
+  for (std::size_t i = 0; i < s.positions.size(); ++i) grid.query(s.positions[i], o.link.range, lists[i]);
+  flocksim::LinkGraph kept;
+  o.candidates = {&lists, o.link.range};
+  o.graph = &kept;
+  o.threads = static_cast<int>(state.range(1));
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(flocksim::swarm_metrics(s.positions, s.velocities, flocksim::ObstacleView{}, o));
+  }
+  state.counters["agents/s"] = benchmark::Counter(static_cast<double>(state.range(0)), benchmark::Counter::kIsIterationInvariantRate);
+}
+BENCHMARK(BM_SwarmMetricsInARun)->Args({1000, 1})->Args({10000, 1})->Args({10000, 2})->Unit(benchmark::kMillisecond)->UseRealTime();
+
 // Building G alone (spatial grid), the shared first step of the graph metrics.
 void BM_LinkGraph(benchmark::State& state) {
   const auto& s = metrics_snapshot(static_cast<int>(state.range(0)));

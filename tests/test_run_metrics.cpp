@@ -310,6 +310,14 @@ TEST(RunMetricsSchedule, EachMetricsDefaultScheduleIsTheDocumentedOne) {
       EXPECT_EQ(t.rows[r][c], "") << "row " << r;
     }
   }
+  // Every column the table calls `every step` has its value in every row.
+  int per_step = 0;
+  for (const auto& [name, text] : schedule_of) {
+    if (text != "every step" || std::find(t.header.begin(), t.header.end(), name) == t.header.end()) continue;
+    ++per_step;
+    for (std::size_t r = 0; r < t.rows.size(); ++r) EXPECT_FALSE(t.rows[r][t.col(name)].empty()) << name << " row " << r;
+  }
+  EXPECT_GE(per_step, 12);
 }
 
 TEST(RunMetricsCsv, NoObstacleNoGapColumnAndDisabledNoFile) {
