@@ -40,8 +40,11 @@ inline constexpr const char* kCmaesCreateSymbol = "flocksim_cmaes_create";
 inline constexpr const char* kCmaesModuleName = "flocksim_cmaes.so";
 
 /// Loads flocksim_cmaes.so (next to the executable in a build tree, or in the
-/// installed lib/flocksim/) on the first call and creates a search; throws
-/// std::runtime_error naming the paths tried when the module cannot be loaded.
+/// installed lib/flocksim/) once; throws std::runtime_error naming the paths
+/// tried when it cannot be loaded. A tune calls it before anything runs.
+void load_cmaes_module();
+
+/// Creates a search (load_cmaes_module() first, if not yet done).
 std::unique_ptr<CmaesSearch> make_cmaes_search(CmaesOracle& oracle, std::size_t dim,
                                                const std::vector<std::vector<double>>& initial,
                                                unsigned population_seed, unsigned algorithm_seed);

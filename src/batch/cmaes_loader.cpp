@@ -54,6 +54,8 @@ CmaesCreate load_module() {
 
 }  // namespace
 
+void load_cmaes_module() { (void)load_module(); }
+
 std::unique_ptr<CmaesSearch> make_cmaes_search(CmaesOracle& oracle, std::size_t dim,
                                                const std::vector<std::vector<double>>& initial,
                                                unsigned population_seed, unsigned algorithm_seed) {

@@ -326,6 +326,8 @@ TuneResult run_tune(const TuneSpec& spec, const TuneOptions& options) {
         throw TuneError(fmt::format("--param {}: the key is tuned twice", spec.params[i].key_path));
   if (spec.budget < 1) throw TuneError("--budget must be at least 1");
   if (spec.runs < 1) throw TuneError("--runs must be at least 1");
+  // The optimiser's module before any batch runs: a broken install fails at once.
+  load_cmaes_module();
 
   // The base scenario: the world with the method on it and --set, checked before anything runs.
   const Scenario base = tune_scenario(spec.scenario_text, spec.scenario_path, spec.method, spec.overrides);
