@@ -5,10 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
-#include <tuple>
 #include <utility>
 
 #include "flocksim/spatial_grid.hpp"
+#include "world/parallel_for.hpp"
 
 namespace flocksim {
 
@@ -154,37 +154,127 @@ SpeedStats speed_stats(const std::vector<Vec3>& velocities, double v_flock) {
 
 namespace {
 
-// Safety and the deviation energy from one pass over G's links when every contact
-// pair is a link (2 r_body ≤ r_link, all of an r-disk G): the same pairs as
-// safety()'s own grid, counted exactly, without a second grid, and each link's
-// length computed once for both (box.offset(p, q).norm() is, in an open world,
-// bit for bit the (q − p).norm() of SpatialGrid::within). Otherwise safety() and
-// deviation_energy() themselves. Returns {safety, deviation energy}.
-std::pair<double, double> safety_and_deviation(const LinkGraph& graph, const std::vector<Vec3>& positions,
-                                               const SwarmMetricsOptions& options) {
-  const double r_body = options.r_body;
-  const double contact = 2.0 * r_body;
-  const long long n = static_cast<long long>(positions.size());
-  if (n < 2 || !(r_body > 0.0) || !std::isfinite(r_body) || options.link.k_nearest != 0 || !(contact <= options.link.range))
-    return {safety(positions, r_body, options.link.box),
-            deviation_energy(graph, positions, options.desired_distance, options.link.box)};
+struct GraphFigures {
+  double order = 1.0;
+  double deviation_sum = 0.0;  // Σ (‖p_j − p_i‖ − d)² over the links
+  long long contacts = 0;      // links shorter than 2 r_body (when counted)
+  long long links = 0;         // |E|
+  Components components;
+};
+
+// Per-call buffers kept per calling thread: a run measures every step at the
+// same N, and fresh arrays of 10⁴ robots' links were new pages each time.
+struct Scratch {
+  std::vector<Vec3> heading;
+  std::vector<double> term, link_value;
+  std::vector<long long> upper, contacts;
+  std::vector<int> degree, queue;
+};
+
+// Order, the deviation energy's sum, the contacts on the links (with
+// `count_contacts`), |E| and the components, from one pass over G's rows spread
+// over `threads` threads, then the totals taken serially in index order (and
+// each row's in its own order): bit for bit the one-thread loops of order(),
+// deviation_energy() and connected_components() on G, at any thread count.
+GraphFigures graph_pass(const LinkGraph& graph, const std::vector<Vec3>& positions, const std::vector<Vec3>& velocities,
+                        const SwarmMetricsOptions& options, bool count_contacts) {
+  GraphFigures f;
+  const int n = graph.size();
+  const auto row = [&](int i) -> std::pair<const int*, const int*> {
+    const int* a = graph.adjacency.data();
+    return {a + graph.offsets[i], a + graph.offsets[i + 1]};
+  };
+  if (n == 0) return f;
+  // A reference: the lambdas below run on other threads, where the name of a
+  // thread_local would be that thread's own copy.
+  thread_local Scratch mine;
+  Scratch& s = mine;
   const PeriodicBox& box = options.link.box;
-  const double d = options.desired_distance;
-  long long collisions = 0;
-  double sum = 0.0;
-  for (int i = 0; i < static_cast<int>(n); ++i) {
-    const Vec3& p = positions[static_cast<std::size_t>(i)];
-    for (int e = graph.offsets[i]; e < graph.offsets[i + 1]; ++e) {
-      const int j = graph.adjacency[e];
-      if (j <= i) continue;  // each undirected link once
-      const double length = box.offset(p, positions[static_cast<std::size_t>(j)]).norm();
-      collisions += length < contact ? 1 : 0;
-      const double dev = length - d;
-      sum += dev * dev;
+  const double d = options.desired_distance, contact = 2.0 * options.r_body;
+  const int threads = options.threads;
+  s.heading.resize(static_cast<std::size_t>(n));
+  s.term.resize(static_cast<std::size_t>(n));
+  s.upper.assign(static_cast<std::size_t>(n) + 1, 0);
+  s.contacts.resize(static_cast<std::size_t>(n));
+  s.degree.resize(static_cast<std::size_t>(n));
+  // G's rows ascend (as every builder writes them): a row's links j > i are its
+  // tail after i, found by bisection.
+  parallel_for(n, threads, [&](int i) {
+    const auto [b, e] = row(i);
+    s.degree[static_cast<std::size_t>(i)] = static_cast<int>(e - b);
+    s.upper[static_cast<std::size_t>(i) + 1] = e - std::upper_bound(b, e, i);
+    s.heading[static_cast<std::size_t>(i)] = safe_normalized(velocities[i], Vec3::Zero(), kTinySpeed);
+  });
+  for (int i = 0; i < n; ++i) s.upper[static_cast<std::size_t>(i) + 1] += s.upper[static_cast<std::size_t>(i)];
+  s.link_value.resize(static_cast<std::size_t>(s.upper[static_cast<std::size_t>(n)]));
+  parallel_for(n, threads, [&](int i) {
+    const std::size_t si = static_cast<std::size_t>(i);
+    const auto [b, e] = row(i);
+    const int k = s.degree[si];
+    if (k == 0) {
+      s.term[si] = 1.0;
+    } else {
+      double sum = 0.0;
+      for (const int* j = b; j != e; ++j) sum += s.heading[si].dot(s.heading[static_cast<std::size_t>(*j)]);
+      s.term[si] = sum / k;
     }
+    double* out = s.link_value.data() + s.upper[si];
+    long long touching = 0;
+    const Vec3& p = positions[si];
+    for (const int* j = e - (s.upper[si + 1] - s.upper[si]); j != e; ++j) {
+      const double length = box.offset(p, positions[static_cast<std::size_t>(*j)]).norm();
+      touching += count_contacts && length < contact ? 1 : 0;
+      const double dev = length - d;
+      *out++ = dev * dev;
+    }
+    s.contacts[si] = touching;
+  });
+  // The totals (serial, in index order) and the components' search are
+  // independent: with a second thread they run side by side.
+  const auto totals = [&] {
+    double total = 0.0;
+    long long degrees = 0;
+    for (int i = 0; i < n; ++i) {
+      total += s.term[static_cast<std::size_t>(i)];
+      degrees += s.degree[static_cast<std::size_t>(i)];
+      f.contacts += s.contacts[static_cast<std::size_t>(i)];
+    }
+    f.order = std::clamp(total / n, -1.0, 1.0);
+    for (const double v : s.link_value) f.deviation_sum += v;
+    f.links = degrees / 2;
+  };
+  // connected_components' search.
+  const auto search = [&] {
+    Components& c = f.components;
+    c.label.assign(static_cast<std::size_t>(n), -1);
+    s.queue.reserve(static_cast<std::size_t>(n));
+    for (int root = 0; root < n; ++root) {
+      if (c.label[root] >= 0) continue;
+      s.queue.clear();
+      s.queue.push_back(root);
+      c.label[root] = c.count;
+      for (std::size_t head = 0; head < s.queue.size(); ++head) {
+        const auto [b, e] = row(s.queue[head]);
+        for (const int* j = b; j != e; ++j)
+          if (c.label[*j] < 0) {
+            c.label[*j] = c.count;
+            s.queue.push_back(*j);
+          }
+      }
+      c.largest = std::max(c.largest, static_cast<int>(s.queue.size()));
+      ++c.count;
+    }
+  };
+  if (threads >= 2 && n >= 2048 && !WorkerPool::inside_a_part()) {
+    WorkerPool::for_this_thread(1).run([&](int part) {
+      if (part == 0) search();
+      if (part == 1) totals();
+    });
+  } else {
+    totals();
+    search();
   }
-  const double pairs = 0.5 * static_cast<double>(n) * static_cast<double>(n - 1);
-  return {1.0 - static_cast<double>(collisions) / pairs, sum / (static_cast<double>(graph.edge_count()) + 1.0)};
+  return f;
 }
 
 }  // namespace
@@ -195,14 +285,33 @@ SwarmMetrics swarm_metrics(const std::vector<Vec3>& positions, const std::vector
     throw std::invalid_argument("swarm_metrics: one velocity per position");
   }
   SwarmMetrics m;
-  LinkGraph graph;
-  if (!link_graph_from_candidates(positions, options.link, options.candidates, graph))
+  const int n = static_cast<int>(positions.size());
+  // G in storage kept from call to call (a run's probe), filtered from the
+  // engine's own neighbour lists when it can be (parallel, contiguous: its
+  // rows are walked three times below, faster than the lists themselves).
+  LinkGraph local;
+  LinkGraph& graph = options.graph != nullptr ? *options.graph : local;
+  if (!link_graph_from_candidates(positions, options.link, options.candidates, graph, options.threads))
     graph = build_link_graph(positions, options.link, options.threads);
-  const Components components = connected_components(graph);
-  m.order = order(graph, velocities);
+  // Contacts on G's links when every contact pair is a link (2 r_body ≤ r_link,
+  // an r-disk G): the same pairs as safety()'s own grid, counted exactly, each
+  // link's length computed once for both (box.offset(p, q).norm() is, in an
+  // open world, bit for bit the (q − p).norm() of SpatialGrid::within).
+  const double r_body = options.r_body;
+  const bool contacts_on_links = n >= 2 && r_body > 0.0 && std::isfinite(r_body) && options.link.k_nearest == 0 &&
+                                 2.0 * r_body <= options.link.range;
+  const GraphFigures g = graph_pass(graph, positions, velocities, options, contacts_on_links);
+  m.order = g.order;
   m.polarisation = polarisation(velocities);
-  std::tie(m.safety, m.deviation_energy) = safety_and_deviation(graph, positions, options);
+  if (contacts_on_links) {
+    const double pairs = 0.5 * static_cast<double>(n) * static_cast<double>(n - 1);
+    m.safety = 1.0 - static_cast<double>(g.contacts) / pairs;
+  } else {
+    m.safety = safety(positions, r_body, options.link.box);
+  }
+  m.deviation_energy = g.deviation_sum / (static_cast<double>(g.links) + 1.0);
   m.obstacles = obstacle_safety(positions, obstacles, options.r_body);
+  const Components& components = g.components;
   m.union_fraction = union_fraction(components);
   m.components = components.count;
   m.largest_cluster_fraction = largest_cluster_fraction(components);
@@ -210,7 +319,7 @@ SwarmMetrics swarm_metrics(const std::vector<Vec3>& positions, const std::vector
     m.algebraic_connectivity = options.tracker != nullptr ? options.tracker->algebraic_connectivity(graph)
                                                           : algebraic_connectivity(graph, options.eigen);
   m.cohesion_radius = cohesion_radius(positions);
-  m.links = graph.edge_count();
+  m.links = g.links;
   m.speed = speed_stats(velocities, options.v_flock);
   return m;
 }
