@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <stdexcept>
 #include <string>
 #include <variant>
@@ -189,6 +190,39 @@ TEST(WorldSegment, SphereBlocking) {
   EXPECT_FALSE(w.segment_blocked(Vec3(2, 0, 0), Vec3(5, 0, 0)));
   // Fully inside.
   EXPECT_TRUE(w.segment_blocked(Vec3(-0.1, 0, 0), Vec3(0.1, 0, 0)));
+}
+
+// The round shapes skip the exact distance test when the segment lies wholly
+// beyond the shape along an axis. Segments grazing those bounding planes, at
+// distances down to the rounding of the exact test, must get its answer.
+TEST(WorldSegment, RoundShapesBoundingRejectKeepsTheExactAnswer) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  std::uniform_int_distribution<int> axis(0, 2);
+  std::uniform_int_distribution<int> decade(-15, 0);
+  int near_plane = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const Vec3 c(150.0 * unit(rng), 150.0 * unit(rng), 150.0 * unit(rng));
+    const double r = 0.5 + 25.0 * (unit(rng) + 1.0);
+    // Both ends just outside (or inside) the plane c_k ± r, elsewhere anywhere near.
+    const int k = axis(rng);
+    const double side = unit(rng) < 0.0 ? -1.0 : 1.0;
+    // Half of them pass by the tangent point c ± r·e_k, where the answer is close.
+    const double spread = trial % 2 == 0 ? 2.0 * r : 1e-4 * r;
+    Vec3 a = c + spread * Vec3(unit(rng), unit(rng), unit(rng));
+    Vec3 b = c + spread * Vec3(unit(rng), unit(rng), unit(rng));
+    a[k] = c[k] + side * (r + unit(rng) * std::pow(10.0, decade(rng)));
+    b[k] = c[k] + side * (r + std::abs(unit(rng)) * std::pow(10.0, decade(rng)));
+    const bool exact = point_segment_distance(c, a, b) <= r;
+    ASSERT_EQ(segment_hits(Sphere{c, r}, a, b), exact) << "trial " << trial;
+    const Vec3 a2(a.x(), a.y(), 0.0), b2(b.x(), b.y(), 0.0), c2(c.x(), c.y(), 0.0);
+    const bool exact2 = point_segment_distance(c2, a2, b2) <= r;
+    ASSERT_EQ(segment_hits(Circle{Eigen::Vector2d(c.x(), c.y()), r}, a, b), exact2) << "trial " << trial;
+    near_plane += exact ? 1 : 0;
+  }
+  // The family reaches both answers.
+  EXPECT_GT(near_plane, 2000);
+  EXPECT_LT(near_plane, 18000);
 }
 
 TEST(WorldSegment, BoxBlocking) {

@@ -36,6 +36,9 @@ BoundaryPoint closest_boundary(const Circle& c, const Vec3& p) {
 bool contains(const Circle& c, const Vec3& p) { return (xy(p) - c.center).squaredNorm() <= c.radius * c.radius; }
 
 bool segment_hits(const Circle& c, const Vec3& a, const Vec3& b) {
+  if (shapes_detail::beyond_on_axis(a.x(), b.x(), c.center.x(), c.radius) ||
+      shapes_detail::beyond_on_axis(a.y(), b.y(), c.center.y(), c.radius))
+    return false;
   return (closest_on_segment2(c.center, xy(a), xy(b)) - c.center).norm() <= c.radius;
 }
 

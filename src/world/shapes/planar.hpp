@@ -30,4 +30,15 @@ inline P2 closest_on_segment2(const P2& q, const P2& a, const P2& b) {
   return a + t * ab;
 }
 
+// True when the segment a–b lies, along axis k, more than r beyond the centre
+// coordinate c on one side: then no point of it is within r of the centre, and
+// the exact distance test (a division and a square root) can be skipped. The
+// margin is far above that test's rounding, so a segment it rejects is one the
+// exact test rejects too, bit for bit: line of sight is most of what a pair
+// of robots costs among a few big spheres (Kim's worlds).
+inline bool beyond_on_axis(double a, double b, double c, double r) {
+  const double margin = r + 1e-9 * (1.0 + std::abs(c) + r + std::abs(a) + std::abs(b));
+  return std::min(a, b) > c + margin || std::max(a, b) < c - margin;
+}
+
 }  // namespace flocksim::shapes_detail

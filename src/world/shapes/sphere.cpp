@@ -31,6 +31,8 @@ BoundaryPoint closest_boundary(const Sphere& s, const Vec3& p) {
 bool contains(const Sphere& s, const Vec3& p) { return (p - s.center).squaredNorm() <= s.radius * s.radius; }
 
 bool segment_hits(const Sphere& s, const Vec3& a, const Vec3& b) {
+  for (int k = 0; k < 3; ++k)
+    if (shapes_detail::beyond_on_axis(a[k], b[k], s.center[k], s.radius)) return false;
   return point_segment_distance(s.center, a, b) <= s.radius;
 }
 
