@@ -6,10 +6,14 @@
 #   fuzz_rundir     corrupted run-directory files through the Python readers
 # `scripts/fuzz.sh [SECONDS] [TARGET...]` runs only the targets named. Exits
 # non-zero when a fuzzer fails or leaves a crash, leak, timeout or
-# out-of-memory input in build/fuzz/artifacts/TARGET/.
+# out-of-memory input in build/fuzz/artifacts/TARGET/. FUZZ_TIMEOUT (seconds,
+# default 10) is libFuzzer's -timeout, which is wall time: a campaign run at
+# idle priority on a busy machine needs a long one, or starved inputs count
+# as hangs (docs/fuzzing.md, "Known limits").
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-60}"
+timeout="${FUZZ_TIMEOUT:-10}"
 shift || true
 targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=(fuzz_scenario fuzz_overrides fuzz_rundir)
@@ -80,7 +84,7 @@ PY
   # be, without moving the log into fuzz-0.log): CI has two cores for everything.
   status=0
   "$build/fuzz/$target" \
-    -max_total_time="$seconds" -max_len="$max_len" -timeout=10 -rss_limit_mb=2048 \
+    -max_total_time="$seconds" -max_len="$max_len" -timeout="$timeout" -rss_limit_mb=2048 \
     "${dict[@]}" -artifact_prefix="$artifacts/" -print_final_stats=1 \
     "$corpus" || status=$?
   found=$(find "$artifacts" -type f \( -name 'crash-*' -o -name 'leak-*' -o -name 'timeout-*' -o -name 'oom-*' \) | sort)
