@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include "flocksim/batch.hpp"
+#include "methods/sa_flocking/flock_figures.hpp"
 #include "methods/sa_flocking/sa_flocking_controller.hpp"
 #include "flocksim/output.hpp"
 #include "flocksim/registry.hpp"
@@ -147,7 +148,10 @@ TEST(Outcomes, McSummaryCountsContactsAndEndReasons) {
 TEST(Outcomes, MethodAStatusAtStepZeroIsTheInitialPotential) {
   const Scenario s = load_scenario_file(kMobilesimPath);
   Simulation sim(s.model, s.seed, draw_deployment(s, s.seed));
-  const std::vector<double> expected = flock_v_alpha(sim.positions(), s.model.params<SaFlockingParams>().search.desired_spacing);
+  std::vector<double> ranges;
+  for (const RobotSpec& r : s.model.robots) ranges.push_back(r.comm_range);
+  const std::vector<double> expected =
+      flock_v_alpha(sim.positions(), s.model.params<SaFlockingParams>().search.desired_spacing, ranges);
   ASSERT_EQ(sim.status_columns().at(0), "V_alpha");
   ASSERT_EQ(sim.status_columns().at(4), "neighbours");
   for (int i = 0; i < 5; ++i) {

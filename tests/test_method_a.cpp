@@ -4,10 +4,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <numbers>
 
 #include "flocksim/batch.hpp"
 #include "flocksim/output.hpp"
+#include "methods/sa_flocking/flock_figures.hpp"
 #include "methods/sa_flocking/sa_flocking_controller.hpp"
 #include "test_helpers.hpp"
 
@@ -543,4 +545,47 @@ TEST(MethodAFamily, DISABLED_MeasureVariants) {
     std::printf("[family] %-22s %d runs, robot contact in %d, obstacle contact in %d, min centre distance %.3f m\n",
                 name, t.runs, t.robot_contact_runs, t.obstacle_contact_runs, t.min_interrobot);
   }
+}
+
+// The flock figures' neighbour searches against the plain pair loops they
+// replace, on flocks below and above the sizes where the searches start, with
+// an unlimited and a finite radio range, clustered headings and a lone robot.
+TEST(FlockFigures, NeighbourSearchesGiveThePairLoopsResults) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (const std::size_t n : {std::size_t{40}, std::size_t{600}, std::size_t{3000}}) {
+    const double side = std::sqrt(static_cast<double>(n));  // about 1 m spacing
+    std::vector<Vec3> pos;
+    std::vector<double> headings;
+    for (std::size_t i = 0; i < n; ++i) {
+      pos.emplace_back(side * unit(rng), side * unit(rng), 0.0);
+      // Two opposite clusters, 0.3 rad wide, and unwrapped turns: the largest
+      // difference is near π and found across the seam.
+      headings.push_back((i % 2 == 0 ? 0.4 : 0.4 + std::numbers::pi) + 0.3 * unit(rng) + 2.0 * std::numbers::pi * (i % 3));
+    }
+    pos.back() = Vec3(10.0 * side, 10.0 * side, 0.0);  // far from the rest
+    for (const double range : {1e9, 2.5}) {
+      const std::vector<double> ranges(n, range);
+      std::vector<double> v(n, 0.0), nearest(n, kInfinity);
+      for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t j = 0; j < n; ++j) {
+          if (j == i) continue;
+          const double r = (pos[i] - pos[j]).norm();
+          if (r < range) v[i] += inter_robot_potential(r, 1.0);
+          nearest[i] = std::min(nearest[i], r);
+        }
+      const std::vector<double> fast = flock_v_alpha(pos, 1.0, ranges);
+      ASSERT_EQ(fast.size(), n);
+      for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(fast[i], v[i]) << "n " << n << " range " << range << " robot " << i;
+      const std::vector<double> fast_nearest = nearest_neighbour_distances(pos);
+      for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(fast_nearest[i], nearest[i]) << "n " << n << " robot " << i;
+    }
+    double spread = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t j = i + 1; j < n; ++j) spread = std::max(spread, std::abs(wrap_angle(headings[i] - headings[j])));
+    EXPECT_NEAR(largest_heading_difference(headings), spread, 1e-12) << "n " << n;
+    EXPECT_GT(spread, 2.5);
+  }
+  EXPECT_EQ(largest_heading_difference({}), 0.0);
+  EXPECT_EQ(nearest_neighbour_distances({Vec3(1, 2, 0)}).front(), kInfinity);
 }

@@ -10,6 +10,7 @@
 #include "flocksim/registry.hpp"
 #include "flocksim/simulation.hpp"
 #include "flocksim/unicycle.hpp"
+#include "methods/sa_flocking/flock_figures.hpp"
 #include "methods/sa_flocking/sa_flocking_controller.hpp"
 
 namespace flocksim {
@@ -61,25 +62,24 @@ void check(const Model& model, const IssueSink& issue) {
 // (not on what the robots believe).
 class FlockProbe final : public RunProbe {
  public:
-  explicit FlockProbe(const Model& model) : d_r_(model.params<SaFlockingParams>().search.desired_spacing) {}
-  void start(const Simulation& sim) override { initial_ = flock_v_alpha(sim.positions(), d_r_); }
+  explicit FlockProbe(const Model& model) : d_r_(model.params<SaFlockingParams>().search.desired_spacing) {
+    for (const RobotSpec& r : model.robots) ranges_.push_back(r.comm_range);
+  }
+  void start(const Simulation& sim) override { initial_ = flock_v_alpha(sim.positions(), d_r_, ranges_); }
   void finish(const Simulation& sim, RunSummary& s) override {
     const auto& pos = sim.positions();
     s.add_figure("initial_V_alpha", FigureValue::list(initial_));
-    s.add_figure("final_V_alpha", FigureValue::list(flock_v_alpha(pos, d_r_)));
+    s.add_figure("final_V_alpha", FigureValue::list(flock_v_alpha(pos, d_r_, ranges_)));
     const auto& headings = sim.headings();
-    double spread = 0.0, vmin = kInfinity, vmax = -kInfinity, vsum = 0.0, spacing = 0.0;
+    const double spread = largest_heading_difference(headings);
+    const std::vector<double> nearest = nearest_neighbour_distances(pos);
+    double vmin = kInfinity, vmax = -kInfinity, vsum = 0.0, spacing = 0.0;
     for (std::size_t i = 0; i < pos.size(); ++i) {
-      for (std::size_t j = i + 1; j < pos.size(); ++j)
-        spread = std::max(spread, std::abs(wrap_angle(headings[i] - headings[j])));
       const double v = sim.velocities()[i].norm();
       vmin = std::min(vmin, v);
       vmax = std::max(vmax, v);
       vsum += v;
-      double nearest = kInfinity;
-      for (std::size_t j = 0; j < pos.size(); ++j)
-        if (j != i) nearest = std::min(nearest, (pos[i] - pos[j]).norm());
-      if (std::isfinite(nearest)) spacing += std::abs(nearest - d_r_);
+      if (std::isfinite(nearest[i])) spacing += std::abs(nearest[i] - d_r_);
     }
     const double n = static_cast<double>(std::max<std::size_t>(1, pos.size()));
     Eigen::Vector2d sum = Eigen::Vector2d::Zero();
@@ -94,18 +94,11 @@ class FlockProbe final : public RunProbe {
 
  private:
   double d_r_;
+  std::vector<double> ranges_;  // each robot's radio range: its A_i on the true state, m
   std::vector<double> initial_;
 };
 
 }  // namespace
-
-std::vector<double> flock_v_alpha(const std::vector<Vec3>& positions, double desired_spacing) {
-  std::vector<double> v(positions.size(), 0.0);
-  for (std::size_t i = 0; i < positions.size(); ++i)
-    for (std::size_t j = 0; j < positions.size(); ++j)
-      if (i != j) v[i] += inter_robot_potential((positions[i] - positions[j]).norm(), desired_spacing);
-  return v;
-}
 
 MethodInfo sa_flocking_method() {
   MethodInfo m;

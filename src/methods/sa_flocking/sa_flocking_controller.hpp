@@ -70,7 +70,4 @@ class SaFlockingController final : public Controller {
 /// the heading when there are none (docs/method-a.md §A.5 group objective).
 Eigen::Vector2d c_agent_position(const SaFlockingParams& p, double t);
 
-/// V_α^i of eq. (6) for every robot at `positions`, with all other robots as neighbours (docs/method-a.md §A.3).
-std::vector<double> flock_v_alpha(const std::vector<Vec3>& positions, double desired_spacing);
-
 }  // namespace flocksim
