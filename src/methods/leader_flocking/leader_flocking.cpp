@@ -911,7 +911,7 @@ Decision KimFollower::decide(const Observation& obs) {
     // already far from: that broke the link (a rebuild) or left it beyond
     // η·F_R of the leader, and open migration's gatherings took 14 % longer
     // (docs/method-b.md §11). It then gives way sideways or toward the parent.
-    // Off by default: at 8 m one batch seed of three still gets a contact.
+    // (Its one contact at batch seed 21 was not the hold's: docs/method-b.md §11.)
     const double hold = p_.separation_parent_hold;
     if (hold > 0.0 && (mode_ == FollowerMode::Building || mode_ == FollowerMode::Waiting) && parent_ >= 0) {
       const NeighbourReading* parent = find_neighbour(obs.neighbours, parent_);
@@ -937,6 +937,21 @@ Decision KimFollower::decide(const Observation& obs) {
                                        : Vec3(Vec3::Zero());
     const Vec3 change = own - brake;
     if (max_change > 0.0 && change.norm() > max_change) v -= change * (1.0 - max_change / change.norm());
+    // The floor: the rate limit may cut an escape short, and a robot pushed
+    // by others on one side is driven into the robot on its other side (one
+    // Jacobi pass sums pushes that cancel). Past the limit, no sensed robot
+    // may be predicted closer than the floor, taking the whole share and one
+    // robot after the other (three passes), whatever the neighbours foresee:
+    // the floor is near the bodies, where an unforeseen move costs less than
+    // a contact (docs/method-b.md §11).
+    const double floor = std::min(p_.separation_floor, separation_distance_);
+    if (floor > 0.0)
+      for (int pass = 0; pass < 3; ++pass)
+        for (const NeighbourReading& n : obs.neighbours) {
+          const Vec3 q = n.relative_position + (n.velocity - last_shared_ + shared - v) * dt_;
+          const double d = q.norm();
+          if (d < floor && d > 1e-9) v -= (floor - d) / dt_ * (q / d);
+        }
     const double speed = v.norm();
     if (speed > self_.max_speed) v *= self_.max_speed / speed;
     out.command.velocity = v;

@@ -46,12 +46,13 @@ void resolve(Model& model, const std::vector<std::string>& keys) {
   // told about a key it never wrote (docs/method-b.md §11).
   if (!(p.separation_distance > 0.0)) p.separation_distance = 0.5 * p.follower_range;
   // Bodies that keep apart cannot start inside each other: the cube is then
-  // drawn robot by robot clear of the bodies placed, with a gap of 2σ, which
-  // the process noise alone rarely closes within the first step, before the
-  // separation has moved anyone (docs/method-b.md §11). Written positions stay as written.
+  // drawn robot by robot clear of the bodies placed, with a gap of 5σ: the
+  // swarm needs a few steps to spread to d_s, and pairs that start 2σ apart
+  // were closed by the noise in those steps (2σ: 18 onsets in 14,400 runs,
+  // 5σ with the floor: 7; docs/method-b.md §11). Written positions stay as written.
   if (p.separation && model.deployment.positions.empty()) {
     model.deployment.no_overlap = true;
-    model.deployment.no_overlap_gap = 2.0 * model.process_noise_sigma;
+    model.deployment.no_overlap_gap = 5.0 * model.process_noise_sigma;
   }
   for (RobotSpec& r : model.robots) {
     r.sensing_range = r.comm_range = r.leader ? p.leader_range : p.follower_range;
