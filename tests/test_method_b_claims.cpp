@@ -61,20 +61,29 @@ TEST(MethodBSeparationClaims, WithoutItTheFollowersTouch) {
   EXPECT_GT(off.contact_runs, 0);
 }
 
-// separation.parent_hold (off by default, docs/method-b.md §11): standing
-// robots that do not back away from a far parent take back most of open
-// migration's gathering time. Same seeds: 161.4 s with it, 153.0 s without
-// the separation, 0 contacts (without parent_hold these runs take 180.8 s).
-TEST(MethodBSeparationClaims, ParentHoldKeepsOpenMigrationWithinTenPercent) {
-  double with_hold = 0.0, without = 0.0;
-  const Outcome on = fly("baselines/compare/open_migration", 25, true,
-                         {{"leader_flocking.separation.parent_hold", "8"}}, &with_hold);
-  const Outcome off = fly("baselines/compare/open_migration", 25, false, {}, &without);
+// The default separation (parent_hold 8 m, max_change 1.25 m/s, floor 3 m,
+// docs/method-b.md §11) keeps open migration's time to goal within issue 21's
+// 10 % of flocksim mode without it. Same seeds: 163.6 s against 153.0 s
+// (+6.9 %); the same runs with parent_hold 0 take 183.2 s (+19.8 %), so the
+// bound can fail.
+TEST(MethodBSeparationClaims, OpenMigrationTimeToGoalWithinTenPercent) {
+  double on_time = 0.0, off_time = 0.0, unheld_time = 0.0;
+  const Outcome on = fly("baselines/compare/open_migration", 25, true, {}, &on_time);
+  const Outcome off = fly("baselines/compare/open_migration", 25, false, {}, &off_time);
+  const Outcome unheld =
+      fly("baselines/compare/open_migration", 25, true, {{"leader_flocking.separation.parent_hold", "0"}}, &unheld_time);
   EXPECT_EQ(on.successes, 25);
   EXPECT_EQ(on.contacts, 0);
   EXPECT_EQ(off.successes, 25);
-  ASSERT_GT(without, 0.0);
-  EXPECT_LT(with_hold, 1.10 * without) << with_hold << " s against " << without << " s";
+  EXPECT_EQ(unheld.successes, 25);
+  ASSERT_GT(off_time, 0.0);
+  EXPECT_NEAR(on_time, 163.6, 1e-9);
+  EXPECT_NEAR(off_time, 153.0, 1e-9);
+  EXPECT_LT(on_time, 1.10 * off_time) << on_time << " s against " << off_time << " s";
+  // Without the hold, standing robots back away from their parents and the
+  // gatherings drag on: the bound above is the hold's doing.
+  EXPECT_NEAR(unheld_time, 183.24, 1e-9);
+  EXPECT_GT(unheld_time, 1.10 * off_time) << unheld_time << " s against " << off_time << " s";
 }
 
 }  // namespace

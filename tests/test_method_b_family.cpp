@@ -139,13 +139,14 @@ Rates fly(const std::string& mode, int runs_per_case) {
 TEST(MethodBFamily, FlocksimReachesGoalsAboveBelowAndBesideObstacles) {
   const Rates r = fly("flocksim", 5);
   ASSERT_EQ(r.total, 200);
-  // 200/200 before the body separation (docs/method-b.md §11); with it one
-  // goal-above run stalls: two followers cut off while the tree forms keep a
-  // wrong dead-reckoned leader estimate. A known regression, not a target.
-  EXPECT_EQ(r.total_reached, 199) << "docs/method-b.md: 199/200";
-  for (Layout l : kLayouts)
-    EXPECT_EQ(r.reached.at(l), l == Layout::GoalAbove ? 39 : 40) << name(l) << " of 40";
-  EXPECT_EQ(r.stalled.count(Layout::GoalAbove) ? r.stalled.at(Layout::GoalAbove) : 0, 1);
+  // 200/200 before the body separation and with today's (docs/method-b.md
+  // §11); its first version stalled one goal-above run (199/200), two
+  // followers backed away from the tree while it formed and were cut off.
+  EXPECT_EQ(r.total_reached, 200) << "docs/method-b.md: 200/200";
+  for (Layout l : kLayouts) {
+    EXPECT_EQ(r.reached.at(l), 40) << name(l) << " of 40";
+    EXPECT_EQ(r.stalled.count(l) ? r.stalled.at(l) : 0, 0) << name(l);
+  }
   EXPECT_EQ(r.collisions, 0);
 }
 
