@@ -399,14 +399,15 @@ TEST(NoOverlapDeployment, EveryDrawnRegionPlacesBodiesApart) {
 }
 
 // Method B's separation (flocksim mode, docs/method-b.md §11) draws its cube
-// with no_overlap and a gap of 2σ of the process noise; paper mode's draws stay Kim's.
+// with no_overlap and a gap of 5σ of the process noise (2σ let the noise close
+// pairs in the first steps, before the swarm spread to d_s); paper mode's draws stay Kim's.
 TEST(NoOverlapDeployment, MethodBSeparationImpliesItWithANoiseGap) {
   // Kim's scenario-1 cube: ten robots within ±5 m of the leader.
   const std::string base = drawn("leader_flocking", "", "follower_half_width: 5", 10, 0.5, "mission: {goal: [100, 0, 0]}\n");
   const Scenario on = load_scenario_text(base);
   ASSERT_TRUE(on.model.deployment.no_overlap);
-  const double apart = 1.0 + 2.0 * on.model.process_noise_sigma;  // r_i + r_j + 2σ
-  EXPECT_EQ(on.model.deployment.no_overlap_gap, 2.0 * on.model.process_noise_sigma);
+  const double apart = 1.0 + 5.0 * on.model.process_noise_sigma;  // r_i + r_j + 5σ
+  EXPECT_EQ(on.model.deployment.no_overlap_gap, 5.0 * on.model.process_noise_sigma);
   const Scenario paper = load_scenario_text(base + "leader_flocking: {mode: paper}\n");
   const Scenario points = load_scenario_text(base + "leader_flocking: {separation: {enabled: \"off\"}}\n");
   EXPECT_FALSE(paper.model.deployment.no_overlap);

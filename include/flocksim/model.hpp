@@ -153,7 +153,7 @@ struct Deployment {
   /// robots keep their bodies apart (Method B's separation, docs/method-b.md §11)
   bool no_overlap = false;
   /// With no_overlap, drawn centres are also kept this much farther apart than r_i + r_j, m, >= 0.
-  /// Not a scenario key: Method B's separation sets it to 2σ of the process noise (docs/method-b.md §11)
+  /// Not a scenario key: Method B's separation sets it to 5σ of the process noise, less in a crowded cube (docs/method-b.md §11)
   double no_overlap_gap = 0.0;
   /// Explicit positions each moved by uniform [−j, j) per axis, drawn per run from its own
   /// stream (so every method of a comparison starts alike for a seed), m, >= 0; 0 = as written

@@ -2,6 +2,9 @@
 // derived defaults and cross-checks, its controllers and its figures.
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 #include "flocksim/batch.hpp"
@@ -52,7 +55,21 @@ void resolve(Model& model, const std::vector<std::string>& keys) {
   // 5σ with the floor: 7; docs/method-b.md §11). Written positions stay as written.
   if (p.separation && model.deployment.positions.empty()) {
     model.deployment.no_overlap = true;
-    model.deployment.no_overlap_gap = 5.0 * model.process_noise_sigma;
+    // The cube must still hold the bodies at that spacing (a sweep of
+    // swarm.count = 30 over Kim's 10 m cube does not at 5σ): the gap shrinks
+    // so that the drawn hard spheres fill at most a quarter of the cube
+    // (robot-by-robot placement jams near 0.38), never below the former 2σ.
+    const double sigma = model.process_noise_sigma;
+    double contact = 0.0;
+    bool planar = false;
+    for (const RobotSpec& r : model.robots) {
+      contact = std::max(contact, 2.0 * r.body_radius);
+      planar = planar || r.planar;
+    }
+    const double side = 2.0 * model.deployment.follower_half_width;
+    const double n = static_cast<double>(std::max<std::size_t>(model.robots.size(), 1));
+    const double roomy = std::cbrt(0.25 * 6.0 / std::numbers::pi * side * side * side / n) - contact;
+    model.deployment.no_overlap_gap = planar ? 2.0 * sigma : std::clamp(roomy, 2.0 * sigma, 5.0 * sigma);
   }
   for (RobotSpec& r : model.robots) {
     r.sensing_range = r.comm_range = r.leader ? p.leader_range : p.follower_range;
