@@ -145,6 +145,8 @@ struct Tally {
   double min_interrobot = flocksim::kInfinity;  ///< m
   std::vector<std::string> failures;            ///< labels of runs with robot contact
   std::vector<double> spreads;                  ///< final heading spread of every run, deg
+  std::vector<double> radii;                    ///< final cohesion radius of every run (farthest robot from the centroid), m
+  std::vector<double> clusters;                 ///< final largest cluster of every run, fraction of the swarm
   std::vector<std::string> misaligned;          ///< labels of runs ending above 15°
   int aligned(double limit_deg = 15.0) const {
     return static_cast<int>(std::count_if(spreads.begin(), spreads.end(), [&](double s) { return s <= limit_deg; }));
@@ -171,6 +173,8 @@ inline Tally run(const std::vector<Case>& cases, int seeds, int threads, const s
       if (r.collisions > 0) ++t.obstacle_contact_runs;
       const double spread = r.value_of("heading_spread_deg_final");
       t.spreads.push_back(spread);
+      t.radii.push_back(r.value_of("swarm_cohesion_radius_final_m"));
+      t.clusters.push_back(r.value_of("swarm_largest_cluster_final"));
       if (spread > 15.0) t.misaligned.push_back(fmt::format("{} seed {} {:.1f}°", c.label, r.seed, spread));
       if (r.robot_contacts > 0) {
         ++t.robot_contact_runs;

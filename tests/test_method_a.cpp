@@ -295,6 +295,8 @@ TEST(MethodAScenario, ModeSetsEveryDefaultAndKeysOverrideIt) {
   EXPECT_TRUE(f.safety);
   EXPECT_TRUE(f.alignment);
   EXPECT_DOUBLE_EQ(f.alignment_jitter, 8.0);
+  EXPECT_DOUBLE_EQ(f.alignment_reach, 16.0);
+  EXPECT_DOUBLE_EQ(f.speed_headroom, 0.8);
   EXPECT_FALSE(f.alignment_gate_symmetric);
   EXPECT_DOUBLE_EQ(f.safety_distance, 0.45);  // two AmigoBots + 0.12 m
   EXPECT_DOUBLE_EQ(f.search.obstacle_surface_offset, 0.165);
@@ -313,6 +315,8 @@ TEST(MethodAScenario, ModeSetsEveryDefaultAndKeysOverrideIt) {
   EXPECT_FALSE(q.safety);
   EXPECT_FALSE(q.alignment);
   EXPECT_DOUBLE_EQ(q.alignment_jitter, 0.0);
+  EXPECT_DOUBLE_EQ(q.alignment_reach, 0.0);
+  EXPECT_DOUBLE_EQ(q.speed_headroom, 1.0);
   EXPECT_TRUE(q.alignment_gate_symmetric);
   EXPECT_DOUBLE_EQ(q.search.obstacle_surface_offset, 0.0);
   EXPECT_FALSE(paper.model.comms.line_of_sight);

@@ -75,8 +75,9 @@ TEST(MethodAClaims, MobilesimHeadingsConvergeInFlocksimMode) {
   EXPECT_EQ(r.robot_contact, 0);
   EXPECT_EQ(r.obstacle_contact, 0);
   EXPECT_EQ(r.completed, kRuns);
-  // The 190/200 and median 5°, on 40 of those runs.
-  EXPECT_GE(r.aligned, 38) << list(r.misaligned);
+  // The 190/200 and median 5°, on 40 of those runs (measured 40/40, median 3.0°, worst 7.6°;
+  // 39/40 before speed_headroom).
+  EXPECT_GE(r.aligned, 39) << list(r.misaligned);
   EXPECT_LE(r.median, 5.0);
 }
 
@@ -122,9 +123,10 @@ TEST(MethodAClaims, FamilyHeadingsConvergeInFlocksimMode) {
   print("flocksim", t);
   EXPECT_EQ(t.robot_contact_runs, 0) << list(t.failures);
   EXPECT_EQ(t.obstacle_contact_runs, 0);
-  // Measured 31/32 within 15°, median 2.7° (alignment_stalled off: 28/32, 4.3°; alignment_blocked
-  // off as well: 26/32, 5.3°). The one failure is the 28-robot V, whose rim robots steer at the
-  // SA's cohesion target and end at 15.0° (docs/method-a.md §11, "What remains").
+  // Measured 31/32 within 15°, median 3.3° (before alignment_reach and speed_headroom 31/32, 2.7°;
+  // alignment_stalled off: 28/32, 4.3°; alignment_blocked off as well: 26/32, 5.3°). The one
+  // failure is case 28, a line of 21 the headroom leaves at 29.5° (12.1° without it); the 96-case
+  // family (scripts/method_a_family.sh) is 93/96, median 3.5° (docs/method-a.md §11, "What remains").
   EXPECT_GE(t.aligned(), 31) << list(t.misaligned);
   EXPECT_LE(t.median_spread(), 5.0);
 }
@@ -143,6 +145,38 @@ TEST(MethodAClaims, RobotsStoppedBesideAnObstacleTurnToTheFlock) {
   EXPECT_EQ(off.robot_contact_runs + off.obstacle_contact_runs, 0);
   EXPECT_GT(off.spreads.at(0), kAligned);
   EXPECT_LE(on.spreads.at(0), 5.0);
+}
+
+// A symmetric flock without a c-agent (family case 42 of the 96, a V of 10, 622 periods): the
+// search re-forms the lattice for ever, and its 0.4–1.6 m targets swing the headings with it unless
+// alignment_reach bends the aim by at most atan(1/16) (docs/method-a.md §11, "Re-forming lattice").
+// Measured: 23.3° with alignment_reach=0 (17.1° before speed_headroom too), 6.2° on, no contact.
+TEST(MethodAClaims, SymmetricFlockWithoutObjectiveKeepsItsHeading) {
+  const auto cases = method_a_family::generate(43, 2026, kFamilySteps, "", true);
+  const method_a_family::Case& v = cases.at(42);
+  ASSERT_NE(v.label.find("V of 10 robots"), std::string::npos) << v.label;
+  const auto on = method_a_family::run({v}, 1, 2, {"sa_flocking.mode=flocksim"});
+  const auto off = method_a_family::run({v}, 1, 2, {"sa_flocking.mode=flocksim", "sa_flocking.alignment_reach=0"});
+  EXPECT_EQ(on.robot_contact_runs + on.obstacle_contact_runs, 0);
+  EXPECT_EQ(off.robot_contact_runs + off.obstacle_contact_runs, 0);
+  EXPECT_GT(off.spreads.at(0), kAligned);
+  EXPECT_LE(on.spreads.at(0), 10.0);
+}
+
+// A line of 8 with the paper's proposal (family case 88, 791 periods): eq. (17) ratchets every robot
+// to v_max, and the front robot, never settled, keeps its heading ahead of a flock that cannot
+// catch up; speed_headroom 0.8 leaves the others the speed to close in (docs/method-a.md §11).
+// Measured: 35.5° with speed_headroom=1, 9.4° at the default, no contact either way.
+TEST(MethodAClaims, SpeedHeadroomLetsALineCloseOnItsFrontRobot) {
+  const auto cases = method_a_family::generate(89, 2026, kFamilySteps, "", true);
+  const method_a_family::Case& line = cases.at(88);
+  ASSERT_NE(line.label.find("line of 8 robots"), std::string::npos) << line.label;
+  const auto on = method_a_family::run({line}, 1, 2, {"sa_flocking.mode=flocksim"});
+  const auto off = method_a_family::run({line}, 1, 2, {"sa_flocking.mode=flocksim", "sa_flocking.speed_headroom=1"});
+  EXPECT_EQ(on.robot_contact_runs + on.obstacle_contact_runs, 0);
+  EXPECT_EQ(off.robot_contact_runs + off.obstacle_contact_runs, 0);
+  EXPECT_GT(off.spreads.at(0), kAligned);
+  EXPECT_LE(on.spreads.at(0), kAligned);
 }
 
 // Measures the same family without the alignment law (by hand, with
@@ -177,8 +211,9 @@ TEST(MethodAClaims, DISABLED_FamilyPerCase) {
     if (match && c.label.find(match) == std::string::npos) continue;
     if (std::getenv("FAMILY_DUMP")) std::printf("%s\n", c.yaml.c_str());  // the scenario, for flocksim run
     const auto t = method_a_family::run({c}, 1, 2, o);
-    std::printf("[case] %-75s %6.1f° robot %d obstacle %d min %.3f\n", c.label.c_str(), t.spreads.at(0),
-                t.robot_contact_runs, t.obstacle_contact_runs, t.min_interrobot);
+    std::printf("[case] %-75s %6.1f° robot %d obstacle %d min %.3f R %.2f cluster %.2f\n", c.label.c_str(),
+                t.spreads.at(0), t.robot_contact_runs, t.obstacle_contact_runs, t.min_interrobot, t.radii.at(0),
+                t.clusters.at(0));
     all.runs += t.runs;
     all.robot_contact_runs += t.robot_contact_runs;
     all.obstacle_contact_runs += t.obstacle_contact_runs;

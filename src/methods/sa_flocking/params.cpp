@@ -33,6 +33,8 @@ void SaFlockingParams::visit(ParamVisitor& v) {
                          .note = " (0: every echo is its own obstacle)"}), obstacle_cluster_gap);
   v.flag({.key = "obstacle_distance", .unit = "", .doc = "V_β distances from the robot's centre (the paper) or from its surface",
           .note = " (centre: the paper)"}, obstacle_distance_surface, "centre", "surface");
+  v.number({.key = "speed_headroom", .unit = "", .doc = "without a c-agent, eq. (17)'s consensus on the neighbours' speed is capped at this fraction of v_max, so robots behind can catch up",
+            .min = 0.0, .max = 1.0, .min_open = true, .note = " (1: eq. (17) as printed)"}, speed_headroom);
   v.number(non_negative({.key = "k_regulate", .unit = "1/s", .doc = "gain of the regulating speed law"}), k_regulate);
   v.number(non_negative({.key = "neighbour_expiry", .unit = "s", .doc = "shared states older than this leave A_i (flocksim default: 3·share_period)",
                          .note = " (0: never, the paper)"}), neighbour_expiry);
@@ -54,6 +56,8 @@ void SaFlockingParams::visit(ParamVisitor& v) {
                          .note = " (0: whenever an obstacle is within d_s)"}), alignment_obstacle_hold);
   v.number(non_negative({.key = "alignment_jitter", .unit = "", .doc = "with the symmetric proposal, the lever is at least this times the running mean of how far δr moves between decisions (the SA target's jitter)",
                          .note = " (0: alignment_lever alone)"}), alignment_jitter);
+  v.number(non_negative({.key = "alignment_reach", .unit = "", .doc = "with the symmetric proposal and no c-agent, the lever is at least this times ‖δr‖: the SA target turns the aim by at most atan(1/alignment_reach)",
+                         .note = " (0: off)"}), alignment_reach);
   visit_on_off(v, {.key = "alignment_gate_symmetric", .unit = "", .doc = "the alignment gate also holds with the symmetric proposal",
                    .note = " (off: only the paper's proposal, which contracts a line by the shear of kept headings, waits for it)"}, alignment_gate_symmetric);
   visit_on_off(v, {.key = "alignment_blocked", .unit = "", .doc = "a robot held by the safety layer (speed below alignment_blocked_speed, SA target beyond rho_min) for alignment_blocked_periods decisions turns toward the neighbours' mean heading",

@@ -26,6 +26,9 @@ struct SaFlockingParams {
   double rho_min = 0.05;            ///< below this distance to r* the heading is kept, m, > 0 (Step/2)
   bool speed_cos_scaled = false;    ///< improvement: scale the k_v term by max(0, cos θ_e) (docs/method-a.md §A.6)
   bool speed_regulate = false;      ///< improvement: v = v_ref + k_regulate·‖δr‖·cos θ_e in [0, v_max] (v_ref = v_r with a c-agent, else the neighbours' mean)
+  /// Flocksim, no c-agent: eq. (17)'s consensus term is capped at speed_headroom·v_max, so a robot behind its
+  /// target can still go faster than the flock, in (0, 1] (1: off, eq. (17) as printed; docs/method-a.md §11)
+  double speed_headroom = 1.0;
   double k_regulate = 0.5;          ///< gain of the regulating speed law, 1/s, >= 0
   bool idle_heading_consensus = false;  ///< improvement: when ‖δr‖ < rho_min turn toward the neighbours' mean heading instead of keeping the heading
   double obstacle_cluster_gap = 0.3;  ///< sonar points closer than this are one obstacle, m, >= 0 (0: every echo is its own obstacle)
@@ -55,6 +58,10 @@ struct SaFlockingParams {
   /// mean of how far δr moves between decisions, m) when that is longer, so a churning target cannot outweigh the
   /// heading (0: fixed lever).
   double alignment_jitter = 0.0;
+  /// Flocksim, symmetric proposal without a c-agent: the lever is at least alignment_reach times ‖δr‖, so a
+  /// lattice target turns the aim by at most atan(1/alignment_reach) off the flock's heading; a flock with no
+  /// group objective has no other direction to keep (0: off; docs/method-a.md §11, "Re-forming lattice").
+  double alignment_reach = 0.0;
   /// Whether the gate also holds with the symmetric proposal. Its reason, a line that contracts only by the
   /// shear of kept headings, is the paper's proposal's (it cannot step back); flocksim: off.
   bool alignment_gate_symmetric = true;

@@ -76,6 +76,8 @@ SaFlockingParams sa_flocking_defaults(SaMode mode) {
   p.alignment_gate_symmetric = false;
   p.alignment_blocked = true;
   p.alignment_stalled = true;
+  p.alignment_reach = 16.0;
+  p.speed_headroom = 0.8;
   return p;
 }
 
@@ -187,7 +189,14 @@ Decision SaFlockingController::decide(const Observation& obs) {
     if (ref.squaredNorm() > 0.0) {
       const Eigen::Vector2d delta = target_ - self;
       const Eigen::Vector2d e = delta.norm() < p_.rho_min ? Eigen::Vector2d::Zero() : delta;
-      const double lever = std::max(p_.alignment_lever, p_.alignment_jitter * target_jitter_);
+      double lever = std::max(p_.alignment_lever, p_.alignment_jitter * target_jitter_);
+      if (p_.alignment_reach > 0.0 && !p_.c_agent && p_.search.proposal == SaParams::Proposal::Symmetric &&
+          gate_potential(self) <= p_.alignment_gate)
+        // Without a group objective a symmetric search re-forms the lattice for ever, and
+        // its 0.4–1.6 m targets would swing the headings with it; the flock's heading is
+        // the only direction such a flock has, so for a robot already among its neighbours
+        // (the gate's test) the target only bends the aim. A straggler still steers at r*.
+        lever = std::max(lever, p_.alignment_reach * e.norm());
       out.command.turn_rate = heading_law(pose, obs.speed, self + e + lever * ref, p_.k_w, p_.rho_min);
     }
   }
@@ -208,7 +217,12 @@ Decision SaFlockingController::decide(const Observation& obs) {
     out.command.forward_speed =
         std::clamp(v_ref + p_.k_regulate * (self - target_).norm() * std::cos(heading_error), 0.0, p_.v_max);
   } else {
-    out.command.forward_speed = speed_law(mean_speed, (self - target_).norm(), p_.k_v, p_.v_max,  // eq. (17)
+    // Eq. (17) only ever adds to the neighbours' mean, so a flock without a group objective
+    // ratchets up to v_max, where a robot that fell behind its target can no longer catch
+    // up except by turning; the headroom leaves it the speed to do so.
+    // A c-agent sets the pace itself (k_c pulls every target toward it), so it is left alone.
+    const double consensus = p_.c_agent ? mean_speed : std::min(mean_speed, p_.speed_headroom * p_.v_max);
+    out.command.forward_speed = speed_law(consensus, (self - target_).norm(), p_.k_v, p_.v_max,  // eq. (17)
                                           heading_error, p_.speed_cos_scaled);
   }
   if (p_.safety) {
@@ -244,8 +258,13 @@ bool SaFlockingController::settled(const Eigen::Vector2d& self) const {
   if (!p_.alignment_gate_symmetric && p_.search.proposal == SaParams::Proposal::Symmetric) return true;
   // A robot still far from its neighbours is mid-contraction: its kept heading is
   // what lets the flock close up (the paper's proposal cannot step back), so it
-  // does not align yet. Only the nearest neighbours count, so that the gate
-  // means the same in a flock of 5 and of 30.
+  // does not align yet.
+  return gate_potential(self) <= p_.alignment_gate;
+}
+
+double SaFlockingController::gate_potential(const Eigen::Vector2d& self) const {
+  // Only the nearest neighbours count, so that the gate means the same in a flock of 5 and of 30.
+  if (heard_.empty()) return kInfinity;
   std::vector<double> v;
   v.reserve(heard_.size());
   for (const auto& [id, s] : heard_)
@@ -253,8 +272,7 @@ bool SaFlockingController::settled(const Eigen::Vector2d& self) const {
                                       p_.search.desired_spacing));
   const std::size_t k = std::min(v.size(), static_cast<std::size_t>(p_.alignment_neighbours));
   std::partial_sort(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), v.end());
-  return std::accumulate(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), 0.0) / static_cast<double>(k) <=
-         p_.alignment_gate;
+  return std::accumulate(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k), 0.0) / static_cast<double>(k);
 }
 
 Eigen::Vector2d SaFlockingController::alignment_heading(double now) const {

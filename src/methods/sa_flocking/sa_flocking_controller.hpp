@@ -52,6 +52,8 @@ class SaFlockingController final : public Controller {
   // Alignment (p_.alignment): whether the robot counts as settled among its neighbours,
   // and the unit heading it aligns with (zero when there is none).
   bool settled(const Eigen::Vector2d& self) const;
+  // The gate's input: the mean V_ij over the alignment_neighbours nearest members of A_i.
+  double gate_potential(const Eigen::Vector2d& self) const;
   Eigen::Vector2d alignment_heading(double now) const;
   bool aligned_ = false;  // the last decide steered by the alignment law
   int held_decisions_ = 0;  // alignment_blocked: decisions in a row the robot was held short of its target
