@@ -147,6 +147,7 @@ struct Tally {
   std::vector<double> spreads;                  ///< final heading spread of every run, deg
   std::vector<double> radii;                    ///< final cohesion radius of every run (farthest robot from the centroid), m
   std::vector<double> clusters;                 ///< final largest cluster of every run, fraction of the swarm
+  std::vector<double> speeds;                   ///< final mean speed of every run, m/s
   std::vector<std::string> misaligned;          ///< labels of runs ending above 15°
   int aligned(double limit_deg = 15.0) const {
     return static_cast<int>(std::count_if(spreads.begin(), spreads.end(), [&](double s) { return s <= limit_deg; }));
@@ -175,6 +176,7 @@ inline Tally run(const std::vector<Case>& cases, int seeds, int threads, const s
       t.spreads.push_back(spread);
       t.radii.push_back(r.value_of("swarm_cohesion_radius_final_m"));
       t.clusters.push_back(r.value_of("swarm_largest_cluster_final"));
+      t.speeds.push_back(r.value_of("mean_speed_final_mps"));
       if (spread > 15.0) t.misaligned.push_back(fmt::format("{} seed {} {:.1f}°", c.label, r.seed, spread));
       if (r.robot_contacts > 0) {
         ++t.robot_contact_runs;

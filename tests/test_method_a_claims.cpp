@@ -211,9 +211,9 @@ TEST(MethodAClaims, DISABLED_FamilyPerCase) {
     if (match && c.label.find(match) == std::string::npos) continue;
     if (std::getenv("FAMILY_DUMP")) std::printf("%s\n", c.yaml.c_str());  // the scenario, for flocksim run
     const auto t = method_a_family::run({c}, 1, 2, o);
-    std::printf("[case] %-75s %6.1f° robot %d obstacle %d min %.3f R %.2f cluster %.2f\n", c.label.c_str(),
+    std::printf("[case] %-75s %6.1f° robot %d obstacle %d min %.3f R %.2f cluster %.2f v %.1f\n", c.label.c_str(),
                 t.spreads.at(0), t.robot_contact_runs, t.obstacle_contact_runs, t.min_interrobot, t.radii.at(0),
-                t.clusters.at(0));
+                t.clusters.at(0), 1000.0 * t.speeds.at(0));
     all.runs += t.runs;
     all.robot_contact_runs += t.robot_contact_runs;
     all.obstacle_contact_runs += t.obstacle_contact_runs;
