@@ -34,9 +34,9 @@ mission:
   stall_timeout: 300      # s
 sa_flocking:             # `flocksim run` of this file: the tuned compare entry below
   desired_spacing: 1.5
-  obstacle_range: 0.4
+  obstacle_range: 0.492405
   proposal: symmetric
-  c_agent: {speed: 0.0485181, heading_deg: 0, start: [0, 0], gain: 1.0}
+  c_agent: {speed: 0.0478346, heading_deg: 0, start: [0, 0], gain: 1.0}
 compare:
   # Cheng & Wang's flock has no goal of its own: the c-agent (docs/method-a.md §A.5) leads
   # it along +x to the goal, as in migration.yaml.
@@ -45,10 +45,10 @@ compare:
   #    sa_flocking.obstacle_range=0.4:1.5 --set sa_flocking.c_agent.speed=0.03 --set
   #    sa_flocking.desired_spacing=1 --set sa_flocking.obstacle_range=1 --budget 80 --runs 5 --holdout 20 --seed
   #    1 (scripts/tune_worlds.sh)
-  # tune: default objective: start 0.376, best 0.565 (trial 56); held out (20 runs): start 0.35, best 0.537
+  # tune: default objective: start 0.389, best 0.568 (trial 31); held out (20 runs): start 0.332, best 0.533
   sa_flocking: {sa_flocking.desired_spacing: 1.5, sa_flocking.proposal: symmetric,
-                sa_flocking.c_agent: {speed: 0.0485181, heading_deg: 0, start: [0, 0], gain: 1.0},
-                sa_flocking.obstacle_range: 0.4}
+                sa_flocking.c_agent: {speed: 0.0478346, heading_deg: 0, start: [0, 0], gain: 1.0},
+                sa_flocking.obstacle_range: 0.492405}
   # Kim's leader senses 40 m of sonar in a 3D sea; here the leader is the last
   # robot and its ranges are cut to the field's scale.
   # Its separation (docs/method-b.md §11) keeps 0.6 m between centres: two bodies and a margin.
@@ -57,10 +57,10 @@ compare:
   #    leader_flocking.sonar_range=10:20 --set swarm.max_speed=0.1 --set swarm.leader_max_speed=0.1 --set
   #    leader_flocking.follower_range=3 --set leader_flocking.leader_range=4 --set
   #    leader_flocking.sonar_range=10 --budget 80 --runs 5 --holdout 20 --seed 1 (scripts/tune_worlds.sh)
-  # tune: default objective: start 0.00038, best 0.000636 (trial 71); held out (20 runs): start 0.000581, best
-  #    0.000645
-  leader_flocking: {leader_flocking.follower_range: 2.18285, leader_flocking.leader_range: 5.16973,
-                    leader_flocking.sonar_range: 16.2953, leader_flocking.separation: {distance: 0.6},
+  # tune: default objective: start 0.000461, best 0.000558 (trial 72); held out (20 runs): start 0.000578, best
+  #    0.000714
+  leader_flocking: {leader_flocking.follower_range: 2.12102, leader_flocking.leader_range: 7.28054,
+                    leader_flocking.sonar_range: 20, leader_flocking.separation: {distance: 0.6},
                     swarm.max_speed: 0.1, swarm.leader_max_speed: 0.1}
   # The baselines at the AmigoBots' scale (docs/comparison.md): spacing 1 m,
   # 0.1 m/s (twice Cheng & Wang's v_max), distances scaled by 1/7 (Olfati-Saber)

@@ -53,10 +53,10 @@ mission:
   goal_tolerance: 0.5     # m
   stall_timeout: 300      # s
 sa_flocking:             # `flocksim run` of this file: the tuned compare entry below
-  desired_spacing: 1.5
-  obstacle_range: 0.901562
+  desired_spacing: 1.48018
+  obstacle_range: 0.952832
   proposal: symmetric
-  c_agent: {speed: 0.0197721, heading_deg: 0, start: [0, 0], gain: 1.0}
+  c_agent: {speed: 0.0363758, heading_deg: 0, start: [0, 0], gain: 1.0}
 compare:
   # Cheng & Wang's flock has no goal of its own: the c-agent (docs/method-a.md §A.5) leads
   # it along +x to the goal, as in migration.yaml.
@@ -65,11 +65,11 @@ compare:
   #    sa_flocking.obstacle_range=0.4:1.5 --set sa_flocking.c_agent.speed=0.03 --set
   #    sa_flocking.desired_spacing=1 --set sa_flocking.obstacle_range=1 --budget 80 --runs 5 --holdout 20 --seed
   #    1 (scripts/tune_worlds.sh)
-  # tune: default objective: start 0.00331, best 0.0864 (trial 48); held out (20 runs): start 0.00339, best
-  #    0.0382
-  sa_flocking: {sa_flocking.desired_spacing: 1.5, sa_flocking.proposal: symmetric,
-                sa_flocking.c_agent: {speed: 0.0197721, heading_deg: 0, start: [0, 0], gain: 1.0},
-                sa_flocking.obstacle_range: 0.901562}
+  # tune: default objective: start 0.00424, best 0.0747 (trial 40); held out (20 runs): start 0.00402, best
+  #    0.0511
+  sa_flocking: {sa_flocking.desired_spacing: 1.48018, sa_flocking.proposal: symmetric,
+                sa_flocking.c_agent: {speed: 0.0363758, heading_deg: 0, start: [0, 0], gain: 1.0},
+                sa_flocking.obstacle_range: 0.952832}
   # Kim's leader senses 40 m of sonar in a 3D sea; here the leader is the last
   # robot and its ranges are cut to the field's scale (as in cheng2d.yaml).
   # Its separation (docs/method-b.md §11) keeps 0.6 m between centres: two bodies and a margin.
@@ -78,10 +78,10 @@ compare:
   #    leader_flocking.sonar_range=10:20 --set swarm.max_speed=0.1 --set swarm.leader_max_speed=0.1 --set
   #    leader_flocking.follower_range=3 --set leader_flocking.leader_range=4 --set
   #    leader_flocking.sonar_range=10 --budget 80 --runs 5 --holdout 20 --seed 1 (scripts/tune_worlds.sh)
-  # tune: default objective: start 0.00036, best 0.000568 (trial 47); held out (20 runs): start 0.000549, best
-  #    0.000703
-  leader_flocking: {leader_flocking.follower_range: 2.1008, leader_flocking.leader_range: 4.02496,
-                    leader_flocking.sonar_range: 19.4395, leader_flocking.separation: {distance: 0.6},
+  # tune: default objective: start 0.000445, best 0.000518 (trial 27); held out (20 runs): start 0.000524, best
+  #    0.000535
+  leader_flocking: {leader_flocking.follower_range: 2.81436, leader_flocking.leader_range: 3.80571,
+                    leader_flocking.sonar_range: 13.061, leader_flocking.separation: {distance: 0.6},
                     swarm.max_speed: 0.1, swarm.leader_max_speed: 0.1}
   # The baselines at the AmigoBots' scale (docs/comparison.md): spacing 1 m,
   # 0.1 m/s (twice Cheng & Wang's v_max), distances scaled by 1/7 (Olfati-Saber)
