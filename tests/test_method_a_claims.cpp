@@ -131,20 +131,29 @@ TEST(MethodAClaims, FamilyHeadingsConvergeInFlocksimMode) {
   EXPECT_LE(t.median_spread(), 5.0);
 }
 
+// One family case (its index among the first `index + 1`, checked by its label) run with a
+// flocksim-mode rule on and with `off` turning it off: no contact either way, misaligned without
+// the rule, within `on_limit` degrees with it.
+namespace {
+void expect_rule_aligns(int index, const std::string& label, const std::string& off, double on_limit) {
+  const auto cases = method_a_family::generate(index + 1, 2026, kFamilySteps, "", true);
+  const method_a_family::Case& c = cases.at(static_cast<std::size_t>(index));
+  ASSERT_NE(c.label.find(label), std::string::npos) << c.label;
+  const auto on = method_a_family::run({c}, 1, 2, {"sa_flocking.mode=flocksim"});
+  const auto without = method_a_family::run({c}, 1, 2, {"sa_flocking.mode=flocksim", off});
+  EXPECT_EQ(on.robot_contact_runs + on.obstacle_contact_runs, 0);
+  EXPECT_EQ(without.robot_contact_runs + without.obstacle_contact_runs, 0);
+  EXPECT_GT(without.spreads.at(0), kAligned);
+  EXPECT_LE(on.spreads.at(0), on_limit);
+}
+}  // namespace
+
 // The smallest of the grids the paper's proposal drives onto an obstacle pair (family case 1, 8
 // robots, 300 periods): the robots the obstacles stop keep the headings they arrived with unless
 // alignment_stalled turns them (docs/method-a.md §11, "Stalled beside an obstacle"). Measured:
 // 16.0° off, 3.9° on, no contact either way.
 TEST(MethodAClaims, RobotsStoppedBesideAnObstacleTurnToTheFlock) {
-  const auto cases = method_a_family::generate(2, 2026, kFamilySteps, "", true);
-  const method_a_family::Case& grid = cases.at(1);
-  ASSERT_NE(grid.label.find("grid of 8"), std::string::npos) << grid.label;
-  const auto on = method_a_family::run({grid}, 1, 2, {"sa_flocking.mode=flocksim"});
-  const auto off = method_a_family::run({grid}, 1, 2, {"sa_flocking.mode=flocksim", "sa_flocking.alignment_stalled=off"});
-  EXPECT_EQ(on.robot_contact_runs + on.obstacle_contact_runs, 0);
-  EXPECT_EQ(off.robot_contact_runs + off.obstacle_contact_runs, 0);
-  EXPECT_GT(off.spreads.at(0), kAligned);
-  EXPECT_LE(on.spreads.at(0), 5.0);
+  expect_rule_aligns(1, "grid of 8", "sa_flocking.alignment_stalled=off", 5.0);
 }
 
 // A symmetric flock without a c-agent (family case 42 of the 96, a V of 10, 622 periods): the
@@ -152,15 +161,7 @@ TEST(MethodAClaims, RobotsStoppedBesideAnObstacleTurnToTheFlock) {
 // alignment_reach bends the aim by at most atan(1/16) (docs/method-a.md §11, "Re-forming lattice").
 // Measured: 23.3° with alignment_reach=0 (17.1° before speed_headroom too), 6.2° on, no contact.
 TEST(MethodAClaims, SymmetricFlockWithoutObjectiveKeepsItsHeading) {
-  const auto cases = method_a_family::generate(43, 2026, kFamilySteps, "", true);
-  const method_a_family::Case& v = cases.at(42);
-  ASSERT_NE(v.label.find("V of 10 robots"), std::string::npos) << v.label;
-  const auto on = method_a_family::run({v}, 1, 2, {"sa_flocking.mode=flocksim"});
-  const auto off = method_a_family::run({v}, 1, 2, {"sa_flocking.mode=flocksim", "sa_flocking.alignment_reach=0"});
-  EXPECT_EQ(on.robot_contact_runs + on.obstacle_contact_runs, 0);
-  EXPECT_EQ(off.robot_contact_runs + off.obstacle_contact_runs, 0);
-  EXPECT_GT(off.spreads.at(0), kAligned);
-  EXPECT_LE(on.spreads.at(0), 10.0);
+  expect_rule_aligns(42, "V of 10 robots", "sa_flocking.alignment_reach=0", 10.0);
 }
 
 // A line of 8 with the paper's proposal (family case 88, 791 periods): eq. (17) ratchets every robot
@@ -168,15 +169,7 @@ TEST(MethodAClaims, SymmetricFlockWithoutObjectiveKeepsItsHeading) {
 // catch up; speed_headroom 0.8 leaves the others the speed to close in (docs/method-a.md §11).
 // Measured: 35.5° with speed_headroom=1, 9.4° at the default, no contact either way.
 TEST(MethodAClaims, SpeedHeadroomLetsALineCloseOnItsFrontRobot) {
-  const auto cases = method_a_family::generate(89, 2026, kFamilySteps, "", true);
-  const method_a_family::Case& line = cases.at(88);
-  ASSERT_NE(line.label.find("line of 8 robots"), std::string::npos) << line.label;
-  const auto on = method_a_family::run({line}, 1, 2, {"sa_flocking.mode=flocksim"});
-  const auto off = method_a_family::run({line}, 1, 2, {"sa_flocking.mode=flocksim", "sa_flocking.speed_headroom=1"});
-  EXPECT_EQ(on.robot_contact_runs + on.obstacle_contact_runs, 0);
-  EXPECT_EQ(off.robot_contact_runs + off.obstacle_contact_runs, 0);
-  EXPECT_GT(off.spreads.at(0), kAligned);
-  EXPECT_LE(on.spreads.at(0), kAligned);
+  expect_rule_aligns(88, "line of 8 robots", "sa_flocking.speed_headroom=1", kAligned);
 }
 
 // Measures the same family without the alignment law (by hand, with
