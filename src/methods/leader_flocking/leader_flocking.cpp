@@ -79,6 +79,7 @@ void apply_leader_flocking_mode(LeaderFlockingParams& p, LeaderFlockingMode mode
   p.mode = mode;
   p.parent_repair = on;
   p.dead_reckoning = on;
+  p.leader_from_heartbeats = on;
   p.adopt_leader = on;
   p.command_relay = on;
   p.circle_exit_behind = on;
@@ -856,6 +857,27 @@ void KimFollower::update_leader_estimate(const Observation& obs) {
   const bool recent = obs.step - last_command_step_ - 1 <= p_.command_timeout_steps;
   const Vec3 leader_velocity = recent ? last_leader_velocity_ : Vec3::Zero();
   leader_estimate_ += dt_ * (leader_velocity - last_velocity_);
+  // Dead reckoning drifts with the noise of both robots (σ·√(2k) per axis
+  // after k steps), and a follower cut off long enough arrived at an empty
+  // estimate (open migration, docs/method-b.md §5 item 5). A sensed neighbour
+  // whose parent is the leader reports the leader's offset in this step's
+  // heartbeat (sensed at the step before): its position now, minus its own
+  // move since, plus that offset, plus the leader's move, is one step old.
+  if (!p_.leader_from_heartbeats) return;
+  Vec3 sum = Vec3::Zero();
+  int count = 0;
+  for (const NeighbourReading& n : obs.neighbours) {
+    const auto it = announces_.find(n.id);
+    if (it == announces_.end() || it->second.step != obs.step) continue;
+    const TreeAnnounceMsg& a = it->second.msg;
+    if (a.parent != leader_id_ || !a.parent_offset_valid) continue;
+    sum += n.relative_position - dt_ * n.velocity + a.parent_offset + dt_ * leader_velocity;
+    ++count;
+  }
+  if (count > 0) {
+    leader_estimate_ = sum / static_cast<double>(count);
+    leader_estimate_valid_ = true;
+  }
 }
 
 bool KimFollower::detached(const Observation& obs) const {

@@ -25,6 +25,7 @@ void LeaderFlockingParams::visit(ParamVisitor& v) {
   v.integer(non_negative({.key = "leader_lost_steps", .unit = "steps", .doc = "cohesion starts once the leader has been silent this long"}), leader_lost_steps);
   visit_on_off(v, {.key = "parent_repair", .unit = "", .doc = "§5.2: while building, a follower whose parent is lost re-applies eq. (4)"}, parent_repair);
   visit_on_off(v, {.key = "dead_reckoning", .unit = "", .doc = "§5.5: a cut-off follower heads for its target's last position instead of stopping"}, dead_reckoning);
+  visit_on_off(v, {.key = "leader_from_heartbeats", .unit = "", .doc = "§5.5: a follower that does not sense the leader takes its estimate from a sensed neighbour's fresh heartbeat when that neighbour's parent is the leader (the offset it senses) instead of dead reckoning alone"}, leader_from_heartbeats);
   visit_on_off(v, {.key = "adopt_leader", .unit = "", .doc = "§5.5: a parentless follower that senses the leader takes it as parent"}, adopt_leader);
   visit_on_off(v, {.key = "command_relay", .unit = "", .doc = "followers relay each new leader command once (paper: heard from the leader only)"}, command_relay);
   visit_on_off(v, {.key = "circle_exit_behind", .unit = "", .doc = "the leader also leaves Circle when the obstacle is behind it and beyond R_c (docs/method-b.md §B.6 exit (c))"}, circle_exit_behind);

@@ -44,6 +44,7 @@ struct LeaderFlockingParams {
   LeaderFlockingMode mode = LeaderFlockingMode::Flocksim;  ///< the mode the rules below were set from (reporting only)
   bool parent_repair = true;      ///< §5.2: while building, a follower whose parent is lost (or a descendant) re-applies eq. (4)
   bool dead_reckoning = true;     ///< §5.5: a cut-off follower heads for its target's last position / the leader estimate instead of stopping
+  bool leader_from_heartbeats = true;  ///< §5.5: a follower that does not sense the leader re-bases its estimate on a sensed neighbour's heartbeat that names the leader as parent (its sensed offset)
   bool adopt_leader = true;       ///< §5.5: a parentless follower that senses the leader takes it as parent
   bool command_relay = true;      ///< followers relay each new leader command once (paper: heard from the leader directly only)
   bool circle_exit_behind = true; ///< leader also leaves Circle when the obstacle is behind it and beyond R_c (docs/method-b.md §B.6 exit (c))
