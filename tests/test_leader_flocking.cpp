@@ -1001,6 +1001,7 @@ TEST(Modes, PaperTurnsEveryAdditionOffAndFlocksimTurnsThemOn) {
   EXPECT_EQ(paper.mode, LeaderFlockingMode::Paper);
   EXPECT_FALSE(paper.parent_repair);
   EXPECT_FALSE(paper.dead_reckoning);
+  EXPECT_FALSE(paper.leader_from_heartbeats);
   EXPECT_FALSE(paper.adopt_leader);
   EXPECT_FALSE(paper.command_relay);
   EXPECT_FALSE(paper.circle_exit_behind);
@@ -1011,8 +1012,8 @@ TEST(Modes, PaperTurnsEveryAdditionOffAndFlocksimTurnsThemOn) {
   EXPECT_EQ(paper.clear_line, ClearLineTest::EchoPoints);
   const LeaderFlockingParams fs = with_mode(LeaderFlockingMode::Flocksim);
   EXPECT_EQ(fs.mode, LeaderFlockingMode::Flocksim);
-  EXPECT_TRUE(fs.parent_repair && fs.dead_reckoning && fs.adopt_leader && fs.command_relay && fs.circle_exit_behind &&
-              fs.scaled_timeouts && fs.cohere_when_leader_silent);
+  EXPECT_TRUE(fs.parent_repair && fs.dead_reckoning && fs.leader_from_heartbeats && fs.adopt_leader &&
+              fs.command_relay && fs.circle_exit_behind && fs.scaled_timeouts && fs.cohere_when_leader_silent);
   EXPECT_EQ(fs.rebuild_grace_steps, 0);  // max(1, announce_expiry_steps)
   EXPECT_EQ(fs.circling_plane, CirclingPlane::Fixed);
   EXPECT_EQ(fs.clear_line, ClearLineTest::TangentPlanes);

@@ -63,9 +63,9 @@ TEST(MethodBSeparationClaims, WithoutItTheFollowersTouch) {
 
 // The default separation (parent_hold 8 m, max_change 1.25 m/s, floor 3 m,
 // docs/method-b.md §11) keeps open migration's time to goal within issue 21's
-// 10 % of flocksim mode without it. Same seeds: 163.6 s against 153.0 s
-// (+6.9 %); the same runs with parent_hold 0 take 183.2 s (+19.8 %), so the
-// bound can fail.
+// 10 % of flocksim mode without it. Same seeds: 162.12 s against 152.56 s
+// (+6.3 %); the same runs with parent_hold 0 take 184.0 s (+20.6 %), so the
+// bound can fail. (Before leader_from_heartbeats: 163.6, 153.0 and 183.24 s.)
 TEST(MethodBSeparationClaims, OpenMigrationTimeToGoalWithinTenPercent) {
   double on_time = 0.0, off_time = 0.0, unheld_time = 0.0;
   const Outcome on = fly("baselines/compare/open_migration", 25, true, {}, &on_time);
@@ -77,13 +77,37 @@ TEST(MethodBSeparationClaims, OpenMigrationTimeToGoalWithinTenPercent) {
   EXPECT_EQ(off.successes, 25);
   EXPECT_EQ(unheld.successes, 25);
   ASSERT_GT(off_time, 0.0);
-  EXPECT_NEAR(on_time, 163.6, 1e-9);
-  EXPECT_NEAR(off_time, 153.0, 1e-9);
+  EXPECT_NEAR(on_time, 162.12, 1e-9);
+  EXPECT_NEAR(off_time, 152.56, 1e-9);
   EXPECT_LT(on_time, 1.10 * off_time) << on_time << " s against " << off_time << " s";
   // Without the hold, standing robots back away from their parents and the
   // gatherings drag on: the bound above is the hold's doing.
-  EXPECT_NEAR(unheld_time, 183.24, 1e-9);
+  EXPECT_NEAR(unheld_time, 184.0, 1e-9);
   EXPECT_GT(unheld_time, 1.10 * off_time) << unheld_time << " s against " << off_time << " s";
+}
+
+// A follower cut off from the tree heads for its estimate of the leader
+// (docs/method-b.md §5 item 5). Open migration's one failure at the default
+// batch seed (run 114): follower 2's estimate, dead-reckoned since it last
+// sensed the leader, was about 15 m off; it arrived there at step 161 out of
+// everyone's F_R and stood until the time limit while the leader waited for
+// it. Re-based on a neighbour's heartbeat naming the leader as parent
+// (`leader_from_heartbeats`), the same run reaches the goal.
+TEST(MethodBSeparationClaims, CutOffFollowerRejoinsThroughANeighboursHeartbeat) {
+  const std::uint64_t seed = batch_run_seed(1, 114);
+  ASSERT_EQ(seed, 16920227410506246481ULL);
+  const auto run = [&](const char* value) {
+    return run_once(load_scenario_file(test_util::source_path("scenarios/baselines/compare/open_migration.yaml"),
+                                       {{"leader_flocking.leader_from_heartbeats", value}}),
+                    seed);
+  };
+  const RunSummary on = run("on");
+  EXPECT_TRUE(on.success);
+  EXPECT_EQ(on.end_reason, "goal");
+  EXPECT_EQ(on.robot_contacts, 0);
+  const RunSummary off = run("off");
+  EXPECT_FALSE(off.success);
+  EXPECT_EQ(off.end_reason, "time_limit");
 }
 
 }  // namespace

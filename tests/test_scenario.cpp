@@ -486,15 +486,16 @@ TEST(Scenario, LeaderFlockingModeSetsEveryRuleAndSingleKeysOverrideIt) {
   const std::string base = "swarm:\n  count: 4\nmission: {goal: [1, 2, 3]}\n";
   const LeaderFlockingParams fs = load_scenario_text(base).model.params<LeaderFlockingParams>();  // default: flocksim
   EXPECT_EQ(fs.mode, LeaderFlockingMode::Flocksim);
-  EXPECT_TRUE(fs.parent_repair && fs.dead_reckoning && fs.adopt_leader && fs.command_relay && fs.circle_exit_behind &&
-              fs.scaled_timeouts && fs.cohere_when_leader_silent);
+  EXPECT_TRUE(fs.parent_repair && fs.dead_reckoning && fs.leader_from_heartbeats && fs.adopt_leader &&
+              fs.command_relay && fs.circle_exit_behind && fs.scaled_timeouts && fs.cohere_when_leader_silent);
   EXPECT_EQ(fs.rebuild_grace_steps, 0);
   EXPECT_EQ(fs.leader_lost_steps, 10);
   const LeaderFlockingParams paper =
       load_scenario_text(base + "leader_flocking: {mode: paper}\n").model.params<LeaderFlockingParams>();
   EXPECT_EQ(paper.mode, LeaderFlockingMode::Paper);
-  EXPECT_FALSE(paper.parent_repair || paper.dead_reckoning || paper.adopt_leader || paper.command_relay ||
-               paper.circle_exit_behind || paper.scaled_timeouts || paper.cohere_when_leader_silent);
+  EXPECT_FALSE(paper.parent_repair || paper.dead_reckoning || paper.leader_from_heartbeats || paper.adopt_leader ||
+               paper.command_relay || paper.circle_exit_behind || paper.scaled_timeouts ||
+               paper.cohere_when_leader_silent);
   EXPECT_EQ(paper.rebuild_grace_steps, 1);
   const LeaderFlockingParams mixed =
       load_scenario_text(base +
