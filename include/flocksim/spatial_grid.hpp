@@ -59,6 +59,10 @@ class SpatialGrid {
   long long raw_coord(double v, int axis) const;
   long long wrap_coord(long long c, int axis) const;
   const Slot* find_slot(std::uint64_t key) const;
+  // Sorts a dense query's `count` distinct hits v (with their offsets d, if
+  // given) ascending through a bitmap; false, untouched, where that is slower.
+  bool order_by_bits(int* v, Vec3* d, std::size_t count) const;
+  static constexpr std::size_t kBitsHitsMax = 255;  // a hit's place fits a byte
 
   const std::vector<Vec3>* points_ = nullptr;
   std::vector<int> entries_;  // point indices grouped by cell, ascending within a cell

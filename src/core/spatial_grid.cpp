@@ -1,6 +1,7 @@
 #include "flocksim/spatial_grid.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -148,6 +149,50 @@ void SpatialGrid::build(const std::vector<Vec3>& points, double cell_size, const
 }
 
 void SpatialGrid::query(const Vec3& p, double radius, std::vector<int>& out) const { query(p, radius, out, nullptr); }
+
+bool SpatialGrid::order_by_bits(int* v, Vec3* d, std::size_t count) const {
+  // The hits, distinct indices in a dense grid, become bits of a bitmap over
+  // the points, read back word by word: O(hits + words spanned) with one
+  // data-dependent branch per word, where sorting by insertion mispredicts the
+  // end of every element's shift (a third of a Vicsek run's query). Chosen only
+  // while the words spanned are few against the hits; each word read is zeroed,
+  // so the map is clean for the next query.
+  if (count > kBitsHitsMax) return false;
+  int lo = v[0], hi = v[0];
+  for (std::size_t i = 1; i < count; ++i) {
+    lo = std::min(lo, v[i]);
+    hi = std::max(hi, v[i]);
+  }
+  const std::size_t w_lo = static_cast<std::size_t>(lo) >> 6, w_hi = static_cast<std::size_t>(hi) >> 6;
+  if (w_hi - w_lo + 1 > 4 * count + 8) return false;
+  thread_local std::vector<std::uint64_t> bits;
+  thread_local std::vector<std::uint8_t> slot;  // a hit's place in v, by index
+  const std::size_t n = points_->size();
+  if (bits.size() < n / 64 + 1) bits.resize(n / 64 + 1, 0);
+  if (slot.size() < n) slot.resize(n);
+  std::uint64_t* const b = bits.data();
+  std::uint8_t* const at = slot.data();
+  for (std::size_t i = 0; i < count; ++i) {
+    const auto j = static_cast<std::size_t>(v[i]);
+    b[j >> 6] |= std::uint64_t{1} << (j & 63);
+    at[j] = static_cast<std::uint8_t>(i);
+  }
+  Vec3 moved[kBitsHitsMax];
+  if (d) std::copy(d, d + count, moved);
+  std::size_t w = 0;
+  for (std::size_t word = w_lo; word <= w_hi; ++word) {
+    std::uint64_t m = b[word];
+    b[word] = 0;
+    while (m != 0) {
+      const std::size_t j = word * 64 + static_cast<std::size_t>(std::countr_zero(m));
+      m &= m - 1;
+      v[w] = static_cast<int>(j);
+      if (d) d[w] = moved[at[j]];
+      ++w;
+    }
+  }
+  return true;
+}
 
 void SpatialGrid::query(const Vec3& p, double radius, std::vector<int>& out, std::vector<Vec3>* offsets) const {
   const std::size_t first = out.size();
@@ -338,7 +383,9 @@ void SpatialGrid::query(const Vec3& p, double radius, std::vector<int>& out, std
   if (offsets) offsets->resize(first + found);
   if (runs > 1) {
     const auto begin = out.begin() + static_cast<std::ptrdiff_t>(first);
-    if (out.size() - first <= kInsertionSortMax) {
+    if (dense_ && order_by_bits(out.data() + first, offsets ? offsets->data() + first : nullptr, found)) {
+      // done: ascending, each once (a dense grid lists every point in one cell)
+    } else if (out.size() - first <= kInsertionSortMax) {
       Vec3* d = offsets ? offsets->data() + first : nullptr;
       int* v = out.data() + first;
       const std::size_t count = out.size() - first;
