@@ -346,14 +346,17 @@ TEST(SwarmMetrics, OnePassOnThreadsIsEachMetricsOwnLoop) {
   struct Case {
     int n;
     LinkOptions link;
-    bool candidates;
+    int candidates;  // 0: none, 1: the lists, 2: the lists and their offsets (the link lengths from them)
   };
-  const std::vector<Case> cases = {{700, {0.6, 0, {}}, false},
-                                   {500, {0.5, 0, box}, false},
-                                   {400, {0.9, 4, {}}, false},
-                                   {800, {0.45, 0, {}}, true},
-                                   {300, {0.45, 0, box}, true},
-                                   {2500, {0.3, 0, {}}, false}};  // ≥ 2048: the totals beside the search
+  const std::vector<Case> cases = {{700, {0.6, 0, {}}, 0},
+                                   {500, {0.5, 0, box}, 0},
+                                   {400, {0.9, 4, {}}, 0},
+                                   {800, {0.45, 0, {}}, 1},
+                                   {300, {0.45, 0, box}, 1},
+                                   {800, {0.45, 0, {}}, 2},
+                                   {300, {0.45, 0, box}, 2},
+                                   {600, {0.35, 0, box}, 2},  // G a filtered subset of the lists
+                                   {2500, {0.3, 0, {}}, 0}};  // ≥ 2048: the totals beside the search
   LinkGraph kept;
   int most_components = 0;
   for (const Case& c : cases) {
@@ -363,7 +366,8 @@ TEST(SwarmMetrics, OnePassOnThreadsIsEachMetricsOwnLoop) {
     SpatialGrid grid;
     grid.build(q, 0.45, is_periodic(c.link.box) ? &c.link.box : nullptr);
     std::vector<std::vector<int>> lists(q.size());
-    for (std::size_t i = 0; i < q.size(); ++i) grid.query(q[i], 0.45, lists[i]);
+    std::vector<std::vector<Vec3>> offsets(q.size());
+    for (std::size_t i = 0; i < q.size(); ++i) grid.query(q[i], 0.45, lists[i], &offsets[i]);
     const LinkGraph g = build_link_graph(q, c.link);
     const Components comp = connected_components(g);
     for (const int threads : {1, 3}) {
@@ -374,7 +378,7 @@ TEST(SwarmMetrics, OnePassOnThreadsIsEachMetricsOwnLoop) {
       o.connectivity = false;
       o.threads = threads;
       o.graph = &kept;
-      if (c.candidates) o.candidates = {&lists, 0.45};
+      if (c.candidates > 0) o.candidates = {&lists, 0.45, c.candidates == 2 ? &offsets : nullptr};
       const SwarmMetrics m = swarm_metrics(q, v, {}, o);
       EXPECT_EQ(m.order, order(g, v)) << c.n << " " << threads;
       EXPECT_EQ(m.deviation_energy, deviation_energy(g, q, 0.4, c.link.box)) << c.n << " " << threads;

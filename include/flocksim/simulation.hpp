@@ -96,6 +96,9 @@ class Simulation {
   /// (i included) with ‖p_j − p_i‖ < neighbour_reach() m, ascending (the grid query
   /// of its end-of-step bookkeeping, which the next step's sensing also reads).
   const std::vector<std::vector<int>>& neighbour_candidates() const { return near_of_; }
+  /// Parallel to neighbour_candidates(): each j's displacement from p_i, m, bit for
+  /// bit world.offset(p_i, p_j) (the grid query's offsets).
+  const std::vector<std::vector<Vec3>>& neighbour_offsets() const { return near_offsets_of_; }
   /// Reach of neighbour_candidates(), m; 0 while none are current (inside a step).
   double neighbour_reach() const { return near_reach_; }
   /// Headings θ, rad: the pose angle of unicycle robots, the direction of motion otherwise.

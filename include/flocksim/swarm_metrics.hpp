@@ -54,6 +54,11 @@ LinkGraph build_link_graph(const std::vector<Vec3>& positions, const LinkOptions
 struct LinkCandidates {
   const std::vector<std::vector<int>>* lists = nullptr;  ///< one list per agent; null: none
   double reach = 0.0;                                    ///< m
+  /// Optional, parallel to lists: (*offsets)[i][c] is lists[i][c]'s displacement
+  /// from p_i, m, bit for bit the metrics' box.offset(p_i, p_j) (q − p in an open
+  /// world), as SpatialGrid::query's offsets are; swarm_metrics then takes G's
+  /// link lengths from their norms instead of recomputing each minimum image.
+  const std::vector<std::vector<Vec3>>* offsets = nullptr;
 };
 
 /// G filtered from `candidates` instead of searched: the same graph as

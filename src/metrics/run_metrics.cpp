@@ -123,7 +123,7 @@ class SwarmProbe final : public RunProbe {
     options_.connectivity = connectivity;
     options_.threads = sim.threads();
     // G from the engine's own grid query of this state (no second neighbour search).
-    options_.candidates = LinkCandidates{&sim.neighbour_candidates(), sim.neighbour_reach()};
+    options_.candidates = LinkCandidates{&sim.neighbour_candidates(), sim.neighbour_reach(), &sim.neighbour_offsets()};
     options_.graph = &graph_;
     computed_now_ = connectivity;
     now_ = swarm_metrics(sim.positions(), sim.velocities(), obstacles_, options_);

@@ -176,8 +176,15 @@ struct Scratch {
 // over `threads` threads, then the totals taken serially in index order (and
 // each row's in its own order): bit for bit the one-thread loops of order(),
 // deviation_energy() and connected_components() on G, at any thread count.
+//
+// With `from` (G filtered from those candidates, which carry their offsets) a
+// link's length is the norm of its kept offset: the candidates' tail after i
+// holds G's links j > i in the same order (a row is a subsequence of its list),
+// and the offset is box.offset(p_i, p_j)'s bits, so the length is too. Walking
+// the list beside the row replaces a minimum image (a division and a rounding
+// per axis) per link.
 GraphFigures graph_pass(const LinkGraph& graph, const std::vector<Vec3>& positions, const std::vector<Vec3>& velocities,
-                        const SwarmMetricsOptions& options, bool count_contacts) {
+                        const SwarmMetricsOptions& options, bool count_contacts, const LinkCandidates* from) {
   GraphFigures f;
   const int n = graph.size();
   const auto row = [&](int i) -> std::pair<const int*, const int*> {
@@ -221,11 +228,25 @@ GraphFigures graph_pass(const LinkGraph& graph, const std::vector<Vec3>& positio
     double* out = s.link_value.data() + s.upper[si];
     long long touching = 0;
     const Vec3& p = positions[si];
-    for (const int* j = e - (s.upper[si + 1] - s.upper[si]); j != e; ++j) {
-      const double length = box.offset(p, positions[static_cast<std::size_t>(*j)]).norm();
-      touching += count_contacts && length < contact ? 1 : 0;
-      const double dev = length - d;
-      *out++ = dev * dev;
+    const int* const tail = e - (s.upper[si + 1] - s.upper[si]);
+    if (from != nullptr && (*from->offsets)[si].size() == (*from->lists)[si].size()) {
+      const std::vector<int>& near = (*from->lists)[si];
+      const Vec3* kept = (*from->offsets)[si].data();
+      std::size_t c = static_cast<std::size_t>(std::upper_bound(near.begin(), near.end(), i) - near.begin());
+      for (const int* j = tail; j != e; ++j, ++c) {
+        while (near[c] != *j) ++c;
+        const double length = kept[c].norm();
+        touching += count_contacts && length < contact ? 1 : 0;
+        const double dev = length - d;
+        *out++ = dev * dev;
+      }
+    } else {
+      for (const int* j = tail; j != e; ++j) {
+        const double length = box.offset(p, positions[static_cast<std::size_t>(*j)]).norm();
+        touching += count_contacts && length < contact ? 1 : 0;
+        const double dev = length - d;
+        *out++ = dev * dev;
+      }
     }
     s.contacts[si] = touching;
   });
@@ -291,8 +312,11 @@ SwarmMetrics swarm_metrics(const std::vector<Vec3>& positions, const std::vector
   // rows are walked three times below, faster than the lists themselves).
   LinkGraph local;
   LinkGraph& graph = options.graph != nullptr ? *options.graph : local;
-  if (!link_graph_from_candidates(positions, options.link, options.candidates, graph, options.threads))
-    graph = build_link_graph(positions, options.link, options.threads);
+  const LinkCandidates& candidates = options.candidates;
+  const bool from_candidates = link_graph_from_candidates(positions, options.link, candidates, graph, options.threads);
+  if (!from_candidates) graph = build_link_graph(positions, options.link, options.threads);
+  const bool kept_offsets = from_candidates && candidates.offsets != nullptr &&
+                            candidates.offsets->size() == candidates.lists->size();
   // Contacts on G's links when every contact pair is a link (2 r_body ≤ r_link,
   // an r-disk G): the same pairs as safety()'s own grid, counted exactly, each
   // link's length computed once for both (box.offset(p, q).norm() is, in an
@@ -300,7 +324,8 @@ SwarmMetrics swarm_metrics(const std::vector<Vec3>& positions, const std::vector
   const double r_body = options.r_body;
   const bool contacts_on_links = n >= 2 && r_body > 0.0 && std::isfinite(r_body) && options.link.k_nearest == 0 &&
                                  2.0 * r_body <= options.link.range;
-  const GraphFigures g = graph_pass(graph, positions, velocities, options, contacts_on_links);
+  const GraphFigures g =
+      graph_pass(graph, positions, velocities, options, contacts_on_links, kept_offsets ? &candidates : nullptr);
   m.order = g.order;
   m.polarisation = polarisation(velocities);
   if (contacts_on_links) {
