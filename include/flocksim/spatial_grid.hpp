@@ -1,6 +1,7 @@
 // Uniform hash grid over robot positions for fixed-radius neighbour queries.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -56,8 +57,26 @@ class SpatialGrid {
     int end = 0;  // 0: empty slot (an occupied cell has end > begin >= 0)
   };
   std::uint64_t key_of(long long cx, long long cy, long long cz) const;
-  long long raw_coord(double v, int axis) const;
-  long long wrap_coord(long long c, int axis) const;
+  // Inline (a build and every query call them per point and per axis): the
+  // cell coordinate ⌊v / edge⌋, clamped to ±4·10¹⁸ so it converts and the cell
+  // loops cannot overflow; and c wrapped into [0, n) on a periodic axis, where a
+  // coordinate within one period of the box (every query's) needs no division.
+  long long raw_coord(double v, int axis) const {
+    constexpr double kMaxCellCoord = 4.0e18;
+    const double c = std::floor(v / edge_[axis]);
+    if (!(c > -kMaxCellCoord)) return static_cast<long long>(-kMaxCellCoord);  // also NaN
+    if (c > kMaxCellCoord) return static_cast<long long>(kMaxCellCoord);
+    return static_cast<long long>(c);
+  }
+  long long wrap_coord(long long c, int axis) const {
+    const long long n = cells_[axis];
+    if (n == 0) return c;
+    if (c >= 0 && c < n) return c;
+    if (c < 0 && c >= -n) return c + n;
+    if (c >= n && c - n < n) return c - n;
+    const long long m = c % n;
+    return m < 0 ? m + n : m;
+  }
   const Slot* find_slot(std::uint64_t key) const;
   // Sorts a dense query's `count` distinct hits v (with their offsets d, if
   // given) ascending through a bitmap; false, untouched, where that is slower.

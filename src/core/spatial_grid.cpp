@@ -10,10 +10,6 @@ namespace flocksim {
 
 namespace {
 
-// Cell coordinates are clamped to this magnitude so that floor(v / cell) can
-// always be converted to long long and the cell loops cannot overflow.
-constexpr double kMaxCellCoord = 4.0e18;
-
 // A query's runs (one per non-empty visited cell) are sorted into one ascending
 // list: by insertion up to this many indices (a swarm's query), else std::sort.
 constexpr std::size_t kInsertionSortMax = 48;
@@ -28,20 +24,6 @@ std::uint64_t SpatialGrid::key_of(long long cx, long long cy, long long cz) cons
   h = mix64(h ^ static_cast<std::uint64_t>(cy));
   h = mix64(h ^ static_cast<std::uint64_t>(cz));
   return h;
-}
-
-long long SpatialGrid::raw_coord(double v, int axis) const {
-  const double c = std::floor(v / edge_[axis]);
-  if (!(c > -kMaxCellCoord)) return static_cast<long long>(-kMaxCellCoord);  // also NaN
-  if (c > kMaxCellCoord) return static_cast<long long>(kMaxCellCoord);
-  return static_cast<long long>(c);
-}
-
-long long SpatialGrid::wrap_coord(long long c, int axis) const {
-  const long long n = cells_[axis];
-  if (n == 0) return c;
-  const long long m = c % n;
-  return m < 0 ? m + n : m;
 }
 
 const SpatialGrid::Slot* SpatialGrid::find_slot(std::uint64_t key) const {
