@@ -157,7 +157,12 @@ TEST(Trajectory, CsvNumbersAreFmtsBytes) {
     flocksim::csv::append_general(b, std::round(x * 1000.0));
     ASSERT_EQ(b, fmt::format("{:g}", std::round(x * 1000.0))) << std::hexfloat << x;
   }
-  for (double x : {0.0, -0.0, 12.0, -12.0, 999999.0, -999999.0, 1e6, 1234567.0, 0.5}) {
+  // {:g}'s fixed-point forms at the edges: exact ties at six digits (to even on
+  // the binary value), rounding up into the next decade or out of fixed
+  // notation, and the smallest and largest exponents.
+  for (double x : {0.0, -0.0, 12.0, -12.0, 999999.0, -999999.0, 1e6, 1234567.0, 0.5, 100000.5, 100001.5, -123456.5,
+                   12345.25, 1234.125, 0.0001, 0.00009999995, 0.0000999999, 1e-4, 9.999995, 9.9999949, 99999.95,
+                   999999.4, 999999.6, 0.1, 1.0 / 7.0, -2.0 / 3.0, 3.14159265, 0.000123456789, 1.5, 10.25}) {
     std::string a;
     flocksim::csv::append_general(a, x);
     EXPECT_EQ(a, fmt::format("{:g}", x)) << x;
