@@ -30,6 +30,14 @@ find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
 # Header-only sparse eigen-solver for λ₂ of large swarms (src/metrics/connectivity.cpp).
 find_package(Spectra REQUIRED)
+# Its shift-invert step factors L − σI with CHOLMOD's supernodal Cholesky
+# (SuiteSparse; Debian: libsuitesparse-dev), whose dense kernels are BLAS: with
+# OpenBLAS (libopenblas0-serial) about 4× faster than Eigen's simplicial LDLᵀ at
+# N = 10⁴ (docs/metrics.md#cost). Debian's SuiteSparse 5 ships no CMake file.
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(CHOLMOD_LIBRARY cholmod REQUIRED)
+add_library(SuiteSparse::CHOLMOD UNKNOWN IMPORTED)
+set_target_properties(SuiteSparse::CHOLMOD PROPERTIES IMPORTED_LOCATION ${CHOLMOD_LIBRARY})
 # trajectory.h5 (src/io/trajectory_hdf5.cpp), through the HDF5 C API (Debian: libhdf5-dev).
 # FindHDF5 probes the HDF5 compiler wrapper with a C test program.
 enable_language(C)
@@ -200,6 +208,8 @@ endforeach()
 string(APPEND FLOCKSIM_METHODS_CPP "  return m;\n}\n}  // namespace flocksim\n")
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/methods.cpp CONTENT "${FLOCKSIM_METHODS_CPP}")
 target_sources(flocksim PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated/methods.cpp)
+# Only the λ₂ solver includes CHOLMOD's headers (their directory also holds SuiteSparse's other headers).
+set_source_files_properties(src/metrics/connectivity.cpp PROPERTIES INCLUDE_DIRECTORIES ${CHOLMOD_INCLUDE_DIR})
 # Method folders hold their public headers: "methods/<name>/<header>.hpp".
 target_include_directories(flocksim PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -208,8 +218,8 @@ target_include_directories(flocksim PUBLIC
   $<INSTALL_INTERFACE:include/flocksim>)
 target_link_libraries(flocksim
   PUBLIC Eigen3::Eigen
-  PRIVATE yaml-cpp nlohmann_json::nlohmann_json fmt::fmt Threads::Threads Spectra::Spectra HDF5::HDF5
-    Chipmunk::Chipmunk ZLIB::ZLIB)
+  PRIVATE yaml-cpp nlohmann_json::nlohmann_json fmt::fmt Threads::Threads Spectra::Spectra SuiteSparse::CHOLMOD
+    HDF5::HDF5 Chipmunk::Chipmunk ZLIB::ZLIB)
 # Designated initialisers that leave defaulted members out (ParamDoc, FigureInfo)
 # are the idiom here; GCC 12's -Wextra still reports them (fixed in GCC 13). GCC
 # 12's -Wrestrict reports std::string concatenation inside libstdc++ (GCC PR 105329).

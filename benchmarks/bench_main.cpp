@@ -298,6 +298,26 @@ void BM_Fiedler(benchmark::State& state) {
 }
 BENCHMARK(BM_Fiedler)->Args({1000, 0})->Args({10000, 0})->Args({1000, 1})->Unit(benchmark::kMillisecond);
 
+// λ₂ of a planar swarm, the shift-invert path (λ₂ ≪ λ_max, as in the ARGoS
+// workload): N agents on a square 1 m lattice jittered by ±0.2 m with
+// r_link = 4.2 m, about 55 links each (the ARGoS 10⁴ workload's G has 49–55).
+void BM_FiedlerPlanar(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(n))));
+  flocksim::Rng rng(7);
+  std::vector<flocksim::Vec3> positions;
+  for (int i = 0; i < n; ++i)
+    positions.push_back(flocksim::Vec3(i % side, i / side, 0.0) +
+                        flocksim::Vec3(rng.uniform(-0.2, 0.2), rng.uniform(-0.2, 0.2), 0.0));
+  const auto g = flocksim::build_link_graph(positions, {4.2, 0});
+  const flocksim::ConnectivityOptions o{flocksim::EigenMethod::kSparse, 200};
+  double lambda2 = 0.0;
+  for (auto _ : state) benchmark::DoNotOptimize(lambda2 = flocksim::fiedler_value(g, o));
+  state.counters["lambda2"] = lambda2;
+  state.counters["links_per_agent"] = static_cast<double>(g.adjacency.size()) / n;
+}
+BENCHMARK(BM_FiedlerPlanar)->Arg(2500)->Arg(10000)->Unit(benchmark::kMillisecond);
+
 // ARGoS's foot-bot flocking workload (docs/baseline-models.md §C.5, issue 12) at N robots:
 // scenarios/stress/argos_<N>.yaml (scripts/argos_scenarios.py), one thread.
 // The first 10 steps (the deployment's overlaps being pushed apart) run

@@ -53,6 +53,8 @@ endif()
 _part(hdf5 TRUE "required: trajectory.h5 through the HDF5 C API (HDF5 ${HDF5_VERSION})")
 # Chipmunk is not optional either (world.physics: rigid): find_library(chipmunk REQUIRED).
 _part(chipmunk TRUE "required: world.physics: rigid through Chipmunk ${CHIPMUNK_VERSION} (${CHIPMUNK_LIBRARY})")
+# CHOLMOD too (λ₂'s shift-invert factor); its speed is its BLAS's (docs/metrics.md#cost).
+_part(cholmod TRUE "required: lambda2 of large swarms through CHOLMOD (${CHOLMOD_LIBRARY}); fastest with OpenBLAS as libblas.so.3 (Debian: libopenblas0-serial)")
 
 # The viewer bundle is built by viewer/build.sh (Node.js), not by CMake.
 find_program(FLOCKSIM_NODE node)

@@ -21,5 +21,6 @@ if(FLOCKSIM_PYTHON_VERSION MATCHES "^3\\.([0-9]+)$")
 endif()
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "${FLOCKSIM_DEB_PYTHON}, python3-numpy, python3-matplotlib, python3-yaml, python3-h5py")
 # What find_package(flocksim) needs to build against the installed library.
-set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "libeigen3-dev, libyaml-cpp-dev, libfmt-dev, nlohmann-json3-dev")
+# OpenBLAS: CHOLMOD's BLAS, about 4× faster for λ₂ of large swarms than the reference one (docs/metrics.md#cost).
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "libeigen3-dev, libyaml-cpp-dev, libfmt-dev, nlohmann-json3-dev, libopenblas0-serial")
 include(CPack)

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian packages flocksim needs, only those that are missing
-# (libpagmo-dev: pagmo2's CMA-ES for `flocksim tune`, docs/tune.md).
+# (libpagmo-dev: pagmo2's CMA-ES for `flocksim tune`, docs/tune.md;
+# libsuitesparse-dev: CHOLMOD for λ₂ of large swarms, with libopenblas0-serial
+# as its BLAS, docs/metrics.md#cost).
 # `deps.sh --test` adds what the test suite needs on top (Chromium for the
 # viewer's browser tests; clang 14 and its libFuzzer/sanitizer runtimes for
 # scripts/fuzz.sh; Open MPI for flocksim-mpi and its tests, and Slurm with munge
@@ -15,7 +17,7 @@ packages=(
   cmake g++ make pkg-config
   libeigen3-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libfmt-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libspectra-dev libhdf5-dev zlib1g-dev libchipmunk-dev
+  libspectra-dev libsuitesparse-dev libopenblas0-serial libhdf5-dev zlib1g-dev libchipmunk-dev
   libpagmo-dev
   python3-matplotlib python3-numpy python3-scipy python3-yaml python3-h5py python3-pandas
   pybind11-dev python3-dev

@@ -143,7 +143,7 @@ double largest_cluster_fraction(const Components& components);
 enum class EigenMethod {
   kAuto,    ///< dense up to dense_max_agents agents, sparse above
   kDense,   ///< Eigen::SelfAdjointEigenSolver on the dense Laplacian, O(N³)
-  kSparse,  ///< Spectra Lanczos on the sparse Laplacian; shift-invert (sparse LDLᵀ) when λ₂ is small
+  kSparse,  ///< Spectra Lanczos on the sparse Laplacian; shift-invert (sparse Cholesky, CHOLMOD) when λ₂ is small
 };
 
 /// Options of algebraic_connectivity.

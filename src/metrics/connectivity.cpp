@@ -4,10 +4,10 @@
 // known null vector 1 projected out, so nothing converges to λ₁ = 0:
 // first the cheap one, P(cI − L)P (c ≥ λ_max, only sparse products), whose
 // largest eigenvalue is c − λ₂; when that is slow or λ₂ too small against c to
-// be resolved from it, shift-invert P(L − σI)⁻¹P on a sparse LDLᵀ factor,
-// exact to rounding but with fill-in that costs seconds at N = 10⁴ in 3D.
+// be resolved from it, shift-invert P(L − σI)⁻¹P on a sparse Cholesky factor
+// (CHOLMOD, supernodal), exact to rounding; its fill-in is the cost at N = 10⁴.
+#include <Eigen/CholmodSupport>
 #include <Eigen/Eigenvalues>
-#include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 #include <Spectra/SymEigsShiftSolver.h>
 #include <Spectra/SymEigsSolver.h>
@@ -87,7 +87,7 @@ class ProjectedShiftInvert {
     Eigen::SparseMatrix<double> shifted = lap_;
     for (int i = 0; i < n_; ++i) shifted.coeffRef(i, i) -= sigma;
     factor_.compute(shifted);
-    if (factor_.info() != Eigen::Success) throw std::runtime_error("fiedler_value: sparse LDLT failed");
+    if (factor_.info() != Eigen::Success) throw std::runtime_error("fiedler_value: sparse Cholesky failed");
   }
 
   void perform_op(const double* x_in, double* y_out) const {
@@ -102,8 +102,10 @@ class ProjectedShiftInvert {
  private:
   int n_;
   const Eigen::SparseMatrix<double>& lap_;
-  // Reads the lower triangle of the (full) shifted matrix.
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::AMDOrdering<int>> factor_;
+  // Reads the lower triangle of the (full) shifted matrix. Supernodal: the
+  // dense blocks of a swarm's fill go to BLAS, not an entry-by-entry loop
+  // (docs/metrics.md#cost); L − σI with σ < 0 is positive definite.
+  Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> factor_;
 };
 
 // The sparse solve; `warm` (size n, or empty) starts Lanczos from a previous
@@ -164,7 +166,7 @@ double sparse_fiedler(const LinkGraph& g, std::vector<double>& warm, bool& shift
   }
 
   // σ < 0 keeps L − σI positive definite; small against λ₂ so that 1/(λ − σ)
-  // separates λ₂ from λ₃ well, yet large enough that LDLᵀ never sees a zero pivot.
+  // separates λ₂ from λ₃ well, yet large enough that the factor never sees a zero pivot.
   const double sigma = -1e-9;
   ProjectedShiftInvert op(lap);
   for (const int ncv : {20, 60}) {
