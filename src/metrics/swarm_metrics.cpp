@@ -265,24 +265,30 @@ GraphFigures graph_pass(const LinkGraph& graph, const std::vector<Vec3>& positio
     f.links = degrees / 2;
   };
   // connected_components' search.
+  // Raw pointers, the queue sized once: through the vectors every label
+  // written made the compiler reload their storage before the next test (the
+  // ARGoS 10⁴ workload's 550 k row entries a step).
   const auto search = [&] {
     Components& c = f.components;
     c.label.assign(static_cast<std::size_t>(n), -1);
-    s.queue.reserve(static_cast<std::size_t>(n));
+    s.queue.resize(static_cast<std::size_t>(n));
+    int* __restrict__ label = c.label.data();
+    int* __restrict__ queue = s.queue.data();
     for (int root = 0; root < n; ++root) {
-      if (c.label[root] >= 0) continue;
-      s.queue.clear();
-      s.queue.push_back(root);
-      c.label[root] = c.count;
-      for (std::size_t head = 0; head < s.queue.size(); ++head) {
-        const auto [b, e] = row(s.queue[head]);
+      if (label[root] >= 0) continue;
+      const int id = c.count;
+      int tail = 0;
+      queue[tail++] = root;
+      label[root] = id;
+      for (int head = 0; head < tail; ++head) {
+        const auto [b, e] = row(queue[head]);
         for (const int* j = b; j != e; ++j)
-          if (c.label[*j] < 0) {
-            c.label[*j] = c.count;
-            s.queue.push_back(*j);
+          if (label[*j] < 0) {
+            label[*j] = id;
+            queue[tail++] = *j;
           }
       }
-      c.largest = std::max(c.largest, static_cast<int>(s.queue.size()));
+      c.largest = std::max(c.largest, tail);
       ++c.count;
     }
   };
@@ -315,7 +321,11 @@ SwarmMetrics swarm_metrics(const std::vector<Vec3>& positions, const std::vector
   const LinkCandidates& candidates = options.candidates;
   const bool from_candidates = link_graph_from_candidates(positions, options.link, candidates, graph, options.threads);
   if (!from_candidates) graph = build_link_graph(positions, options.link, options.threads);
-  const bool kept_offsets = from_candidates && candidates.offsets != nullptr &&
+  // Only a periodic world gains by them: there the minimum image costs a
+  // division and a rounding per axis, while in an open world the difference of
+  // two positions is cheaper than reading the kept offsets back from memory
+  // (the ARGoS 10⁴ workload: 13 MB of offsets a step, the graph pass 1.9× slower).
+  const bool kept_offsets = from_candidates && is_periodic(options.link.box) && candidates.offsets != nullptr &&
                             candidates.offsets->size() == candidates.lists->size();
   // Contacts on G's links when every contact pair is a link (2 r_body ≤ r_link,
   // an r-disk G): the same pairs as safety()'s own grid, counted exactly, each

@@ -681,21 +681,25 @@ bool Simulation::graph_connected(bool links_listed) const {
     links_current_ = true;
   }
   const int start = static_cast<int>(std::find(seen.begin(), seen.end(), 0) - seen.begin());
-  std::vector<int>& queue = bfs_queue_;
-  queue.assign(1, start);
-  seen[start] = 1;
+  // Raw pointers, the queue sized once: through the vectors every mark made
+  // the compiler reload their storage (a char store may alias anything).
+  bfs_queue_.resize(static_cast<std::size_t>(n));
+  int* __restrict__ queue = bfs_queue_.data();
+  char* __restrict__ mark = seen.data();
+  queue[0] = start;
+  mark[start] = 1;
   int reached = 1;
-  for (std::size_t head = 0; head < queue.size(); ++head) {
+  for (int head = 0; head < reached; ++head) {
     const int u = queue[head];
     if (!listed) {
       scratch_.clear();
       grid_.query(positions_[u], link, scratch_);
     }
-    for (int v : listed ? links_of_[static_cast<std::size_t>(u)] : scratch_) {
-      if (seen[v] || (!listed && !linked(u, v))) continue;
-      seen[v] = 1;
-      ++reached;
-      queue.push_back(v);
+    const std::vector<int>& row = listed ? links_of_[static_cast<std::size_t>(u)] : scratch_;
+    for (const int* v = row.data(), *end = v + row.size(); v != end; ++v) {
+      if (mark[*v] || (!listed && !linked(u, *v))) continue;
+      mark[*v] = 1;
+      queue[reached++] = *v;
     }
   }
   return reached == active;
