@@ -81,6 +81,8 @@ struct Components {
 
 /// Components of G by breadth-first search, O(N + |E|).
 Components connected_components(const LinkGraph& graph);
+/// The same into `out`, with `queue` as the search's kept storage (a run's probe, every step).
+void connected_components(const LinkGraph& graph, Components& out, std::vector<int>& queue);
 
 // ---- Alignment (M "order") ----
 

@@ -252,30 +252,41 @@ bool link_graph_from_candidates(const std::vector<Vec3>& positions, const LinkOp
   return true;
 }
 
-Components connected_components(const LinkGraph& graph) {
+void connected_components(const LinkGraph& graph, Components& c, std::vector<int>& queue_storage) {
   const int n = graph.size();
-  Components c;
-  c.label.assign(n, -1);
-  std::vector<int> queue;
-  queue.reserve(n);
+  c = Components{};
+  c.label.assign(static_cast<std::size_t>(n), -1);
+  queue_storage.resize(static_cast<std::size_t>(n));
+  // Raw pointers, the queue sized once: through the vectors every label
+  // written made the compiler reload their storage before the next test (the
+  // ARGoS 10⁴ workload's 550 k row entries a step).
+  int* __restrict__ label = c.label.data();
+  int* __restrict__ queue = queue_storage.data();
+  const int* adjacency = graph.adjacency.data();
+  const int* offsets = graph.offsets.data();
   for (int root = 0; root < n; ++root) {
-    if (c.label[root] >= 0) continue;
-    queue.clear();
-    queue.push_back(root);
-    c.label[root] = c.count;
-    for (std::size_t head = 0; head < queue.size(); ++head) {
+    if (label[root] >= 0) continue;
+    const int id = c.count;
+    int tail = 0;
+    queue[tail++] = root;
+    label[root] = id;
+    for (int head = 0; head < tail; ++head) {
       const int i = queue[head];
-      for (int e = graph.offsets[i]; e < graph.offsets[i + 1]; ++e) {
-        const int j = graph.adjacency[e];
-        if (c.label[j] < 0) {
-          c.label[j] = c.count;
-          queue.push_back(j);
+      for (const int *j = adjacency + offsets[i], *e = adjacency + offsets[i + 1]; j != e; ++j)
+        if (label[*j] < 0) {
+          label[*j] = id;
+          queue[tail++] = *j;
         }
-      }
     }
-    c.largest = std::max(c.largest, static_cast<int>(queue.size()));
+    c.largest = std::max(c.largest, tail);
     ++c.count;
   }
+}
+
+Components connected_components(const LinkGraph& graph) {
+  Components c;
+  std::vector<int> queue;
+  connected_components(graph, c, queue);
   return c;
 }
 

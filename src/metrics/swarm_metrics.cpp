@@ -229,24 +229,21 @@ GraphFigures graph_pass(const LinkGraph& graph, const std::vector<Vec3>& positio
     long long touching = 0;
     const Vec3& p = positions[si];
     const int* const tail = e - (s.upper[si + 1] - s.upper[si]);
+    const auto add_link = [&](double length) {
+      touching += count_contacts && length < contact ? 1 : 0;
+      const double dev = length - d;
+      *out++ = dev * dev;
+    };
     if (from != nullptr && (*from->offsets)[si].size() == (*from->lists)[si].size()) {
       const std::vector<int>& near = (*from->lists)[si];
       const Vec3* kept = (*from->offsets)[si].data();
       std::size_t c = static_cast<std::size_t>(std::upper_bound(near.begin(), near.end(), i) - near.begin());
       for (const int* j = tail; j != e; ++j, ++c) {
         while (near[c] != *j) ++c;
-        const double length = kept[c].norm();
-        touching += count_contacts && length < contact ? 1 : 0;
-        const double dev = length - d;
-        *out++ = dev * dev;
+        add_link(kept[c].norm());
       }
     } else {
-      for (const int* j = tail; j != e; ++j) {
-        const double length = box.offset(p, positions[static_cast<std::size_t>(*j)]).norm();
-        touching += count_contacts && length < contact ? 1 : 0;
-        const double dev = length - d;
-        *out++ = dev * dev;
-      }
+      for (const int* j = tail; j != e; ++j) add_link(box.offset(p, positions[static_cast<std::size_t>(*j)]).norm());
     }
     s.contacts[si] = touching;
   });
@@ -264,34 +261,7 @@ GraphFigures graph_pass(const LinkGraph& graph, const std::vector<Vec3>& positio
     for (const double v : s.link_value) f.deviation_sum += v;
     f.links = degrees / 2;
   };
-  // connected_components' search.
-  // Raw pointers, the queue sized once: through the vectors every label
-  // written made the compiler reload their storage before the next test (the
-  // ARGoS 10⁴ workload's 550 k row entries a step).
-  const auto search = [&] {
-    Components& c = f.components;
-    c.label.assign(static_cast<std::size_t>(n), -1);
-    s.queue.resize(static_cast<std::size_t>(n));
-    int* __restrict__ label = c.label.data();
-    int* __restrict__ queue = s.queue.data();
-    for (int root = 0; root < n; ++root) {
-      if (label[root] >= 0) continue;
-      const int id = c.count;
-      int tail = 0;
-      queue[tail++] = root;
-      label[root] = id;
-      for (int head = 0; head < tail; ++head) {
-        const auto [b, e] = row(queue[head]);
-        for (const int* j = b; j != e; ++j)
-          if (label[*j] < 0) {
-            label[*j] = id;
-            queue[tail++] = *j;
-          }
-      }
-      c.largest = std::max(c.largest, tail);
-      ++c.count;
-    }
-  };
+  const auto search = [&] { connected_components(graph, f.components, s.queue); };
   if (threads >= 2 && n >= 2048 && !WorkerPool::inside_a_part()) {
     WorkerPool::for_this_thread(1).run([&](int part) {
       if (part == 0) search();
