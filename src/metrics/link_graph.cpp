@@ -254,7 +254,9 @@ bool link_graph_from_candidates(const std::vector<Vec3>& positions, const LinkOp
 
 void connected_components(const LinkGraph& graph, Components& c, std::vector<int>& queue_storage) {
   const int n = graph.size();
-  c = Components{};
+  // Only the counts reset: `c.label` keeps its storage when the caller keeps `c`.
+  c.count = 0;
+  c.largest = 0;
   c.label.assign(static_cast<std::size_t>(n), -1);
   queue_storage.resize(static_cast<std::size_t>(n));
   // Raw pointers, the queue sized once: through the vectors every label
