@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -135,6 +136,42 @@ TEST(ParallelFor, RunsOnSeveralThreadsAndReusesTheWorkers) {
   EXPECT_EQ(ids.size(), 2u);
   EXPECT_EQ(who.front(), std::this_thread::get_id());  // part 0 runs on the caller
   EXPECT_NE(who.back(), std::this_thread::get_id());
+}
+
+// Work that grows along the index (the n − i links above row i): the ranges
+// split the cost evenly, cover every index once, each range on one thread in order.
+TEST(ParallelFor, RangesByCostBalanceATriangleAndCoverEveryIndexOnce) {
+  const int n = 4000;
+  const auto triangle = [&](int i) {  // Σ_{k<i} (n − k)
+    const long long ii = i;
+    return ii * n - ii * (ii - 1) / 2;
+  };
+  const std::vector<int> two = cost_bounds(n, 2, triangle);
+  ASSERT_EQ(two.size(), 3u);
+  EXPECT_EQ(two.front(), 0);
+  EXPECT_EQ(two.back(), n);
+  // Half the triangle lies below i = n(1 − 1/√2) ≈ 1172, not n / 2.
+  EXPECT_NEAR(two[1], 1172, 2);
+  EXPECT_GE(triangle(two[1]), triangle(n) / 2);
+  EXPECT_LT(triangle(two[1] - 1), triangle(n) / 2);
+  for (const int threads : {1, 3, 8}) {
+    const std::vector<int> b = cost_bounds(n, threads, triangle);
+    ASSERT_EQ(b.size(), static_cast<std::size_t>(threads) + 1);
+    EXPECT_TRUE(std::is_sorted(b.begin(), b.end()));
+    std::vector<int> hits(n, 0);
+    std::vector<int> last(static_cast<std::size_t>(threads), -1);
+    std::vector<int> ordered(static_cast<std::size_t>(threads), 1);
+    parallel_for_ranges(b, [&](int i) {
+      ++hits[static_cast<std::size_t>(i)];
+      const std::size_t t = static_cast<std::size_t>(std::upper_bound(b.begin(), b.end(), i) - b.begin() - 1);
+      if (i <= last[t]) ordered[t] = 0;
+      last[t] = i;
+    });
+    for (int h : hits) ASSERT_EQ(h, 1) << threads;
+    for (int o : ordered) EXPECT_EQ(o, 1) << threads;
+  }
+  // Too few indices for the threads: one range, a plain loop.
+  EXPECT_EQ(cost_bounds(5, 2, triangle), (std::vector<int>{0, 5}));
 }
 
 TEST(ParallelFor, RethrowsTheLowestFailingIndex) {

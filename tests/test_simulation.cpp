@@ -9,6 +9,7 @@
 #include "flocksim/output.hpp"
 #include "flocksim/registry.hpp"
 #include "flocksim/simulation.hpp"
+#include "flocksim/swarm_metrics.hpp"
 #include "methods/leader_flocking/messages.hpp"
 #include "methods/sa_flocking/messages.hpp"
 #include "test_helpers.hpp"
@@ -140,6 +141,42 @@ TEST(Simulation, RejectsBadInitialPositions) {
   const Scenario s = load_scenario_text(kOpenWater);
   EXPECT_THROW(Simulation(s.model, 1, {Vec3(0, 0, 0)}), std::invalid_argument);
   EXPECT_THROW(Simulation(s.model, 1, {Vec3(0, 0, 0), Vec3(NAN, 0, 0), Vec3(1, 0, 0)}), std::invalid_argument);
+}
+
+// radio_graph_spans_all() is what the swarm metrics take G's components from
+// (run_metrics.cpp): false at step 0 and with a robot disabled; in open water
+// (nothing blocks a link) exactly "G at the radio range is connected"; with
+// faults (cut links, disabled robots) it may only be false more often.
+TEST(Simulation, RadioGraphSpansAllIsTheConnectedGraphAtTheRadioRange) {
+  const auto g_connected = [](const Simulation& sim) {
+    return connected_components(build_link_graph(sim.positions(), {sim.radio_link_range(), 0, {}})).count == 1;
+  };
+  {
+    const Scenario s = load_scenario_text(kOpenWater);
+    Simulation sim(s.model, 1, draw_deployment(s, 1));
+    EXPECT_FALSE(sim.radio_graph_spans_all());  // step 0: not searched
+    for (int k = 0; k < 50 && !sim.finished(); ++k) {
+      sim.step();
+      ASSERT_EQ(sim.radio_graph_spans_all(), g_connected(sim)) << "step " << sim.step_index();
+    }
+    EXPECT_TRUE(sim.radio_graph_spans_all());
+  }
+  const Scenario s = load_scenario_file(test_util::source_path("scenarios/stress/soak-method-b.yaml"),
+                                        {parse_override("swarm.count=24")});
+  Simulation sim(s.model, 3, draw_deployment(s, 3));
+  int spanning = 0, disabled_steps = 0;
+  for (int k = 0; k < 700 && !sim.finished(); ++k) {  // robot 3 is disabled at t = 500 s
+    sim.step();
+    bool any_disabled = false;
+    for (int i = 0; i < static_cast<int>(sim.positions().size()); ++i) any_disabled = any_disabled || sim.disabled(i);
+    disabled_steps += any_disabled ? 1 : 0;
+    if (!sim.radio_graph_spans_all()) continue;
+    ++spanning;
+    ASSERT_FALSE(any_disabled) << "step " << sim.step_index();
+    ASSERT_TRUE(g_connected(sim)) << "step " << sim.step_index();
+  }
+  EXPECT_GT(spanning, 0);
+  EXPECT_GT(disabled_steps, 0);
 }
 
 TEST(Simulation, SpeedIsSaturatedAtMaxSpeed) {

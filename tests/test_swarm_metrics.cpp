@@ -394,6 +394,34 @@ TEST(SwarmMetrics, OnePassOnThreadsIsEachMetricsOwnLoop) {
   EXPECT_GT(most_components, 1);
 }
 
+// connected_known (the engine found a spanning radio graph inside G): the same
+// metrics as the search gives on a connected G, without searching it.
+TEST(SwarmMetrics, KnownConnectedGraphGivesTheSearchedComponents) {
+  for (const int n : {1, 300, 2500}) {
+    // Dense enough to be one component: 2.5 agents per unit square within 1.5 of each other.
+    const double side = std::sqrt(n / 2.5);
+    const auto q = random_points(n, side, 70 + n, true);
+    const auto v = random_points(n, 1.0, 71 + n, false);
+    SwarmMetricsOptions o;
+    o.link = {1.5, 0, {}};
+    o.r_body = 0.1;
+    o.connectivity = false;
+    o.threads = 2;
+    const LinkGraph g = build_link_graph(q, o.link);
+    ASSERT_EQ(connected_components(g).count, 1) << n;
+    const SwarmMetrics searched = swarm_metrics(q, v, {}, o);
+    o.connected_known = true;
+    const SwarmMetrics known = swarm_metrics(q, v, {}, o);
+    EXPECT_EQ(known.components, 1);
+    EXPECT_EQ(known.components, searched.components);
+    EXPECT_EQ(known.union_fraction, searched.union_fraction);
+    EXPECT_EQ(known.largest_cluster_fraction, searched.largest_cluster_fraction);
+    EXPECT_EQ(known.order, searched.order);
+    EXPECT_EQ(known.deviation_energy, searched.deviation_energy);
+    EXPECT_EQ(known.links, searched.links);
+  }
+}
+
 // ---- Obstacles ----
 
 TEST(SwarmMetrics, ObstacleSafetyAndGap) {

@@ -101,6 +101,13 @@ class Simulation {
   const std::vector<std::vector<Vec3>>& neighbour_offsets() const { return near_offsets_of_; }
   /// Reach of neighbour_candidates(), m; 0 while none are current (inside a step).
   double neighbour_reach() const { return near_reach_; }
+  /// Whether the radio graph of the current state (robots closer than the shortest comm
+  /// range, in sight, link not cut) joins every robot, none disabled: the end-of-step
+  /// bookkeeping's search (RunMetrics::disconnected_steps) found it so. False at step 0.
+  /// Any graph of all robots holding these links (e.g. G at a range >= radio_link_range()) is connected.
+  bool radio_graph_spans_all() const { return radio_spans_all_; }
+  /// The radio graph's link range, m: the shortest comm range (infinite when unlimited).
+  double radio_link_range() const;
   /// Headings θ, rad: the pose angle of unicycle robots, the direction of motion otherwise.
   const std::vector<double>& headings() const { return headings_; }
   const RunMetrics& metrics() const { return metrics_; }
@@ -183,6 +190,7 @@ class Simulation {
   // next step's broadcasts from a robot whose comm range is G's link range reach
   // exactly these robots (Medium::send's audience), so the medium need not search.
   mutable bool links_current_ = false;
+  bool radio_spans_all_ = false;        // radio_graph_spans_all() of the current state
   mutable std::vector<char> bfs_seen_;  // graph_connected's search, kept between steps (no allocation per step)
   mutable std::vector<int> bfs_queue_;
   // update_metrics' grid query of each robot (all j with ‖p_j − p_i‖ < near_reach_,

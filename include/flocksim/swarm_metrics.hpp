@@ -228,6 +228,7 @@ struct SwarmMetricsOptions {
   int threads = 1;                   ///< threads sharing G and the per-agent sums; the values do not depend on it
   LinkCandidates candidates;         ///< set: G filtered from these lists (link_graph_from_candidates) when it can be
   LinkGraph* graph = nullptr;        ///< set: G built into this (its storage reused from call to call); else a local G
+  bool connected_known = false;      ///< true: G is known to be connected (it holds a spanning graph); its components are not searched
 };
 
 /// Every metric of M for one snapshot.

@@ -34,17 +34,28 @@ double dense_fiedler(const LinkGraph& g) {
   return std::max(0.0, solver.eigenvalues()(1));
 }
 
-// L = D − A with both triangles stored.
+// L = D − A with both triangles stored, written straight into its compressed
+// columns: G is symmetric and its rows ascend, so column i is row i with the
+// diagonal put in its place (what setFromTriplets made of the same entries, at
+// 10⁴ agents a sort of 5·10⁵ triplets).
 Eigen::SparseMatrix<double> sparse_laplacian(const LinkGraph& g) {
   const int n = g.size();
-  std::vector<Eigen::Triplet<double>> entries;
-  entries.reserve(g.adjacency.size() + static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) {
-    entries.emplace_back(i, i, static_cast<double>(g.degree(i)));
-    for (int e = g.offsets[i]; e < g.offsets[i + 1]; ++e) entries.emplace_back(i, g.adjacency[e], -1.0);
-  }
   Eigen::SparseMatrix<double> lap(n, n);
-  lap.setFromTriplets(entries.begin(), entries.end());
+  lap.resizeNonZeros(static_cast<Eigen::Index>(g.adjacency.size()) + n);
+  int* outer = lap.outerIndexPtr();
+  int* inner = lap.innerIndexPtr();
+  double* value = lap.valuePtr();
+  int k = 0;
+  for (int i = 0; i < n; ++i) {
+    outer[i] = k;
+    const int* b = g.adjacency.data() + g.offsets[i];
+    const int* e = g.adjacency.data() + g.offsets[i + 1];
+    const int* mid = std::lower_bound(b, e, i);
+    for (const int* j = b; j != mid; ++j, ++k) inner[k] = *j, value[k] = -1.0;
+    inner[k] = i, value[k] = static_cast<double>(g.degree(i)), ++k;
+    for (const int* j = mid; j != e; ++j, ++k) inner[k] = *j, value[k] = -1.0;
+  }
+  outer[n] = k;
   return lap;
 }
 

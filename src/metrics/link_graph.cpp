@@ -206,8 +206,10 @@ bool link_graph_from_candidates(const std::vector<Vec3>& positions, const LinkOp
   // Written into `graph` in place: a run calls this every step at the same N,
   // and a fresh G of 10⁴ robots was megabytes of new pages each time.
   graph.offsets.assign(static_cast<std::size_t>(n) + 1, 0);
-  graph.adjacency.clear();
-  if (n == 0 || !(options.range > 0.0)) return true;
+  if (n == 0 || !(options.range > 0.0)) {
+    graph.adjacency.clear();
+    return true;
+  }
   const double r = options.range;
   const PeriodicBox& box = options.box;
   const bool periodic = is_periodic(box);
@@ -236,6 +238,7 @@ bool link_graph_from_candidates(const std::vector<Vec3>& positions, const LinkOp
     graph.offsets[static_cast<std::size_t>(i) + 1] = k;
   });
   for (int i = 0; i < n; ++i) graph.offsets[static_cast<std::size_t>(i) + 1] += graph.offsets[static_cast<std::size_t>(i)];
+  // Every entry is written below: a kept G of the same size is not zeroed first.
   graph.adjacency.resize(static_cast<std::size_t>(graph.offsets[static_cast<std::size_t>(n)]));
   parallel_for(n, threads, [&](int i) {
     const std::vector<int>& near = lists[static_cast<std::size_t>(i)];

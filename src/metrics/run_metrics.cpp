@@ -125,6 +125,10 @@ class SwarmProbe final : public RunProbe {
     // G from the engine's own grid query of this state (no second neighbour search).
     options_.candidates = LinkCandidates{&sim.neighbour_candidates(), sim.neighbour_reach(), &sim.neighbour_offsets()};
     options_.graph = &graph_;
+    // G at a range no shorter than the radio's holds every radio link: when the
+    // engine's search found the radio graph joining all robots, G is connected.
+    options_.connected_known = options_.link.k_nearest == 0 && sim.radio_graph_spans_all() &&
+                               sim.radio_link_range() <= options_.link.range;
     computed_now_ = connectivity;
     now_ = swarm_metrics(sim.positions(), sim.velocities(), obstacles_, options_);
     order_.add(now_.order);

@@ -214,7 +214,12 @@ GraphFigures graph_pass(const LinkGraph& graph, const std::vector<Vec3>& positio
   });
   for (int i = 0; i < n; ++i) s.upper[static_cast<std::size_t>(i) + 1] += s.upper[static_cast<std::size_t>(i)];
   s.link_value.resize(static_cast<std::size_t>(s.upper[static_cast<std::size_t>(n)]));
-  parallel_for(n, threads, [&](int i) {
+  // A row costs its degree (the order's sum) and its tail (the link lengths):
+  // the tails shrink along the index, so equal index ranges were unequal work.
+  const auto cost_before = [&](int i) {
+    return static_cast<long long>(graph.offsets[static_cast<std::size_t>(i)]) + s.upper[static_cast<std::size_t>(i)];
+  };
+  parallel_for_ranges(cost_bounds(n, threads, cost_before), [&](int i) {
     const std::size_t si = static_cast<std::size_t>(i);
     const auto [b, e] = row(i);
     const int k = s.degree[si];
@@ -261,8 +266,14 @@ GraphFigures graph_pass(const LinkGraph& graph, const std::vector<Vec3>& positio
     for (const double v : s.link_value) f.deviation_sum += v;
     f.links = degrees / 2;
   };
-  const auto search = [&] { connected_components(graph, f.components, s.queue); };
-  if (threads >= 2 && n >= 2048 && !WorkerPool::inside_a_part()) {
+  const auto search = [&] {
+    if (!options.connected_known) return connected_components(graph, f.components, s.queue);
+    // One component: exactly the search's labels and counts on a connected G.
+    f.components.label.assign(static_cast<std::size_t>(n), 0);
+    f.components.count = 1;
+    f.components.largest = n;
+  };
+  if (threads >= 2 && n >= 2048 && !options.connected_known && !WorkerPool::inside_a_part()) {
     WorkerPool::for_this_thread(1).run([&](int part) {
       if (part == 0) search();
       if (part == 1) totals();

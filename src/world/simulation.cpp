@@ -330,6 +330,7 @@ void Simulation::end_step() {
   if (!begun_) begin_step();
   begun_ = false;
   near_reach_ = 0.0;  // the robots move below; update_metrics queries the new snapshot
+  radio_spans_all_ = false;
   const int n = static_cast<int>(positions_.size());
 
   // 2. Decide: all controllers from the same snapshot. A controller holds only
@@ -650,6 +651,8 @@ int Simulation::bookkeeping_threads(int n) const {
 }
 
 
+double Simulation::radio_link_range() const { return link_range(model_); }
+
 bool Simulation::graph_connected(bool links_listed) const {
   const int n = static_cast<int>(positions_.size());
   const double link = link_range(model_);
@@ -811,8 +814,11 @@ void Simulation::update_metrics() {
     }
   pair_contacts_ = std::move(contacts);
 
+  radio_spans_all_ = false;
   if (step_ > 0) {
-    if (!graph_connected(share_links)) ++m.disconnected_steps;
+    const bool connected = graph_connected(share_links);
+    if (!connected) ++m.disconnected_steps;
+    radio_spans_all_ = connected && std::find(disabled_.begin(), disabled_.end(), 1) == disabled_.end();
   }
 
   // End conditions, in order of precedence: a collision ends the run as a
