@@ -297,6 +297,51 @@ TEST(Connectivity, TrackerMatchesTheExactValueAlongAMovingSwarm) {
   }
 }
 
+// The Rayleigh bound that lets a run's tracker skip a hopeless plain Lanczos
+// step: never below λ₂ (random clouds, strips, a line, coincident axes), tight
+// on a uniformly filled wide square; and the tracker given the positions
+// returns exactly the value it returns without them.
+TEST(Connectivity, RayleighBoundIsSoundAndTheHintChangesNoValue) {
+  struct Case {
+    const char* name;
+    int n;
+    Vec3 extent;
+    double range;
+  };
+  int proven_tight = 0, proven_hopeless = 0;
+  for (const Case& c : {Case{"cloud", 400, Vec3(3, 3, 3), 0.9}, Case{"strip", 400, Vec3(40, 1, 0), 0.7},
+                        Case{"square", 900, Vec3(12, 12, 0), 1.0}, Case{"flat cloud", 300, Vec3(4, 4, 0.0), 0.8},
+                        Case{"lattice strip", 400, Vec3(40, 1.6, 0), 1.0}}) {
+    Rng rng(31);
+    std::vector<Vec3> q(static_cast<std::size_t>(c.n));
+    for (auto& p : q) p = Vec3(rng.uniform(0, c.extent.x()), rng.uniform(0, c.extent.y()), rng.uniform(0, c.extent.z()));
+    // Evenly filled, as a deployment without overlaps: jittered lattices, 30 × 30 and 100 × 4.
+    const int columns = std::string(c.name) == "square" ? 30 : std::string(c.name) == "lattice strip" ? 100 : 0;
+    for (int k = 0; columns > 0 && k < c.n; ++k)
+      q[static_cast<std::size_t>(k)] =
+          Vec3(0.4 * (k % columns) + rng.uniform(-0.1, 0.1), 0.4 * (k / columns) + rng.uniform(-0.1, 0.1), 0.0);
+    const LinkGraph g = build_link_graph(q, {c.range, 0});
+    ASSERT_EQ(connected_components(g).count, 1) << c.name;
+    const double exact = fiedler_value(g, solver(EigenMethod::kDense));
+    EXPECT_FALSE(fiedler_value_proven_below(g, q, exact)) << c.name;
+    EXPECT_FALSE(fiedler_value_proven_below(g, q, exact * (1.0 - 1e-9))) << c.name;
+    if (fiedler_value_proven_below(g, q, 1.1 * exact)) ++proven_tight;
+    // The plain step's resolution (connectivity.cpp): on the strip the tracker given q skips it.
+    int max_degree = 0;
+    for (int i = 0; i < c.n; ++i) max_degree = std::max(max_degree, g.degree(i));
+    if (fiedler_value_proven_below(g, q, 0.999e-3 * 2.0 * max_degree)) ++proven_hopeless;
+    FiedlerTracker with(solver(EigenMethod::kSparse)), without(solver(EigenMethod::kSparse));
+    EXPECT_EQ(with.algebraic_connectivity(g, q), without.algebraic_connectivity(g)) << c.name;
+    EXPECT_NEAR(with.algebraic_connectivity(g, q) * c.n / exact, 1.0, 1e-8) << c.name;
+  }
+  EXPECT_GE(proven_tight, 2);     // the lattices (a box's Fiedler function is the cosine)
+  EXPECT_GE(proven_hopeless, 1);  // the strip: the values above compared the skipping path
+  const LinkGraph path = build_link_graph(line(50, 1.0), {1.5, 0});
+  EXPECT_FALSE(fiedler_value_proven_below(path, line(50, 1.0), path_fiedler(50)));
+  EXPECT_TRUE(fiedler_value_proven_below(path, line(50, 1.0), 1.01 * path_fiedler(50)));  // the path's own Fiedler vector
+  EXPECT_FALSE(fiedler_value_proven_below(path, std::vector<Vec3>(50, Vec3::Zero()), 1e9));  // no extent: nothing proven
+}
+
 // ---- Agent–agent safety against brute force ----
 
 TEST(SwarmMetrics, SafetyMatchesBruteForce) {

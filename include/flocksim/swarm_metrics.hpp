@@ -164,6 +164,10 @@ struct ConnectivityOptions {
 /// first, O(N + |E|)) and for N ≤ 1 (Fiedler's a(K₁) = 0). Sparse is accurate
 /// to ~1e-10 relative. Throws std::runtime_error if the sparse solver fails.
 double fiedler_value(const LinkGraph& graph, const ConnectivityOptions& options = {});
+/// Whether a Rayleigh quotient (of cos(π s), s an agent's position along an axis
+/// scaled to [0, 1]) proves λ₂ of G below `bound`; never true for bound ≤ λ₂.
+/// positions: G's agents', m. O(N + |E|).
+bool fiedler_value_proven_below(const LinkGraph& graph, const std::vector<Vec3>& positions, double bound);
 
 /// Algebraic connectivity of M: λ₂ / N, in [0, 1] (1 only for the complete graph); 0 for N ≤ 1.
 double algebraic_connectivity(const LinkGraph& graph, const ConnectivityOptions& options = {});
@@ -179,8 +183,13 @@ class FiedlerTracker {
   double fiedler_value(const LinkGraph& graph);
   /// λ₂ / N (as algebraic_connectivity).
   double algebraic_connectivity(const LinkGraph& graph);
+  /// The same, with G's agents at `positions` (m): the same value, and a solve
+  /// that could only fall back to shift-invert is spared its plain step when a
+  /// smooth function of the positions proves λ₂ below what that step resolves.
+  double algebraic_connectivity(const LinkGraph& graph, const std::vector<Vec3>& positions);
 
  private:
+  double solve(const LinkGraph& graph, const std::vector<Vec3>* positions);
   ConnectivityOptions options_;
   std::vector<double> vector_;  // the last Fiedler vector (empty: none yet)
   bool shift_invert_ = false;   // the last sparse solve needed the shift-invert fallback

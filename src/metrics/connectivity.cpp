@@ -12,7 +12,9 @@
 #include <Spectra/SymEigsShiftSolver.h>
 #include <Spectra/SymEigsSolver.h>
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <stdexcept>
 #include <vector>
 
@@ -119,10 +121,49 @@ class ProjectedShiftInvert {
   Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>, Eigen::Lower> factor_;
 };
 
+}  // namespace
+
+// Whether λ₂ < `bound` is proven by a Rayleigh quotient: λ₂ ≤ xᵀLx / xᵀx for
+// every x ⊥ 1, x ≠ 0. x is cos(π s), s the position along an axis scaled to
+// [0, 1], less its mean: the Fiedler function of a uniformly filled box, so on
+// a wide planar swarm the quotient is within a few per cent of λ₂ (the ARGoS
+// 10⁴ start: 0.124 against 0.121), while a linear x would give 12/π² of it.
+// Rounding: both sums are of non-negative terms (< N·ε relative), and what is
+// left of 1 in x (~ε) lowers the quotient by ~ε² relative; the 10⁻⁶ covers both.
+bool fiedler_value_proven_below(const LinkGraph& g, const std::vector<Vec3>& positions, double bound) {
+  const int n = g.size();
+  if (static_cast<int>(positions.size()) != n || n < 2) return false;
+  Eigen::VectorXd x(n);
+  for (int axis = 0; axis < 3; ++axis) {
+    double lo = positions[0][axis], hi = lo;
+    for (const Vec3& p : positions) {
+      if (!p.allFinite()) return false;
+      lo = std::min(lo, p[axis]);
+      hi = std::max(hi, p[axis]);
+    }
+    if (!(hi > lo)) continue;
+    for (int i = 0; i < n; ++i)
+      x(i) = std::cos(std::numbers::pi * (positions[static_cast<std::size_t>(i)][axis] - lo) / (hi - lo));
+    project_out_ones(x);
+    double quadratic = 0.0;  // xᵀLx = Σ over links (x_i − x_j)², each once
+    for (int i = 0; i < n; ++i)
+      for (int e = g.offsets[i]; e < g.offsets[i + 1]; ++e)
+        if (const int j = g.adjacency[static_cast<std::size_t>(e)]; j > i) quadratic += (x(i) - x(j)) * (x(i) - x(j));
+    const double norm2 = x.squaredNorm();
+    if (norm2 > 0.0 && quadratic / norm2 * (1.0 + 1e-6) < bound) return true;
+  }
+  return false;
+}
+
+namespace {
+
 // The sparse solve; `warm` (size n, or empty) starts Lanczos from a previous
 // Fiedler vector, `shift_invert` skips the plain step (it failed last time).
+// With `positions`, a plain step that a Rayleigh quotient proves hopeless is
+// skipped too (fiedler_value_proven_below).
 // On return `warm` holds this graph's Fiedler vector and `shift_invert` the path taken.
-double sparse_fiedler(const LinkGraph& g, std::vector<double>& warm, bool& shift_invert) {
+double sparse_fiedler(const LinkGraph& g, std::vector<double>& warm, bool& shift_invert,
+                      const std::vector<Vec3>* positions = nullptr) {
   const int n = g.size();
   if (n == 2) return 2.0;  // connected K₂; Lanczos needs more room than n − 1 = 1 vector
   const Eigen::SparseMatrix<double> lap = sparse_laplacian(g);
@@ -158,6 +199,11 @@ double sparse_fiedler(const LinkGraph& g, std::vector<double>& warm, bool& shift
   // Gershgorin: λ_max ≤ 2·max degree. Spectra stops at a residual ≤ tol·θ ≈ tol·c,
   // which bounds λ₂'s error; accept only when that is ≤ 1e-10·λ₂. The restart
   // budget (~1000 products) keeps a slow case from costing more than the fallback.
+  // The plain step's answer is taken only for λ₂ ≥ kTol·c·1e10 (below). Proven
+  // smaller (with its convergence slack, ~kTol·c, to spare), the step could
+  // only fail: shift-invert then runs from the same start, so λ₂ is the same.
+  const double resolvable = 0.999 * kTol * 2.0 * max_degree / 1e-10;
+  if (!shift_invert && positions != nullptr && fiedler_value_proven_below(g, *positions, resolvable)) shift_invert = true;
   if (!shift_invert) {
     const double c = 2.0 * max_degree;
     ProjectedReflected op(lap, c);
@@ -216,19 +262,26 @@ double fiedler_value(const LinkGraph& graph, const ConnectivityOptions& options)
   return sparse_fiedler(graph, cold, shift_invert);
 }
 
-double FiedlerTracker::fiedler_value(const LinkGraph& graph) {
+double FiedlerTracker::fiedler_value(const LinkGraph& graph) { return solve(graph, nullptr); }
+
+double FiedlerTracker::solve(const LinkGraph& graph, const std::vector<Vec3>* positions) {
   if (trivially_zero(graph)) return 0.0;
   if (use_dense(graph.size(), options_)) return dense_fiedler(graph);
   if (static_cast<int>(vector_.size()) != graph.size()) {
     vector_.clear();
     shift_invert_ = false;
   }
-  return sparse_fiedler(graph, vector_, shift_invert_);
+  return sparse_fiedler(graph, vector_, shift_invert_, positions);
 }
 
 double FiedlerTracker::algebraic_connectivity(const LinkGraph& graph) {
   const int n = graph.size();
   return n <= 1 ? 0.0 : fiedler_value(graph) / n;
+}
+
+double FiedlerTracker::algebraic_connectivity(const LinkGraph& graph, const std::vector<Vec3>& positions) {
+  const int n = graph.size();
+  return n <= 1 ? 0.0 : solve(graph, &positions) / n;
 }
 
 double algebraic_connectivity(const LinkGraph& graph, const ConnectivityOptions& options) {

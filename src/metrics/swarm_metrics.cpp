@@ -332,7 +332,7 @@ SwarmMetrics swarm_metrics(const std::vector<Vec3>& positions, const std::vector
   m.components = components.count;
   m.largest_cluster_fraction = largest_cluster_fraction(components);
   if (options.connectivity)
-    m.algebraic_connectivity = options.tracker != nullptr ? options.tracker->algebraic_connectivity(graph)
+    m.algebraic_connectivity = options.tracker != nullptr ? options.tracker->algebraic_connectivity(graph, positions)
                                                           : algebraic_connectivity(graph, options.eigen);
   m.cohesion_radius = cohesion_radius(positions);
   m.links = g.links;
