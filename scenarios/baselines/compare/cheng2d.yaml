@@ -57,10 +57,10 @@ compare:
   #    leader_flocking.sonar_range=10:20 --set swarm.max_speed=0.1 --set swarm.leader_max_speed=0.1 --set
   #    leader_flocking.follower_range=3 --set leader_flocking.leader_range=4 --set
   #    leader_flocking.sonar_range=10 --budget 80 --runs 5 --holdout 20 --seed 1 (scripts/tune_worlds.sh)
-  # tune: default objective: start 0.000461, best 0.000558 (trial 72); held out (20 runs): start 0.000578, best
-  #    0.000714
-  leader_flocking: {leader_flocking.follower_range: 2.12102, leader_flocking.leader_range: 7.28054,
-                    leader_flocking.sonar_range: 20, leader_flocking.separation: {distance: 0.6},
+  # tune: default objective: start 0.000466, best 0.00059 (trial 21); held out (20 runs): start 0.000577, best
+  #    0.000747
+  leader_flocking: {leader_flocking.follower_range: 2.02913, leader_flocking.leader_range: 4.97969,
+                    leader_flocking.sonar_range: 17.9042, leader_flocking.separation: {distance: 0.6},
                     swarm.max_speed: 0.1, swarm.leader_max_speed: 0.1}
   # The baselines at the AmigoBots' scale (docs/comparison.md): spacing 1 m,
   # 0.1 m/s (twice Cheng & Wang's v_max), distances scaled by 1/7 (Olfati-Saber)

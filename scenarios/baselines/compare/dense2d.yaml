@@ -78,10 +78,10 @@ compare:
   #    leader_flocking.sonar_range=10:20 --set swarm.max_speed=0.1 --set swarm.leader_max_speed=0.1 --set
   #    leader_flocking.follower_range=3 --set leader_flocking.leader_range=4 --set
   #    leader_flocking.sonar_range=10 --budget 80 --runs 5 --holdout 20 --seed 1 (scripts/tune_worlds.sh)
-  # tune: default objective: start 0.000445, best 0.000518 (trial 27); held out (20 runs): start 0.000524, best
-  #    0.000535
-  leader_flocking: {leader_flocking.follower_range: 2.81436, leader_flocking.leader_range: 3.80571,
-                    leader_flocking.sonar_range: 13.061, leader_flocking.separation: {distance: 0.6},
+  # tune: default objective: start 0.000436, best 0.000561 (trial 67); held out (20 runs): start 0.000535, best
+  #    0.000757
+  leader_flocking: {leader_flocking.follower_range: 1.95782, leader_flocking.leader_range: 5.64146,
+                    leader_flocking.sonar_range: 15.6119, leader_flocking.separation: {distance: 0.6},
                     swarm.max_speed: 0.1, swarm.leader_max_speed: 0.1}
   # The baselines at the AmigoBots' scale (docs/comparison.md): spacing 1 m,
   # 0.1 m/s (twice Cheng & Wang's v_max), distances scaled by 1/7 (Olfati-Saber)

@@ -42,9 +42,9 @@ compare:
   #    leader_flocking.sonar_range=40:80 --set leader_flocking.follower_range=10 --set
   #    leader_flocking.leader_range=20 --set leader_flocking.sonar_range=40 --budget 80 --runs 5 --holdout 20
   #    --seed 1 (scripts/tune_worlds.sh)
-  # tune: default objective: start 0.498, best 0.56 (trial 47); held out (20 runs): start 0.528, best 0.559
-  leader_flocking: {leader_flocking.follower_range: 10.9188, leader_flocking.leader_range: 18.1924,
-                    leader_flocking.sonar_range: 43.2906}
+  # tune: default objective: start 0.495, best 0.574 (trial 62); held out (20 runs): start 0.537, best 0.575
+  leader_flocking: {leader_flocking.follower_range: 10.6678, leader_flocking.leader_range: 23.949,
+                    leader_flocking.sonar_range: 49.5721}
   # The baselines (docs/comparison.md): the world's speed (3 m/s) and an
   # acceleration limit; each navigates to the goal its own way.
   # tune: flocksim tune scenarios/baselines/compare/kim3d.yaml --method olfati_saber --param

@@ -33,8 +33,8 @@ compare:
   #    leader_flocking.follower_range=6:15 --param leader_flocking.leader_range=16:30 --set
   #    leader_flocking.follower_range=10 --set leader_flocking.leader_range=20 --budget 80 --runs 5 --holdout 20
   #    --seed 1 (scripts/tune_worlds.sh)
-  # tune: default objective: start 0.544, best 0.561 (trial 32); held out (20 runs): start 0.5, best 0.525
-  leader_flocking: {leader_flocking.follower_range: 10.5174, leader_flocking.leader_range: 17.4849}
+  # tune: default objective: start 0.531, best 0.57 (trial 29); held out (20 runs): start 0.509, best 0.49
+  leader_flocking: {leader_flocking.follower_range: 10.8456, leader_flocking.leader_range: 16}
   # The baselines (docs/comparison.md): the world's speed (3 m/s) and an
   # acceleration limit; each navigates to the goal its own way.
   # tune: flocksim tune scenarios/baselines/compare/open_migration.yaml --method olfati_saber --param
