@@ -199,13 +199,13 @@ double sparse_fiedler(const LinkGraph& g, std::vector<double>& warm, bool& shift
   // Gershgorin: λ_max ≤ 2·max degree. Spectra stops at a residual ≤ tol·θ ≈ tol·c,
   // which bounds λ₂'s error; accept only when that is ≤ 1e-10·λ₂. The restart
   // budget (~1000 products) keeps a slow case from costing more than the fallback.
-  // The plain step's answer is taken only for λ₂ ≥ kTol·c·1e10 (below). Proven
+  const double c = 2.0 * max_degree;
+  // So the plain step's answer is taken only for λ₂ ≥ kTol·c·1e10. Proven
   // smaller (with its convergence slack, ~kTol·c, to spare), the step could
   // only fail: shift-invert then runs from the same start, so λ₂ is the same.
-  const double resolvable = 0.999 * kTol * 2.0 * max_degree / 1e-10;
-  if (!shift_invert && positions != nullptr && fiedler_value_proven_below(g, *positions, resolvable)) shift_invert = true;
+  if (!shift_invert && positions != nullptr && fiedler_value_proven_below(g, *positions, 0.999 * kTol * c / 1e-10))
+    shift_invert = true;
   if (!shift_invert) {
-    const double c = 2.0 * max_degree;
     ProjectedReflected op(lap, c);
     Spectra::SymEigsSolver<ProjectedReflected> eigs(op, 1, std::min(20, n));
     if (have_start && start.norm() > 0.0)

@@ -2,8 +2,10 @@
 // how many: every index is independent and writes only its own slots.
 #pragma once
 
+#include <algorithm>
 #include <exception>
 #include <functional>
+#include <ranges>
 #include <vector>
 
 #include "world/worker_pool.hpp"
@@ -11,6 +13,10 @@
 namespace flocksim {
 
 namespace detail {
+
+// Where a split would cost more than it saves (below a few indices per
+// thread), or cannot be (inside another part): a plain loop instead.
+inline bool plain_loop(int n, int threads) { return threads <= 1 || n < 4 * threads || WorkerPool::inside_a_part(); }
 
 // Runs body(i) for i in [begin(t), begin(t + 1)) on part t of `threads`, and
 // rethrows the exception of the lowest index (parts are index-ordered).
@@ -42,8 +48,7 @@ void run_ranges(int threads, Begin&& begin, Body&& body) {
 /// count. With threads <= 1, or inside another parallel_for, it is a plain loop.
 template <class Body>
 void parallel_for(int n, int threads, Body&& body) {
-  // Below a few indices per thread the fork costs more than it saves.
-  if (threads <= 1 || n < 4 * threads || WorkerPool::inside_a_part()) {
+  if (detail::plain_loop(n, threads)) {
     for (int i = 0; i < n; ++i) body(i);
     return;
   }
@@ -59,19 +64,17 @@ void parallel_for(int n, int threads, Body&& body) {
 /// run a plain loop.
 template <class CostBefore>
 std::vector<int> cost_bounds(int n, int threads, CostBefore&& cost_before) {
-  if (threads <= 1 || n < 4 * threads || WorkerPool::inside_a_part()) return {0, n};
+  if (detail::plain_loop(n, threads)) return {0, n};
   const long long total = cost_before(n);
   std::vector<int> bounds(static_cast<std::size_t>(threads) + 1, n);
   bounds[0] = 0;
   for (int t = 1; t < threads; ++t) {
-    // The first i with cost_before(i) >= C·t/T, by bisection.
+    // The first i with cost_before(i) >= C·t/T.
     const long long target = static_cast<long long>(static_cast<double>(total) * t / threads);
-    int lo = bounds[static_cast<std::size_t>(t) - 1], hi = n;
-    while (lo < hi) {
-      const int mid = lo + (hi - lo) / 2;
-      if (cost_before(mid) < target) lo = mid + 1; else hi = mid;
-    }
-    bounds[static_cast<std::size_t>(t)] = lo;
+    const int lo = bounds[static_cast<std::size_t>(t) - 1];
+    const auto from = std::views::iota(lo, n);
+    const auto first = std::ranges::partition_point(from, [&](int i) { return cost_before(i) < target; });
+    bounds[static_cast<std::size_t>(t)] = lo + static_cast<int>(first - from.begin());
   }
   return bounds;
 }
