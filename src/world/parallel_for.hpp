@@ -2,10 +2,8 @@
 // how many: every index is independent and writes only its own slots.
 #pragma once
 
-#include <algorithm>
 #include <exception>
 #include <functional>
-#include <ranges>
 #include <vector>
 
 #include "world/worker_pool.hpp"
@@ -69,12 +67,15 @@ std::vector<int> cost_bounds(int n, int threads, CostBefore&& cost_before) {
   std::vector<int> bounds(static_cast<std::size_t>(threads) + 1, n);
   bounds[0] = 0;
   for (int t = 1; t < threads; ++t) {
-    // The first i with cost_before(i) >= C·t/T.
+    // The first i with cost_before(i) >= C·t/T, by bisection (clang 14 cannot
+    // compile libstdc++ 12's iota_view, which std::ranges::partition_point would need).
     const long long target = static_cast<long long>(static_cast<double>(total) * t / threads);
-    const int lo = bounds[static_cast<std::size_t>(t) - 1];
-    const auto from = std::views::iota(lo, n);
-    const auto first = std::ranges::partition_point(from, [&](int i) { return cost_before(i) < target; });
-    bounds[static_cast<std::size_t>(t)] = lo + static_cast<int>(first - from.begin());
+    int lo = bounds[static_cast<std::size_t>(t) - 1], hi = n;
+    while (lo < hi) {
+      const int mid = lo + (hi - lo) / 2;
+      if (cost_before(mid) < target) lo = mid + 1; else hi = mid;
+    }
+    bounds[static_cast<std::size_t>(t)] = lo;
   }
   return bounds;
 }
