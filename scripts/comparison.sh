@@ -72,7 +72,7 @@ WHY = {
 }
 SOFT = ("Not a limit of its model but no guarantee either: its separation is a soft term (a steering or "
         "velocity request under the world's acceleration limit), and at the tuned setting a close approach "
-        "now and then goes unstopped; the tuning's 5-run trials cannot see a rate this low.")
+        "now and then goes unstopped, too rarely for the tune's 10-run trials and margin terms (docs/tune.md) to see.")
 for m in ("olfati_saber", "reynolds", "vasarhelyi"):
     WHY[m] = SOFT
 WHY["leader_flocking"] = (

@@ -23,7 +23,9 @@
 #   BUDGET=80 trials (the start point included) x RUNS=5 runs per trial,
 #   seed 1 (run i of every trial of every method: batch_run_seed(1, i)),
 #   then the start and the best re-run on HOLDOUT=20 held-out runs
-#   (docs/tune.md --holdout): 80 x 5 + 2 x 20 = 440 runs per combo.
+#   (docs/tune.md --holdout): 80 x 5 + 2 x 20 = 440 runs per combo. The held-out
+#   runs decide what is written: the best, unless its held-out objective is
+#   below the start's (an overfit to the tuning seeds), then the start's values.
 #
 # The keys (2-4 per method, the ones that decide success and safety at the
 # world's scale; ranges in SI units, log for gains and time constants). Each
@@ -64,7 +66,7 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 bin=${FLOCKSIM_BIN:-$root/build/release/flocksim}
 threads=${THREADS:-2}
 BUDGET=80
-RUNS=5
+RUNS=10
 HOLDOUT=20
 SEED=1
 out=$root/runs/tune_worlds
@@ -113,6 +115,8 @@ for _, w, d in rows:
     keys = "; ".join(f"`{p['key'].split('.', 1)[1] if p['key'].startswith(d['method'] + '.') else p['key']}` {p['start']} → {p['best']}"
                      for p in d["params"])
     s, b = cell(h["start"], n), cell(h["best"], n)
+    if h["best"]["objective"] < h["start"]["objective"]:
+        keys += " (the world keeps the start: the best is worse held out)"
     print(f"| {w} | `{d['method']}` | {keys} | " + " | ".join(f"{x} → {y}" for x, y in zip(s, b)) + " |")
 PY
   exit 0
@@ -280,10 +284,19 @@ def g(x):
     return f"{float(x):.3g}"
 
 
+items = split_top(entry.group(2))
 note = f"default objective: start {g(obj.group(3))}, best {g(obj.group(2))} (trial {obj.group(1)})"
 if held:
     note += f"; held out ({held.group(1)} runs): start {g(held.group(4))}, best {g(held.group(3))}"
-block = wrap_comment(command + " (scripts/tune_worlds.sh)") + wrap_comment(note) + wrap(f"  {method}: ", fold(split_top(entry.group(2))))
+    if float(held.group(3)) < float(held.group(4)):
+        # The tuning seeds' best is worse than the start on seeds it never saw:
+        # an overfit, so the entry keeps the start's values of the tuned keys.
+        import json, os
+        params = json.load(open(os.path.join(os.path.dirname(best), "tune.json")))["params"]
+        start_of = {p["key"]: p["start"] for p in params}
+        items = [f"{k}: {start_of[k.strip()]}" if (k := it.split(":", 1)[0]).strip() in start_of else it for it in items]
+        note += "; the start kept (the best is worse held out)"
+block = wrap_comment(command + " (scripts/tune_worlds.sh)") + wrap_comment(note) + wrap(f"  {method}: ", fold(items))
 
 lines = open(world).read().split("\n")
 start = next(i for i, l in enumerate(lines) if l.startswith("compare:"))

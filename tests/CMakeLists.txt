@@ -50,7 +50,7 @@ set(FLOCKSIM_TEST_SUITES
 # apart, labelled `claims`: Release-only, test.sh's ASan pass skips them. Each
 # claim is its own ctest test, so test_label_counts sees a renamed suite empty
 # the label (a --gtest_filter that matches nothing exits 0 in GoogleTest 1.12).
-set(FLOCKSIM_CLAIM_SUITES test_vasarhelyi test_reynolds)
+set(FLOCKSIM_CLAIM_SUITES test_vasarhelyi test_reynolds test_compare)
 foreach(suite IN LISTS FLOCKSIM_TEST_SUITES)
   # A listed suite whose file is gone is a configure error, not a silently smaller suite.
   if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}.cpp)

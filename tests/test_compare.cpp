@@ -283,3 +283,27 @@ TEST(SharedWorlds, EveryMethodThatRunsHasAnEntryThatLoadsAndRuns) {
     EXPECT_EQ(ran, planar_world ? 7 : 4) << w;
   }
 }
+
+// Issue 21: every method whose model avoids (the three baselines' separation
+// and obstacle terms; Kim's method in 3D, where its leader's sonar sees every
+// obstacle) is collision-free at its tuned entry on every shared world it runs
+// on: the same 100 runs as docs/comparison.md's tables (the world's batch seed,
+// as `flocksim compare --runs 100`), every one at the goal with no robot–robot
+// and no robot–obstacle contact. Deterministic, so the counts are exact; the
+// entries tuned with 5-run trials and no margin terms failed it (1–2 runs with
+// a robot contact for Reynolds, Vásárhelyi or Olfati-Saber on three worlds).
+TEST(SharedWorldsClaims, EveryAvoidingMethodIsCollisionFreeAtItsTunedEntry) {
+  for (const std::string w : {"kim3d", "open_migration", "cheng2d", "dense2d"}) {
+    const std::string path = test_util::source_path("scenarios/baselines/compare/" + w + ".yaml");
+    std::vector<std::string> methods = {"olfati_saber", "reynolds", "vasarhelyi"};
+    if (w == "kim3d" || w == "open_migration") methods.push_back("leader_flocking");
+    for (const MethodOnWorld& m : put_methods_on_world(test_util::read_file(path), path, {}, methods)) {
+      ASSERT_TRUE(m.scenario) << w << ": " << m.method << ": " << m.reason;
+      const McSummary mc = run_batch(*m.scenario, 100, m.scenario->seed, 2);
+      EXPECT_EQ(mc.successes, 100) << w << ": " << m.method;
+      EXPECT_EQ(mc.runs_with_robot_contact, 0) << w << ": " << m.method;
+      EXPECT_EQ(mc.runs_with_collision, 0) << w << ": " << m.method;
+      EXPECT_GT(mc.interrobot_min, 2.0 * m.scenario->model.robots.front().body_radius) << w << ": " << m.method;
+    }
+  }
+}

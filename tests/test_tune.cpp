@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "flocksim/objective.hpp"
@@ -67,6 +68,32 @@ TEST(TuneObjective, MalformedExpressionsSayWhereAndWhat) {
   // Both defaults parse over the figures this build writes.
   EXPECT_NO_THROW(Objective(default_objective(true), vars));
   EXPECT_NO_THROW(Objective(default_objective(false), vars));
+}
+
+TEST(TuneObjective, TheDefaultsMarginsAskForABodyRadiusOfGap) {
+  const std::vector<std::string> vars = tune_variables();
+  const Objective with_goal(default_objective(true), vars);
+  // A perfect batch but for its closest approaches: every other term is 1.
+  const auto value = [&](double body, std::optional<double> interrobot, std::optional<double> clearance) {
+    std::map<std::string, double> v = {{"success_rate", 1.0}, {"robot_contacts_mean", 0.0}, {"collisions_total", 0.0},
+                                       {"runs", 10.0}, {"swarm_order_mean_mean", 1.0}, {"swarm_union_mean_mean", 1.0},
+                                       {"ttg_mean", 0.0}, {"horizon_s", 100.0}, {"max_speed", 1.0},
+                                       {"body_radius", body}};
+    if (interrobot) v["interrobot_min"] = *interrobot;
+    if (clearance) v["clearance_min"] = *clearance;
+    return with_goal.evaluate(v);
+  };
+  EXPECT_DOUBLE_EQ(value(0.5, 1.5, 0.5), 1.0);          // a body radius of gap to both: full terms
+  EXPECT_DOUBLE_EQ(value(0.5, 4.0, 3.0), 1.0);          // more gap earns nothing more
+  EXPECT_DOUBLE_EQ(value(0.5, 1.0, 3.0), 0.1);          // two bodies touching: the robots' floor
+  EXPECT_DOUBLE_EQ(value(0.5, 0.2, 3.0), 0.1);          // overlapping: no lower
+  EXPECT_DOUBLE_EQ(value(0.5, 1.25, 3.0), 0.55);        // half the gap: half way up
+  EXPECT_DOUBLE_EQ(value(0.5, 3.0, 0.0), 0.1);          // a body on an obstacle's surface
+  EXPECT_DOUBLE_EQ(value(0.5, 3.0, 0.25), 0.55);
+  EXPECT_NEAR(value(0.5, 1.25, 0.25), 0.55 * 0.55, 1e-15);  // the two terms multiply
+  EXPECT_DOUBLE_EQ(value(0.5, std::nullopt, std::nullopt), 1.0);  // one robot, no obstacle: nothing to keep from
+  EXPECT_DOUBLE_EQ(value(0.0, 0.01, 0.01), 1.0);       // point robots: any gap is full
+  EXPECT_DOUBLE_EQ(value(0.0, 0.01, -0.01), 0.1);      // but a point inside an obstacle is not
 }
 
 TEST(TuneParamText, ParsesRangesAndScalesAndRefusesBadOnes) {

@@ -60,7 +60,8 @@ struct TuneSpec {
   std::uint64_t seed = 1;             ///< batch seed of every trial; also seeds CMA-ES
 };
 
-/// The objective's variable names: the columns of sweep.csv (sweep_figure_names) and horizon_s, max_speed.
+/// The objective's variable names: the columns of sweep.csv (sweep_figure_names) and horizon_s (s),
+/// max_speed (m/s), body_radius (m, the largest robot's).
 std::vector<std::string> tune_variables();
 /// The default objective's expression for a world with or without a goal (docs/tune.md).
 std::string default_objective(bool has_goal);

@@ -284,12 +284,14 @@ std::string trials_csv(const TuneSpec& spec, const std::vector<TuneTrial>& trial
   return out;
 }
 
-std::map<std::string, double> variables_of(const SweepCell& cell, double horizon_s, double max_speed) {
+std::map<std::string, double> variables_of(const SweepCell& cell, double horizon_s, double max_speed,
+                                           double body_radius) {
   std::map<std::string, double> v;
   for (const SweepFigure& f : cell.figures)
     if (f.value) v[f.name] = *f.value;
   v["horizon_s"] = horizon_s;
   v["max_speed"] = max_speed;
+  v["body_radius"] = body_radius;
   return v;
 }
 
@@ -366,8 +368,11 @@ TuneResult run_tune(const TuneSpec& spec, const TuneOptions& options) {
   const Objective objective(result.objective, tune_variables());
   const double horizon_s = base.model.dt * base.model.max_steps;
   const double max_speed = base.model.robots.empty() ? 1.0 : base.model.robots.front().max_speed;
+  // The largest: the margins it sets are then never short of any robot's body.
+  double body_radius = 0.0;
+  for (const auto& r : base.model.robots) body_radius = std::max(body_radius, r.body_radius);
   const auto score = [&](const SweepCell& cell) -> std::optional<double> {
-    const double v = objective.evaluate(variables_of(cell, horizon_s, max_speed));
+    const double v = objective.evaluate(variables_of(cell, horizon_s, max_speed, body_radius));
     return std::isfinite(v) ? std::optional<double>(v) : std::nullopt;
   };
 

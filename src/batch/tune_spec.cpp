@@ -78,14 +78,20 @@ std::vector<std::string> tune_variables() {
   std::vector<std::string> names = sweep_figure_names();
   names.push_back("horizon_s");
   names.push_back("max_speed");
+  names.push_back("body_radius");
   return names;
 }
 
 std::string default_objective(bool has_goal) {
   // Vásárhelyi et al. 2018's fitness is a product of soft terms, so that a bad
-  // point still ranks against a worse one; each term here lies in (0, 1].
+  // point still ranks against a worse one; each term here lies in (0, 1]. The
+  // two margin terms are their r_coll: contacts too rare for a trial's few runs
+  // to show are foreseen by how close the closest pair, and the closest body to
+  // an obstacle, came; each asks for a body radius of gap between surfaces.
   const std::string common =
       "(0.1 + 0.9 * success_rate) / (1 + robot_contacts_mean + collisions_total / runs)"
+      " * (0.1 + 0.9 * clamp(ifnull((interrobot_min - 2 * body_radius) / max(body_radius, 1e-9), 1), 0, 1))"
+      " * (0.1 + 0.9 * clamp(ifnull(clearance_min / max(body_radius, 1e-9), 1), 0, 1))"
       " * (0.1 + 0.9 * clamp(ifnull(swarm_order_mean_mean, 0), 0, 1))"
       " * (0.1 + 0.9 * ifnull(swarm_union_mean_mean, 0))";
   return has_goal ? common + " * (1 - 0.9 * ifnull(ttg_mean, horizon_s) / horizon_s)"

@@ -63,13 +63,13 @@ compare:
   # tune: flocksim tune scenarios/baselines/compare/dense2d.yaml --method sa_flocking --param
   #    sa_flocking.c_agent.speed=0.015:0.05 --param sa_flocking.desired_spacing=0.6:1.5 --param
   #    sa_flocking.obstacle_range=0.4:1.5 --set sa_flocking.c_agent.speed=0.03 --set
-  #    sa_flocking.desired_spacing=1 --set sa_flocking.obstacle_range=1 --budget 80 --runs 5 --holdout 20 --seed
-  #    1 (scripts/tune_worlds.sh)
-  # tune: default objective: start 0.00424, best 0.0747 (trial 40); held out (20 runs): start 0.00402, best
-  #    0.0511
-  sa_flocking: {sa_flocking.desired_spacing: 1.48018, sa_flocking.proposal: symmetric,
-                sa_flocking.c_agent: {speed: 0.0363758, heading_deg: 0, start: [0, 0], gain: 1.0},
-                sa_flocking.obstacle_range: 0.952832}
+  #    sa_flocking.desired_spacing=1 --set sa_flocking.obstacle_range=1 --budget 80 --runs 10 --holdout 20
+  #    --seed 1 (scripts/tune_worlds.sh)
+  # tune: default objective: start 0.00183, best 0.0376 (trial 66); held out (20 runs): start 0.00185, best
+  #    0.0367
+  sa_flocking: {sa_flocking.desired_spacing: 1.45791, sa_flocking.proposal: symmetric,
+                sa_flocking.c_agent: {speed: 0.0364283, heading_deg: 0, start: [0, 0], gain: 1.0},
+                sa_flocking.obstacle_range: 0.885461}
   # Kim's leader senses 40 m of sonar in a 3D sea; here the leader is the last
   # robot and its ranges are cut to the field's scale (as in cheng2d.yaml).
   # Its separation (docs/method-b.md §11) keeps 0.6 m between centres: two bodies and a margin.
@@ -77,11 +77,11 @@ compare:
   #    leader_flocking.follower_range=1.5:3.5 --param leader_flocking.leader_range=3.6:8 --param
   #    leader_flocking.sonar_range=10:20 --set swarm.max_speed=0.1 --set swarm.leader_max_speed=0.1 --set
   #    leader_flocking.follower_range=3 --set leader_flocking.leader_range=4 --set
-  #    leader_flocking.sonar_range=10 --budget 80 --runs 5 --holdout 20 --seed 1 (scripts/tune_worlds.sh)
-  # tune: default objective: start 0.000436, best 0.000561 (trial 67); held out (20 runs): start 0.000535, best
-  #    0.000757
-  leader_flocking: {leader_flocking.follower_range: 1.95782, leader_flocking.leader_range: 5.64146,
-                    leader_flocking.sonar_range: 15.6119, leader_flocking.separation: {distance: 0.6},
+  #    leader_flocking.sonar_range=10 --budget 80 --runs 10 --holdout 20 --seed 1 (scripts/tune_worlds.sh)
+  # tune: default objective: start 3.82e-06, best 6.01e-06 (trial 22); held out (20 runs): start 5.35e-06, best
+  #    7.54e-06
+  leader_flocking: {leader_flocking.follower_range: 1.6789, leader_flocking.leader_range: 4.8368,
+                    leader_flocking.sonar_range: 19.6871, leader_flocking.separation: {distance: 0.6},
                     swarm.max_speed: 0.1, swarm.leader_max_speed: 0.1}
   # The baselines at the AmigoBots' scale (docs/comparison.md): spacing 1 m,
   # 0.1 m/s (twice Cheng & Wang's v_max), distances scaled by 1/7 (Olfati-Saber)
@@ -89,40 +89,41 @@ compare:
   # tune: flocksim tune scenarios/baselines/compare/dense2d.yaml --method olfati_saber --param
   #    olfati_saber.c1_gamma=0.5:20:log --param olfati_saber.c1_alpha=0.3:30:log --param
   #    olfati_saber.c1_beta=2:200:log --set olfati_saber.c1_gamma=5 --set olfati_saber.c1_alpha=3 --set
-  #    olfati_saber.c1_beta=20 --budget 80 --runs 5 --holdout 20 --seed 1 (scripts/tune_worlds.sh)
-  # tune: default objective: start 0.561, best 0.687 (trial 76); held out (20 runs): start 0.543, best 0.692
+  #    olfati_saber.c1_beta=20 --budget 80 --runs 10 --holdout 20 --seed 1 (scripts/tune_worlds.sh)
+  # tune: default objective: start 0.0607, best 0.669 (trial 73); held out (20 runs): start 0.0543, best 0.562
   olfati_saber: {olfati_saber.d: 1.0, olfati_saber.r: 1.2, olfati_saber.d_beta: 0.6, olfati_saber.r_beta: 0.72,
-                 swarm.max_speed: 0.1, swarm.max_acceleration: 0.1, olfati_saber.c1_gamma: 1.12635,
-                 olfati_saber.c1_alpha: 0.957637, olfati_saber.c1_beta: 2.99892}
+                 swarm.max_speed: 0.1, swarm.max_acceleration: 0.1, olfati_saber.c1_gamma: 0.547631,
+                 olfati_saber.c1_alpha: 0.40289, olfati_saber.c1_beta: 2}
   # tune: flocksim tune scenarios/baselines/compare/dense2d.yaml --method reynolds --param
   #    reynolds.look_ahead=1:12:log --param reynolds.avoid_margin=0.05:0.5 --param reynolds.scale=0.2:1.2
   #    --param reynolds.w_sep=0.5:5 --set reynolds.look_ahead=2 --set reynolds.avoid_margin=0.2 --set
-  #    reynolds.scale=0.4 --set reynolds.w_sep=1.5 --set swarm.ideal_sensor_range=2 --budget 80 --runs 5
+  #    reynolds.scale=0.4 --set reynolds.w_sep=1.5 --set swarm.ideal_sensor_range=2 --budget 80 --runs 10
   #    --holdout 20 --seed 1 (scripts/tune_worlds.sh)
-  # tune: default objective: start 0.33, best 0.619 (trial 60); held out (20 runs): start 0.405, best 0.437
-  reynolds: {reynolds.migration: goal, reynolds.w_mig: 1.0, reynolds.scale: 0.41225,
-             reynolds.avoid_margin: 0.242598, swarm.max_speed: 0.1, swarm.ideal_sensor_range: 2,
-             swarm.max_acceleration: 0.1, reynolds.look_ahead: 7.29136, reynolds.w_sep: 3.79394}
+  # tune: default objective: start 0.0242, best 0.589 (trial 74); held out (20 runs): start 0.0307, best 0.581
+  reynolds: {reynolds.migration: goal, reynolds.w_mig: 1.0, reynolds.scale: 0.75321,
+             reynolds.avoid_margin: 0.188087, swarm.max_speed: 0.1, swarm.ideal_sensor_range: 2,
+             swarm.max_acceleration: 0.1, reynolds.look_ahead: 11.2243, reynolds.w_sep: 1.93235}
   # tune: flocksim tune scenarios/baselines/compare/dense2d.yaml --method vicsek --param vicsek.eta=0:3 --param
-  #    swarm.comm_range=0.3:3 --set vicsek.eta=2 --set swarm.comm_range=1 --budget 80 --runs 5 --holdout 20
+  #    swarm.comm_range=0.3:3 --set vicsek.eta=2 --set swarm.comm_range=1 --budget 80 --runs 10 --holdout 20
   #    --seed 1 (scripts/tune_worlds.sh)
-  # tune: default objective: start 0.00135, best 0.005 (trial 7); held out (20 runs): start 0.00147, best 0.005
+  # tune: default objective: start 1.7e-05, best 0.0005 (trial 7); held out (20 runs): start 1.47e-05, best
+  #    0.0005
   vicsek: {vicsek.eta: 0, swarm.comm_range: 1.97537}
   # tune: flocksim tune scenarios/baselines/compare/dense2d.yaml --method vasarhelyi --param
   #    vasarhelyi.p_rep=0.01:2:log --param vasarhelyi.r0_rep=0.3:2 --param vasarhelyi.r0_shill=0.05:0.6 --param
   #    vasarhelyi.v_shill=0.02:2:log --set vasarhelyi.attraction=on --set vasarhelyi.p_rep=0.03 --set
-  #    vasarhelyi.r0_rep=1 --set vasarhelyi.r0_shill=0.3 --set vasarhelyi.v_shill=2 --budget 80 --runs 5
+  #    vasarhelyi.r0_rep=1 --set vasarhelyi.r0_shill=0.3 --set vasarhelyi.v_shill=2 --budget 80 --runs 10
   #    --holdout 20 --seed 1 (scripts/tune_worlds.sh)
-  # tune: default objective: start 0.000619, best 0.719 (trial 49); held out (20 runs): start 0.000586, best
-  #    0.72
+  # tune: default objective: start 4.64e-05, best 0.611 (trial 67); held out (20 runs): start 5.86e-05, best
+  #    0.337
   vasarhelyi: {vasarhelyi.propulsion: goal, vasarhelyi.v_flock: 0.1, swarm.max_speed: 0.12,
-               vasarhelyi.r0_rep: 1.79538, vasarhelyi.r0_frict: 3.4, vasarhelyi.r0_shill: 0.132309,
-               vasarhelyi.max_acceleration: 0.2, vasarhelyi.attraction: on, vasarhelyi.p_rep: 0.0690928,
-               vasarhelyi.v_shill: 0.774344}
+               vasarhelyi.r0_rep: 1.78513, vasarhelyi.r0_frict: 3.4, vasarhelyi.r0_shill: 0.362037,
+               vasarhelyi.max_acceleration: 0.2, vasarhelyi.attraction: on, vasarhelyi.p_rep: 0.0876672,
+               vasarhelyi.v_shill: 0.647322}
   # tune: flocksim tune scenarios/baselines/compare/dense2d.yaml --method argos_flocking --param
   #    argos_flocking.target_distance=0.3:1.5 --param argos_flocking.gain=0.02:0.5:log --set
-  #    argos_flocking.target_distance=0.75 --set argos_flocking.gain=0.1 --budget 80 --runs 5 --holdout 20
+  #    argos_flocking.target_distance=0.75 --set argos_flocking.gain=0.1 --budget 80 --runs 10 --holdout 20
   #    --seed 1 (scripts/tune_worlds.sh)
-  # tune: default objective: start 0.00524, best 0.00607 (trial 59); held out (20 runs): start 0.00538, best
-  #    0.0059
-  argos_flocking: {argos_flocking.target_distance: 0.753635, argos_flocking.gain: 0.0674308}
+  # tune: default objective: start 0.00519, best 0.00598 (trial 69); held out (20 runs): start 0.00538, best
+  #    0.00608
+  argos_flocking: {argos_flocking.target_distance: 0.77688, argos_flocking.gain: 0.0870722}

@@ -40,35 +40,36 @@ compare:
   # tune: flocksim tune scenarios/baselines/compare/kim3d.yaml --method leader_flocking --param
   #    leader_flocking.follower_range=6:15 --param leader_flocking.leader_range=16:30 --param
   #    leader_flocking.sonar_range=40:80 --set leader_flocking.follower_range=10 --set
-  #    leader_flocking.leader_range=20 --set leader_flocking.sonar_range=40 --budget 80 --runs 5 --holdout 20
+  #    leader_flocking.leader_range=20 --set leader_flocking.sonar_range=40 --budget 80 --runs 10 --holdout 20
   #    --seed 1 (scripts/tune_worlds.sh)
-  # tune: default objective: start 0.495, best 0.574 (trial 62); held out (20 runs): start 0.537, best 0.575
-  leader_flocking: {leader_flocking.follower_range: 10.6678, leader_flocking.leader_range: 23.949,
-                    leader_flocking.sonar_range: 49.5721}
+  # tune: default objective: start 0.252, best 0.567 (trial 46); held out (20 runs): start 0.4, best 0.402
+  leader_flocking: {leader_flocking.follower_range: 10.8802, leader_flocking.leader_range: 16,
+                    leader_flocking.sonar_range: 40}
   # The baselines (docs/comparison.md): the world's speed (3 m/s) and an
   # acceleration limit; each navigates to the goal its own way.
   # tune: flocksim tune scenarios/baselines/compare/kim3d.yaml --method olfati_saber --param
   #    olfati_saber.c1_gamma=0.5:20:log --param olfati_saber.c1_alpha=0.3:30:log --param
   #    olfati_saber.c1_beta=2:200:log --set olfati_saber.c1_gamma=5 --set olfati_saber.c1_alpha=3 --set
-  #    olfati_saber.c1_beta=20 --budget 80 --runs 5 --holdout 20 --seed 1 (scripts/tune_worlds.sh)
-  # tune: default objective: start 0.308, best 0.57 (trial 73); held out (20 runs): start 0.295, best 0.554
-  olfati_saber: {swarm.max_speed: 3.0, swarm.max_acceleration: 2.0, olfati_saber.c1_gamma: 20,
-                 olfati_saber.c1_alpha: 8.02343, olfati_saber.c1_beta: 24.7541}
+  #    olfati_saber.c1_beta=20 --budget 80 --runs 10 --holdout 20 --seed 1 (scripts/tune_worlds.sh)
+  # tune: default objective: start 0.295, best 0.512 (trial 71); held out (20 runs): start 0.22, best 0.383
+  olfati_saber: {swarm.max_speed: 3.0, swarm.max_acceleration: 2.0, olfati_saber.c1_gamma: 14.2772,
+                 olfati_saber.c1_alpha: 7.93822, olfati_saber.c1_beta: 85.1271}
   # tune: flocksim tune scenarios/baselines/compare/kim3d.yaml --method reynolds --param
   #    reynolds.look_ahead=1:12:log --param reynolds.avoid_margin=0.2:3:log --param reynolds.scale=1:6 --param
   #    reynolds.w_sep=0.5:5 --set reynolds.look_ahead=2 --set reynolds.avoid_margin=0.5 --set reynolds.scale=2
-  #    --set reynolds.w_sep=1.5 --set swarm.ideal_sensor_range=40 --budget 80 --runs 5 --holdout 20 --seed 1
+  #    --set reynolds.w_sep=1.5 --set swarm.ideal_sensor_range=40 --budget 80 --runs 10 --holdout 20 --seed 1
   #    (scripts/tune_worlds.sh)
-  # tune: default objective: start 0.00458, best 0.692 (trial 65); held out (20 runs): start 0.00438, best 0.686
-  reynolds: {reynolds.migration: goal, reynolds.w_mig: 1.0, reynolds.scale: 5.24637, swarm.max_speed: 3.0,
-             swarm.ideal_sensor_range: 40, swarm.max_acceleration: 2.0, reynolds.look_ahead: 3.19505,
-             reynolds.avoid_margin: 3, reynolds.w_sep: 1.00593}
+  # tune: default objective: start 4.42e-05, best 0.682 (trial 59); held out (20 runs): start 4.38e-05, best
+  #    0.513
+  reynolds: {reynolds.migration: goal, reynolds.w_mig: 1.0, reynolds.scale: 5.97069, swarm.max_speed: 3.0,
+             swarm.ideal_sensor_range: 40, swarm.max_acceleration: 2.0, reynolds.look_ahead: 4.67971,
+             reynolds.avoid_margin: 3, reynolds.w_sep: 0.935621}
   vicsek: {}
   # tune: flocksim tune scenarios/baselines/compare/kim3d.yaml --method vasarhelyi --param
   #    vasarhelyi.p_rep=0.01:2:log --param vasarhelyi.r0_rep=1:10 --param vasarhelyi.c_frict=0.01:1:log --set
   #    vasarhelyi.attraction=on --set vasarhelyi.p_rep=0.03 --set vasarhelyi.r0_rep=10 --set
-  #    vasarhelyi.c_frict=0.05 --budget 80 --runs 5 --holdout 20 --seed 1 (scripts/tune_worlds.sh)
-  # tune: default objective: start 0.0863, best 0.626 (trial 71); held out (20 runs): start 0.0832, best 0.626
+  #    vasarhelyi.c_frict=0.05 --budget 80 --runs 10 --holdout 20 --seed 1 (scripts/tune_worlds.sh)
+  # tune: default objective: start 0.00863, best 0.628 (trial 74); held out (20 runs): start 0.00832, best 0.467
   vasarhelyi: {vasarhelyi.propulsion: goal, vasarhelyi.v_flock: 3.0, swarm.max_speed: 3.5,
-               vasarhelyi.attraction: on, vasarhelyi.p_rep: 2, vasarhelyi.r0_rep: 7.98279,
-               vasarhelyi.c_frict: 0.0571603}
+               vasarhelyi.attraction: on, vasarhelyi.p_rep: 2, vasarhelyi.r0_rep: 7.94765,
+               vasarhelyi.c_frict: 0.0232841}

@@ -31,32 +31,33 @@ leader_flocking:
 compare:
   # tune: flocksim tune scenarios/baselines/compare/open_migration.yaml --method leader_flocking --param
   #    leader_flocking.follower_range=6:15 --param leader_flocking.leader_range=16:30 --set
-  #    leader_flocking.follower_range=10 --set leader_flocking.leader_range=20 --budget 80 --runs 5 --holdout 20
-  #    --seed 1 (scripts/tune_worlds.sh)
-  # tune: default objective: start 0.531, best 0.57 (trial 29); held out (20 runs): start 0.509, best 0.49
-  leader_flocking: {leader_flocking.follower_range: 10.8456, leader_flocking.leader_range: 16}
+  #    leader_flocking.follower_range=10 --set leader_flocking.leader_range=20 --budget 80 --runs 10 --holdout
+  #    20 --seed 1 (scripts/tune_worlds.sh)
+  # tune: default objective: start 0.501, best 0.536 (trial 70); held out (20 runs): start 0.47, best 0.47; the
+  #    start kept (the best is worse held out)
+  leader_flocking: {leader_flocking.follower_range: 10, leader_flocking.leader_range: 20}
   # The baselines (docs/comparison.md): the world's speed (3 m/s) and an
   # acceleration limit; each navigates to the goal its own way.
   # tune: flocksim tune scenarios/baselines/compare/open_migration.yaml --method olfati_saber --param
   #    olfati_saber.c1_gamma=0.5:20:log --param olfati_saber.c1_alpha=0.3:30:log --set olfati_saber.c1_gamma=5
-  #    --set olfati_saber.c1_alpha=3 --budget 80 --runs 5 --holdout 20 --seed 1 (scripts/tune_worlds.sh)
-  # tune: default objective: start 0.557, best 0.789 (trial 36); held out (20 runs): start 0.557, best 0.789
+  #    --set olfati_saber.c1_alpha=3 --budget 80 --runs 10 --holdout 20 --seed 1 (scripts/tune_worlds.sh)
+  # tune: default objective: start 0.555, best 0.787 (trial 74); held out (20 runs): start 0.514, best 0.726
   olfati_saber: {swarm.max_speed: 3.0, swarm.max_acceleration: 2.0, olfati_saber.c1_gamma: 20,
-                 olfati_saber.c1_alpha: 0.89889}
+                 olfati_saber.c1_alpha: 1.45698}
   # tune: flocksim tune scenarios/baselines/compare/open_migration.yaml --method reynolds --param
   #    reynolds.scale=1:6 --param reynolds.w_sep=0.5:5 --param reynolds.w_coh=0.2:3 --set reynolds.scale=2 --set
-  #    reynolds.w_sep=1.5 --set reynolds.w_coh=1 --budget 80 --runs 5 --holdout 20 --seed 1
+  #    reynolds.w_sep=1.5 --set reynolds.w_coh=1 --budget 80 --runs 10 --holdout 20 --seed 1
   #    (scripts/tune_worlds.sh)
-  # tune: default objective: start 0.0554, best 0.814 (trial 41); held out (20 runs): start 0.0527, best 0.813
-  reynolds: {reynolds.migration: goal, reynolds.w_mig: 1.0, reynolds.scale: 3.90897, swarm.max_speed: 3.0,
-             swarm.ideal_sensor_range: 8.0, swarm.max_acceleration: 2.0, reynolds.w_sep: 1.32669,
+  # tune: default objective: start 0.00554, best 0.804 (trial 62); held out (20 runs): start 0.00527, best 0.74
+  reynolds: {reynolds.migration: goal, reynolds.w_mig: 1.0, reynolds.scale: 4.3708, swarm.max_speed: 3.0,
+             swarm.ideal_sensor_range: 8.0, swarm.max_acceleration: 2.0, reynolds.w_sep: 2.94894,
              reynolds.w_coh: 0.2}
   vicsek: {}
   # tune: flocksim tune scenarios/baselines/compare/open_migration.yaml --method vasarhelyi --param
   #    vasarhelyi.p_rep=0.01:2:log --param vasarhelyi.r0_rep=1:10 --param vasarhelyi.c_frict=0.01:1:log --set
   #    vasarhelyi.attraction=on --set vasarhelyi.p_rep=0.03 --set vasarhelyi.r0_rep=10 --set
-  #    vasarhelyi.c_frict=0.05 --budget 80 --runs 5 --holdout 20 --seed 1 (scripts/tune_worlds.sh)
-  # tune: default objective: start 0.0855, best 0.847 (trial 74); held out (20 runs): start 0.0838, best 0.847
+  #    vasarhelyi.c_frict=0.05 --budget 80 --runs 10 --holdout 20 --seed 1 (scripts/tune_worlds.sh)
+  # tune: default objective: start 0.00911, best 0.848 (trial 76); held out (20 runs): start 0.00838, best 0.782
   vasarhelyi: {vasarhelyi.propulsion: goal, vasarhelyi.v_flock: 3.0, swarm.max_speed: 3.5,
-               vasarhelyi.attraction: on, vasarhelyi.p_rep: 0.422936, vasarhelyi.r0_rep: 6.27868,
-               vasarhelyi.c_frict: 0.0703646}
+               vasarhelyi.attraction: on, vasarhelyi.p_rep: 0.383524, vasarhelyi.r0_rep: 6.6509,
+               vasarhelyi.c_frict: 0.535463}
