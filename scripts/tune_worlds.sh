@@ -2,7 +2,7 @@
 # Puts every method at its tuned best on the four shared compare worlds
 # (scenarios/baselines/compare/, docs/comparison.md "Tuning"): `flocksim tune`
 # of each applicable method on each world with the SAME budget, the default
-# objective (docs/tune.md: success x safety x order x union x speed) and the
+# objective (docs/tune.md: success x safety x margins x order x union x speed) and the
 # same fixed seeds, then writes each best into the world's `compare:` section
 # (tune's best.yaml entry) with the exact tune command as a comment above it.
 #
@@ -20,10 +20,10 @@
 #
 # The budget, the same for every combo (fairness: every method gets as many
 # batches of as many runs on the same seeds):
-#   BUDGET=80 trials (the start point included) x RUNS=5 runs per trial,
+#   BUDGET=80 trials (the start point included) x RUNS=10 runs per trial,
 #   seed 1 (run i of every trial of every method: batch_run_seed(1, i)),
 #   then the start and the best re-run on HOLDOUT=20 held-out runs
-#   (docs/tune.md --holdout): 80 x 5 + 2 x 20 = 440 runs per combo. The held-out
+#   (docs/tune.md --holdout): 80 x 10 + 2 x 20 = 840 runs per combo. The held-out
 #   runs decide what is written: the best, unless its held-out objective is
 #   below the start's (an overfit to the tuning seeds), then the start's values.
 #
