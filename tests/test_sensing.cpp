@@ -70,6 +70,33 @@ TEST(SpatialGrid, MatchesBruteForce) {
   }
 }
 
+// A dense swarm whose indices carry no spatial order (every robot's index is
+// random against its place): a query's hits spread over many 4096-index blocks
+// of the ascending-order bitmap's second level, and each query follows others
+// on the same thread, so a bit left set by one would show in the next.
+TEST(SpatialGrid, ScatteredIndicesOfADenseSwarmComeOutAscendingWithTheirOffsets) {
+  const std::vector<Vec3> pts = random_points(7, 20000, 25.0);
+  SpatialGrid grid;
+  grid.build(pts, 2.0);
+  Rng rng(8);
+  std::size_t hits = 0;
+  for (double radius : {1.5, 3.0, 4.5}) {
+    for (int q = 0; q < 300; ++q) {
+      const Vec3 p = q % 2 == 0 ? pts[static_cast<std::size_t>(q * 61 % pts.size())]
+                                : Vec3(rng.uniform(-26, 26), rng.uniform(-26, 26), rng.uniform(-26, 26));
+      std::vector<int> got;
+      std::vector<Vec3> offsets;
+      grid.query(p, radius, got, &offsets);
+      ASSERT_EQ(got, brute_force(pts, p, radius)) << "radius " << radius << " query " << q;
+      ASSERT_EQ(offsets.size(), got.size());
+      for (std::size_t k = 0; k < got.size(); ++k)
+        ASSERT_EQ(offsets[k], Vec3(pts[static_cast<std::size_t>(got[k])] - p)) << "radius " << radius;
+      hits += got.size();
+    }
+  }
+  EXPECT_GT(hits, 900u * 10u);  // dozens of hits a query at the larger radii: the bitmap's case, not a trivial one
+}
+
 TEST(SpatialGrid, ClusteredPointsOnCellBoundaries) {
   // Points on exact multiples of the cell size, including negative ones.
   std::vector<Vec3> pts;

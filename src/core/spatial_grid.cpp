@@ -134,43 +134,56 @@ void SpatialGrid::query(const Vec3& p, double radius, std::vector<int>& out) con
 
 bool SpatialGrid::order_by_bits(int* v, Vec3* d, std::size_t count) const {
   // The hits, distinct indices in a dense grid, become bits of a bitmap over
-  // the points, read back word by word: O(hits + words spanned) with one
+  // the points, read back in ascending order: O(hits + words) with one
   // data-dependent branch per word, where sorting by insertion mispredicts the
-  // end of every element's shift (a third of a Vicsek run's query). Chosen only
-  // while the words spanned are few against the hits; each word read is zeroed,
-  // so the map is clean for the next query.
+  // end of every element's shift (a third of a Vicsek run's query). A second
+  // level, one bit per word of the map, is read first, so only words holding a
+  // hit are visited: a swarm's indices carry no spatial order, so a query's
+  // few dozen hits spread over much of the map (the ARGoS 10⁴ workload: about
+  // a hundred empty words a query, 12 % of its run, before the second level).
+  // Chosen only while the second level's words spanned are few against the
+  // hits; each word read is zeroed, so both maps are clean for the next query.
   if (count > kBitsHitsMax) return false;
   int lo = v[0], hi = v[0];
   for (std::size_t i = 1; i < count; ++i) {
     lo = std::min(lo, v[i]);
     hi = std::max(hi, v[i]);
   }
-  const std::size_t w_lo = static_cast<std::size_t>(lo) >> 6, w_hi = static_cast<std::size_t>(hi) >> 6;
-  if (w_hi - w_lo + 1 > 4 * count + 8) return false;
-  thread_local std::vector<std::uint64_t> bits;
-  thread_local std::vector<std::uint8_t> slot;  // a hit's place in v, by index
+  const std::size_t s_lo = static_cast<std::size_t>(lo) >> 12, s_hi = static_cast<std::size_t>(hi) >> 12;
+  if (s_hi - s_lo + 1 > 4 * count + 8) return false;
+  thread_local std::vector<std::uint64_t> bits, words;  // the map, and its words' map
+  thread_local std::vector<std::uint8_t> slot;           // a hit's place in v, by index
   const std::size_t n = points_->size();
   if (bits.size() < n / 64 + 1) bits.resize(n / 64 + 1, 0);
+  if (words.size() < n / 4096 + 1) words.resize(n / 4096 + 1, 0);
   if (slot.size() < n) slot.resize(n);
   std::uint64_t* const b = bits.data();
+  std::uint64_t* const top = words.data();
   std::uint8_t* const at = slot.data();
   for (std::size_t i = 0; i < count; ++i) {
     const auto j = static_cast<std::size_t>(v[i]);
     b[j >> 6] |= std::uint64_t{1} << (j & 63);
+    top[j >> 12] |= std::uint64_t{1} << ((j >> 6) & 63);
     at[j] = static_cast<std::uint8_t>(i);
   }
   Vec3 moved[kBitsHitsMax];
   if (d) std::copy(d, d + count, moved);
   std::size_t w = 0;
-  for (std::size_t word = w_lo; word <= w_hi; ++word) {
-    std::uint64_t m = b[word];
-    b[word] = 0;
-    while (m != 0) {
-      const std::size_t j = word * 64 + static_cast<std::size_t>(std::countr_zero(m));
-      m &= m - 1;
-      v[w] = static_cast<int>(j);
-      if (d) d[w] = moved[at[j]];
-      ++w;
+  for (std::size_t s = s_lo; s <= s_hi; ++s) {
+    std::uint64_t t = top[s];
+    top[s] = 0;
+    while (t != 0) {
+      const std::size_t word = s * 64 + static_cast<std::size_t>(std::countr_zero(t));
+      t &= t - 1;
+      std::uint64_t m = b[word];
+      b[word] = 0;
+      while (m != 0) {
+        const std::size_t j = word * 64 + static_cast<std::size_t>(std::countr_zero(m));
+        m &= m - 1;
+        v[w] = static_cast<int>(j);
+        if (d) d[w] = moved[at[j]];
+        ++w;
+      }
     }
   }
   return true;
