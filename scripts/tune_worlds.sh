@@ -219,7 +219,7 @@ selected | while IFS='|' read -r head args; do
   grep -E '^(start|best)' "$dir.log" >&2 || true
   [[ $write == 1 ]] || continue
   /usr/bin/python3 - "$root/scenarios/baselines/compare/$w.yaml" "$m" "$dir/best.yaml" "$(command_text "$w" "$m" "$args")" <<'PY'
-import re, sys
+import json, os, re, sys
 
 world, method, best, command = sys.argv[1:5]
 text = open(best).read()
@@ -291,7 +291,6 @@ if held:
     if float(held.group(3)) < float(held.group(4)):
         # The tuning seeds' best is worse than the start on seeds it never saw:
         # an overfit, so the entry keeps the start's values of the tuned keys.
-        import json, os
         params = json.load(open(os.path.join(os.path.dirname(best), "tune.json")))["params"]
         start_of = {p["key"]: p["start"] for p in params}
         items = [f"{k}: {start_of[k.strip()]}" if (k := it.split(":", 1)[0]).strip() in start_of else it for it in items]

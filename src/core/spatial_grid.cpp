@@ -149,21 +149,23 @@ bool SpatialGrid::order_by_bits(int* v, Vec3* d, std::size_t count) const {
     lo = std::min(lo, v[i]);
     hi = std::max(hi, v[i]);
   }
-  const std::size_t s_lo = static_cast<std::size_t>(lo) >> 12, s_hi = static_cast<std::size_t>(hi) >> 12;
+  // An index j is bit j % 64 of word j / 64; word w is bit w % 64 of the second level's word w / 64.
+  constexpr int kWord = 6, kBlock = 2 * kWord;  // log2 of the indices a word and a second-level word cover
+  const std::size_t s_lo = static_cast<std::size_t>(lo) >> kBlock, s_hi = static_cast<std::size_t>(hi) >> kBlock;
   if (s_hi - s_lo + 1 > 4 * count + 8) return false;
   thread_local std::vector<std::uint64_t> bits, words;  // the map, and its words' map
   thread_local std::vector<std::uint8_t> slot;           // a hit's place in v, by index
   const std::size_t n = points_->size();
-  if (bits.size() < n / 64 + 1) bits.resize(n / 64 + 1, 0);
-  if (words.size() < n / 4096 + 1) words.resize(n / 4096 + 1, 0);
+  if (bits.size() < (n >> kWord) + 1) bits.resize((n >> kWord) + 1, 0);
+  if (words.size() < (n >> kBlock) + 1) words.resize((n >> kBlock) + 1, 0);
   if (slot.size() < n) slot.resize(n);
   std::uint64_t* const b = bits.data();
   std::uint64_t* const top = words.data();
   std::uint8_t* const at = slot.data();
   for (std::size_t i = 0; i < count; ++i) {
     const auto j = static_cast<std::size_t>(v[i]);
-    b[j >> 6] |= std::uint64_t{1} << (j & 63);
-    top[j >> 12] |= std::uint64_t{1} << ((j >> 6) & 63);
+    b[j >> kWord] |= std::uint64_t{1} << (j & 63);
+    top[j >> kBlock] |= std::uint64_t{1} << ((j >> kWord) & 63);
     at[j] = static_cast<std::uint8_t>(i);
   }
   Vec3 moved[kBitsHitsMax];
@@ -173,12 +175,12 @@ bool SpatialGrid::order_by_bits(int* v, Vec3* d, std::size_t count) const {
     std::uint64_t t = top[s];
     top[s] = 0;
     while (t != 0) {
-      const std::size_t word = s * 64 + static_cast<std::size_t>(std::countr_zero(t));
+      const std::size_t word = (s << kWord) + static_cast<std::size_t>(std::countr_zero(t));
       t &= t - 1;
       std::uint64_t m = b[word];
       b[word] = 0;
       while (m != 0) {
-        const std::size_t j = word * 64 + static_cast<std::size_t>(std::countr_zero(m));
+        const std::size_t j = (word << kWord) + static_cast<std::size_t>(std::countr_zero(m));
         m &= m - 1;
         v[w] = static_cast<int>(j);
         if (d) d[w] = moved[at[j]];
