@@ -208,6 +208,10 @@ endforeach()
 string(APPEND FLOCKSIM_METHODS_CPP "  return m;\n}\n}  // namespace flocksim\n")
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/generated/methods.cpp CONTENT "${FLOCKSIM_METHODS_CPP}")
 target_sources(flocksim PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated/methods.cpp)
+# Method A's enclosure of V_α is a loop of polynomials that must vectorise: no errno from sqrt,
+# no trapping compares (its selects). Its results carry their own error bound (alpha_enclosure.hpp).
+set_source_files_properties(src/methods/sa_flocking/alpha_enclosure.cpp PROPERTIES COMPILE_OPTIONS
+  "-fno-math-errno;-fno-trapping-math")
 # Only the λ₂ solver includes CHOLMOD's headers (their directory also holds SuiteSparse's other headers).
 set_source_files_properties(src/metrics/connectivity.cpp PROPERTIES INCLUDE_DIRECTORIES ${CHOLMOD_INCLUDE_DIR})
 # Method folders hold their public headers: "methods/<name>/<header>.hpp".

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "methods/sa_flocking/alpha_enclosure.hpp"
 #include "methods/sa_flocking/sa_flocking.hpp"
 #include "flocksim/unicycle.hpp"
 
@@ -473,8 +474,9 @@ TEST(EvaluatePotential, BitIdenticalToTheDirectReading) {
 }
 
 TEST(Anneal, EveryFieldBitIdenticalToTheNaiveSearch) {
-  // Covers the bounded evaluation (d_r >= 0.5: hopeless proposals are settled
-  // from partial sums) and the plain one (d_r < 0.5, or a non-finite c-agent).
+  // Every comparison decided by the enclosure of V_α must be the exact one's;
+  // d_r = 0.3 puts neighbours inside d_r (negative ln r² terms), a non-finite
+  // c-agent makes every energy infinite (the exact path throughout).
   Rng cases(32);
   int rejected = 0;
   for (int c = 0; c < 120; ++c) {
@@ -505,6 +507,117 @@ TEST(Anneal, EveryFieldBitIdenticalToTheNaiveSearch) {
       }
   }
   EXPECT_GT(rejected, 10000);  // the shortcut paths did run
+}
+
+// The result of anneal_detailed against naive_anneal, every field.
+void expect_same_search(const AnnealResult& got, const AnnealResult& want, int c) {
+  ASSERT_EQ(got.best, want.best) << "case " << c;
+  ASSERT_EQ(got.chain_end, want.chain_end) << "case " << c;
+  ASSERT_EQ(got.start_energy, want.start_energy) << "case " << c;
+  ASSERT_EQ(got.best_energy, want.best_energy) << "case " << c;
+  ASSERT_EQ(got.evaluations, want.evaluations) << "case " << c;
+  ASSERT_EQ(got.downhill_moves, want.downhill_moves) << "case " << c;
+  ASSERT_EQ(got.uphill_accepted, want.uphill_accepted) << "case " << c;
+  ASSERT_EQ(got.rejected, want.rejected) << "case " << c;
+}
+
+TEST(Anneal, InsideADenseFlockTheEnclosureDecidesAndTheSearchIsTheExactOne) {
+  // A robot deep in a swarm at 1 m spacing, as at 10⁴ robots: 20–80 neighbours
+  // within 3–5 m, so each V_i has tens of exp and log terms. The enclosure must
+  // decide nearly every comparison without libm and change no outcome.
+  Rng cases(33);
+  long long evaluations = 0, exact = 0;
+  for (int c = 0; c < 40; ++c) {
+    RandomCase rc;
+    rc.start = {cases.uniform(-0.5, 0.5), cases.uniform(-0.5, 0.5)};
+    const double reach = cases.uniform(3.0, 5.0);
+    const int n = 20 + static_cast<int>(cases.uniform() * 61);
+    while (static_cast<int>(rc.inputs.neighbours.size()) < n) {
+      const Vec2 q(cases.uniform(-reach, reach), cases.uniform(-reach, reach));
+      if (q.norm() <= reach && (q - rc.start).norm() > 0.3) rc.inputs.neighbours.push_back(q);
+    }
+    if (c % 2 == 0) rc.inputs.c_agent = Vec2(cases.uniform(-3, 3), cases.uniform(-3, 3));
+    SaParams p;
+    p.k_c = 0.003;
+    p.best = c % 4 == 0 ? SaParams::Best::Paper : SaParams::Best::TrueBest;
+    p.proposal = c % 3 == 0 ? SaParams::Proposal::Paper : SaParams::Proposal::Symmetric;
+    Rng a(derive_seed(10, static_cast<std::uint64_t>(c))), b = a;
+    const AnnealResult got = anneal_detailed(rc.start, rc.inputs, p, a);
+    expect_same_search(got, naive_anneal(rc.start, rc.inputs, p, b), c);
+    ASSERT_EQ(a.next(), b.next()) << "same draws, case " << c;
+    evaluations += got.evaluations;
+    exact += got.exact_evaluations;
+  }
+  EXPECT_EQ(evaluations, 40 * 340);
+  EXPECT_LT(exact, evaluations / 100) << "the enclosure decided too little";
+}
+
+TEST(Anneal, WhereTheEnclosureCannotDecideTheExactValuesDo) {
+  // No neighbours, obstacles or c-agent: V_i = 0 everywhere, every comparison a tie.
+  Rng a(5), b(5);
+  const AnnealResult flat = anneal_detailed({0.0, 0.0}, PotentialInputs{}, SaParams{}, a);
+  expect_same_search(flat, naive_anneal({0.0, 0.0}, PotentialInputs{}, SaParams{}, b), 0);
+  EXPECT_GT(flat.exact_evaluations, 300);  // each tie takes the exact path
+  EXPECT_EQ(flat.uphill_accepted, 340);    // exp(−0/T) = 1 > U every time
+  // A neighbour 100 m away, farther than 340 steps of 0.1 m can bring the search:
+  // (r − d_r)² > kMaxPotentialExponent, past the polynomials' range.
+  PotentialInputs far;
+  far.neighbours = {{100.0, 0.0}, {1.0, 0.5}};
+  Rng c(6), d(6);
+  const AnnealResult got = anneal_detailed({0.0, 0.0}, far, SaParams{}, c);
+  expect_same_search(got, naive_anneal({0.0, 0.0}, far, SaParams{}, d), 1);
+  EXPECT_EQ(got.exact_evaluations, got.evaluations);  // every candidate, none twice
+}
+
+TEST(AlphaEnclosure, PolynomialsAreWithinTheirStatedErrorOfLibm) {
+  Rng rng(7);
+  double worst_exp = 0.0, worst_log = 0.0;
+  for (int k = 0; k < 200000; ++k) {
+    const double u = k < 100000 ? rng.uniform(0.0, 5.0) : rng.uniform(0.0, 709.0);
+    worst_exp = std::max(worst_exp, std::abs(exp_polynomial(u) / std::exp(u) - 1.0));
+    const double r = std::pow(10.0, rng.uniform(-9.0, 100.0));
+    worst_log = std::max(worst_log, std::abs(log_polynomial(r) - std::log(r)) / (1.0 + std::abs(std::log(r))));
+  }
+  for (const double r : {1.0, 0.5, 2.0, std::sqrt(0.5), std::sqrt(2.0), 1e-9, 1.0 + 1e-15, 1.0 - 1e-16})
+    worst_log = std::max(worst_log, std::abs(log_polynomial(r) - std::log(r)) / (1.0 + std::abs(std::log(r))));
+  EXPECT_LT(worst_exp, 1e-15);
+  EXPECT_LT(worst_log, 1e-15);
+  EXPECT_EQ(exp_polynomial(0.0), 1.0);
+  EXPECT_EQ(log_polynomial(1.0), 0.0);
+}
+
+TEST(AlphaEnclosure, ContainsTheExactSumAndIsTightEnoughToDecide) {
+  Rng rng(8);
+  for (int c = 0; c < 2000; ++c) {
+    const int n = static_cast<int>(rng.uniform() * 120);
+    const double d_r = c % 3 == 0 ? 0.3 : (c % 3 == 1 ? 1.0 : 2.5);
+    std::vector<double> xs, ys;
+    for (int j = 0; j < n; ++j) {
+      // Mostly near, sometimes on top of the candidate (the 1e-9 clamp), sometimes far.
+      const double scale = j % 17 == 0 ? 1e-10 : (j % 11 == 0 ? 12.0 : 4.0);
+      xs.push_back(rng.uniform(-scale, scale));
+      ys.push_back(rng.uniform(-scale, scale));
+    }
+    std::vector<double> scratch(4 * enclosure_padding(xs.size()));
+    const std::size_t count = xs.size();
+    xs.resize(enclosure_padding(count), 1e300);  // the padding is read, never summed
+    ys.resize(enclosure_padding(count), 1e300);
+    const AlphaEnclosure got = enclose_alpha(xs.data(), ys.data(), count, 0.0, 0.0, d_r, scratch.data());
+    double exact = 0.0;
+    bool in_range = true;
+    for (int j = 0; j < n; ++j) {
+      const double r = std::hypot(xs[j], ys[j]);
+      exact += inter_robot_potential(std::sqrt(xs[j] * xs[j] + ys[j] * ys[j]), d_r);
+      in_range = in_range && std::pow(std::max(r, kMinPotentialDistance) - d_r, 2) <= kMaxPotentialExponent * 0.999;
+    }
+    if (!got.valid) {
+      EXPECT_FALSE(in_range) << "case " << c;
+      continue;
+    }
+    ASSERT_LE(std::abs(got.value - exact), got.error) << "case " << c;
+    ASSERT_LE(got.error, 1e-10 * std::max(1.0, got.magnitude)) << "case " << c;
+    ASSERT_GE(got.magnitude, std::abs(got.value));
+  }
 }
 
 TEST(EvaluatePotential, NaNNeighbourStillThrows) {

@@ -477,6 +477,90 @@ TEST(SonarRobots, RingSeesOtherRobotsButNotItself) {
 }
 
 
+// The ring as a scan of every body the grid returns, in its order, each ray
+// taking the first nearest (the definition the library's pruned search must keep).
+void scanned_ring(const Vec3& position, double heading, const SonarRing& ring, const World& world,
+                  const SonarRobotTargets& robots, std::vector<Vec3>& out, std::vector<Vec3>& normals) {
+  out.clear();
+  normals.clear();
+  std::vector<int> near;
+  robots.grid->query(position, ring.max_range + robots.max_radius + 1e-9, near);
+  std::erase(near, robots.self);
+  const auto& pos = *robots.positions;
+  for (const double bearing : ring.bearings_rad) {
+    double nearest = kInfinity;
+    Vec3 nearest_dir = Vec3::Zero();
+    int nearest_obstacle = -1, nearest_robot = -1;
+    for (int k = 0; k < ring.rays_per_sonar; ++k) {
+      const double offset = ring.cone_rad * (static_cast<double>(k) / (ring.rays_per_sonar - 1) - 0.5);
+      const double angle = heading + bearing + offset;
+      const Vec3 dir(std::cos(angle), std::sin(angle), 0.0);
+      const RayHit hit = world.ray_hit(position, dir, std::min(nearest, ring.max_range));
+      double t = hit.distance;
+      int robot = -1;
+      for (const int j : near) {
+        const double tj = ray_enter_disc(position, dir, pos[j], (*robots.radii)[j]);
+        if (tj < t) t = tj, robot = j;
+      }
+      if (t < nearest) {
+        nearest = t;
+        nearest_dir = dir;
+        nearest_robot = robot;
+        nearest_obstacle = robot < 0 ? hit.obstacle : -1;
+      }
+    }
+    if (nearest >= ring.min_range && nearest <= ring.max_range) {
+      out.push_back(nearest * nearest_dir);
+      const Vec3 at = position + nearest * nearest_dir;
+      Vec3 n = -nearest_dir;
+      if (nearest_obstacle >= 0) {
+        n = world.closest_on(nearest_obstacle, at).normal;
+      } else if (nearest_robot >= 0) {
+        Vec3 r = at - pos[nearest_robot];
+        r.z() = 0.0;
+        n = safe_normalized(r, -nearest_dir);
+      }
+      normals.push_back(n);
+    }
+  }
+}
+
+TEST(SonarRobots, RingInACrowdIsTheScanOfEveryBody) {
+  // 300 bodies of mixed radii in 12 m × 12 m (tens within every ring's 5 m), some
+  // overlapping, some stacked exactly (ties), among round obstacles: each ring's
+  // echoes and normals must be the full scan's, bit for bit.
+  Rng rng(44);
+  std::vector<Vec3> pos;
+  std::vector<double> radii;
+  for (int i = 0; i < 300; ++i) {
+    if (i % 37 == 36) {  // a copy of another body: every ray ties between the two
+      pos.push_back(pos[static_cast<std::size_t>(i - 5)]);
+      radii.push_back(radii[static_cast<std::size_t>(i - 5)]);
+    } else {
+      pos.emplace_back(rng.uniform(-6, 6), rng.uniform(-6, 6), 0.0);
+      radii.push_back(rng.uniform(0.1, 0.3));
+    }
+  }
+  const double max_radius = *std::max_element(radii.begin(), radii.end());
+  const World world({}, {}, {Circle{Eigen::Vector2d(2.0, 1.0), 0.5}, Circle{Eigen::Vector2d(-3.0, -2.0), 1.0}}, {});
+  const SonarRing ring = amigobot_sonar_ring();
+  SpatialGrid grid;
+  grid.build(pos, ring.max_range + max_radius + 1e-9);
+  std::size_t echoes = 0;
+  for (int self = 0; self < 300; self += 3) {
+    const double heading = rng.uniform(-std::numbers::pi, std::numbers::pi);
+    const SonarRobotTargets targets{&pos, &radii, &grid, self, max_radius};
+    std::vector<Vec3> got, got_normals, want, want_normals;
+    sense_sonar_ring(pos[static_cast<std::size_t>(self)], heading, ring, world, targets, got, &got_normals);
+    scanned_ring(pos[static_cast<std::size_t>(self)], heading, ring, world, targets, want, want_normals);
+    ASSERT_EQ(got, want) << "robot " << self;
+    ASSERT_EQ(got_normals, want_normals) << "robot " << self;
+    echoes += got.size();
+  }
+  EXPECT_GT(echoes, 400u);  // most sonars hear a body or an obstacle (or are blind: within min_range)
+}
+
+
 // ---- Obstacle normals next to the echoes -------------------------------------
 
 void expect_unit_near(const Vec3& actual, const Vec3& expected, double tol = 1e-9) {

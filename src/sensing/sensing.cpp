@@ -275,6 +275,33 @@ void validate_ring(const SonarRing& ring) {
   }
 }
 
+// ray_enter_disc with the ray's origin relative to the centre (fx, fy) and
+// c = fx² + fy² − radius², which do not depend on the ray.
+inline double enter_disc(double fx, double fy, double c, const Vec3& dir) {
+  if (c <= 0.0) return 0.0;  // inside (bodies overlapping): the sonar is blind there
+  const double b = fx * dir.x() + fy * dir.y();
+  if (b >= 0.0) return kInfinity;  // moving away from the centre, and outside
+  const double disc = b * b - c;
+  if (disc < 0.0) return kInfinity;
+  return -b - std::sqrt(disc);
+}
+
+// A robot body as one ring sees it.
+struct RingTarget {
+  double fx, fy, c;     // enter_disc's
+  double lower_bound;   // no ray enters it nearer than this, m
+  int id;               // robot id
+  std::size_t order;    // its place in the grid's answer
+};
+
+RingTarget ring_target(const Vec3& origin, const Vec3& centre, double radius, int id, std::size_t order) {
+  const double fx = origin.x() - centre.x(), fy = origin.y() - centre.y();
+  const double c = fx * fx + fy * fy - radius * radius;
+  // ‖f‖ − radius, less a margin far above the rounding of enter_disc's value.
+  const double lower = (std::sqrt(fx * fx + fy * fy) - radius) * (1.0 - 1e-12) - 1e-12;
+  return {fx, fy, c, lower, id, order};
+}
+
 void sense_ring(const Vec3& position, double heading_rad, const SonarRing& ring, const World& world,
                 const SonarRobotTargets* robots, std::vector<Vec3>& out, std::vector<Vec3>* normals) {
   out.clear();
@@ -290,11 +317,22 @@ void sense_ring(const Vec3& position, double heading_rad, const SonarRing& ring,
     robots->grid->query(position, ring.max_range + robots->max_radius + 1e-9, near);
     std::erase(near, robots->self);
   }
+  // The bodies a ray could hit, relative to the ring, nearest lower bound first: a
+  // ray's search stops at the first body that cannot come closer than its hit so far.
   // A robot's body as the ring sees it: its nearest image in a periodic world.
   auto robot_centre = [&](int j) -> Vec3 {
     const Vec3& c = (*robots->positions)[static_cast<std::size_t>(j)];
     return world.periodic() ? Vec3(position + world.offset(position, c)) : c;
   };
+  thread_local std::vector<RingTarget> targets;
+  targets.clear();
+  for (std::size_t q = 0; q < near.size(); ++q) {
+    const int j = near[q];
+    targets.push_back(ring_target(position, robot_centre(j), (*robots->radii)[static_cast<std::size_t>(j)], j, q));
+  }
+  std::sort(targets.begin(), targets.end(), [](const RingTarget& a, const RingTarget& b) {
+    return a.lower_bound < b.lower_bound || (a.lower_bound == b.lower_bound && a.order < b.order);
+  });
   const int rays = ring.rays_per_sonar;
   for (const double bearing : ring.bearings_rad) {
     double nearest = kInfinity;
@@ -309,12 +347,17 @@ void sense_ring(const Vec3& position, double heading_rad, const SonarRing& ring,
       // is not "<", so the first ray keeps it.
       const RayHit hit = world.ray_hit(position, dir, std::min(nearest, ring.max_range));
       double t = hit.distance;
+      // The body the ray enters first; on a tie the obstacle, then the first in the
+      // grid's order (as a scan of every body in that order would choose).
       int robot = -1;
-      for (int j : near) {
-        const double tj = ray_enter_disc(position, dir, robot_centre(j), (*robots->radii)[static_cast<std::size_t>(j)]);
-        if (tj < t) {
+      std::size_t robot_order = 0;
+      for (const RingTarget& b : targets) {
+        if (b.lower_bound > t) break;
+        const double tj = enter_disc(b.fx, b.fy, b.c, dir);
+        if (tj < t || (tj == t && robot >= 0 && b.order < robot_order)) {
           t = tj;
-          robot = j;
+          robot = b.id;
+          robot_order = b.order;
         }
       }
       if (t < nearest) {
@@ -362,14 +405,8 @@ void sense_sonar_ring(const Vec3& position, double heading_rad, const SonarRing&
 }
 
 double ray_enter_disc(const Vec3& origin, const Vec3& dir, const Vec3& centre, double radius) {
-  const double fx = origin.x() - centre.x(), fy = origin.y() - centre.y();
-  const double c = fx * fx + fy * fy - radius * radius;
-  if (c <= 0.0) return 0.0;  // inside (bodies overlapping): the sonar is blind there
-  const double b = fx * dir.x() + fy * dir.y();
-  if (b >= 0.0) return kInfinity;  // moving away from the centre, and outside
-  const double disc = b * b - c;
-  if (disc < 0.0) return kInfinity;
-  return -b - std::sqrt(disc);
+  const RingTarget target = ring_target(origin, centre, radius, 0, 0);
+  return enter_disc(target.fx, target.fy, target.c, dir);
 }
 
 void perturb_readings(double neighbour_sigma, double sonar_sigma, bool planar, Rng& rng,

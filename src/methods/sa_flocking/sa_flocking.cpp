@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
-#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+
+#include "methods/sa_flocking/alpha_enclosure.hpp"
 
 namespace flocksim {
 
@@ -31,11 +31,6 @@ double potential_distance(double r, const char* who) {
 constexpr double kNegligibleExponent = -40.0;
 // A uniform draw at or above this is certainly >= exp(x) for x < kNegligibleExponent.
 constexpr double kNegligibleUniform = 1e-17;
-// ΔE above which the Metropolis exponent −ΔE/T is certainly below kNegligibleExponent,
-// for T > 0: 41·T (the extra 1 covers every rounding of ΔE/T with room to spare).
-inline double hopeless_delta(double temperature) { return (1.0 - kNegligibleExponent) * temperature; }
-// Smallest d_r (m) for which no eq. (5) term can be negative (see PreparedPotential).
-constexpr double kMinBoundedSpacing = 0.5;
 
 // Metropolis test exp(x) > u of Algorithm 1 line 11 (x = −ΔE/T <= 0, u ∈ [0, 1)),
 // with the same outcome as evaluating it. At low temperatures most uphill
@@ -45,6 +40,12 @@ inline bool metropolis_accepts(double x, double u) {
   if (x < kNegligibleExponent && u >= kNegligibleUniform) return false;
   return std::exp(x) > u;
 }
+
+// ΔE above which the Metropolis exponent −ΔE/T is certainly below kNegligibleExponent,
+// for T > 0: 41·T (the extra 1 covers every rounding of ΔE/T with room to spare).
+inline double hopeless_delta(double temperature) { return (1.0 - kNegligibleExponent) * temperature; }
+// Smallest d_r (m) for which no eq. (5) term can be negative: eq. (5) is >= 2 + 2 ln d_r.
+constexpr double kMinBoundedSpacing = 0.5;
 
 }  // namespace
 
@@ -89,9 +90,19 @@ inline double obstacle_term(double rr, double d_s, double inv_d_s) {
   return g * g;
 }
 
+// V_i at a point: exactly `value` when `exact`, else within ± error of it.
+struct Energy {
+  double value = 0.0;
+  double error = 0.0;
+  bool exact = true;
+  static Energy exactly(double v) { return {v, 0.0, true}; }
+  double lower() const { return value - error; }
+  double upper() const { return value + error; }
+};
+
 // V_i of one PotentialInputs, laid out for the ~340 evaluations of one search:
 // coordinates in contiguous arrays, empty obstacle groups dropped, parameters
-// checked and 1/d_s formed once. Every value is bit-identical to the direct
+// checked and 1/d_s formed once. Every exact value is bit-identical to the direct
 // reading of eqs. (6)–(10): the same operations on the same operands in the
 // same order (the golden summaries and test_sa_flocking check this).
 class PreparedPotential {
@@ -101,12 +112,13 @@ class PreparedPotential {
         d_s_(params.obstacle_range),
         offset_(params.obstacle_surface_offset),
         k_c_(params.k_c) {
-    const std::size_t n = inputs.neighbours.size();
+    const std::size_t n = n_ = inputs.neighbours.size();
     if (n > 0 && !finite_positive(d_r_)) bad("inter_robot_potential: d_r must be finite and > 0", d_r_);
-    xy_.reserve(2 * n);
+    nx_.reserve(n);
+    ny_.reserve(n);
     for (const Eigen::Vector2d& rj : inputs.neighbours) {
-      xy_.push_back(rj.x());
-      xy_.push_back(rj.y());
+      nx_.push_back(rj.x());
+      ny_.push_back(rj.y());
     }
     for (const auto& group : inputs.obstacle_point_groups) {
       if (group.empty()) continue;
@@ -123,89 +135,27 @@ class PreparedPotential {
       cx_ = inputs.c_agent->x();
       cy_ = inputs.c_agent->y();
     }
-    // Partial sums bound V_i from below only if no term can be negative: every
-    // eq. (8) and c-agent term is >= 0, and eq. (5) is >= its minimum at r = d_r,
-    // 2 + 2 ln d_r, which is >= 0.6 for d_r >= 0.5 (far above the rounding error).
+    // enclose_alpha reads whole vectors; the padding is any finite point, never summed.
+    nx_.resize(enclosure_padding(n), 0.0);
+    ny_.resize(enclosure_padding(n), 0.0);
+    scratch_.resize(4 * enclosure_padding(n));
     bounded_ = d_r_ >= kMinBoundedSpacing && (!c_on_ || (std::isfinite(cx_) && std::isfinite(cy_)));
-    terms_.assign(n, 0.0);
-    order_.resize(n);
-    std::iota(order_.begin(), order_.end(), std::size_t{0});
   }
 
-  // Evaluates the neighbours first in descending order of their eq. (5) term at (x, y), m:
-  // the largest terms decide most bounded evaluations (candidates stay near the start).
-  void rank_neighbours(double x, double y) {
-    for (std::size_t j = 0; j < order_.size(); ++j) terms_[j] = neighbour_term(x, y, j);
-    std::stable_sort(order_.begin(), order_.end(), [&](std::size_t a, std::size_t b) { return terms_[a] > terms_[b]; });
-  }
-
-  // V_i(x, y).total, or nullopt when V_i − current certainly exceeds hopeless_delta
-  // (hopeless_delta(T): line 11 then rejects the candidate for any u >= kNegligibleUniform),
-  // which is often known before every term is computed. Exact: with the unknown terms
-  // as 0 (<= their value) the partial sums, taken in the same order as at(), are
-  // lower bounds, since rounding is monotone.
-  std::optional<double> total_unless_negligible(double x, double y, double current, double hopeless_delta) const {
-    const double beta = beta_at(x, y);
-    const std::size_t n = order_.size();
-    if (bounded_) {
-      std::fill(terms_.begin(), terms_.end(), 0.0);
-      if (negligible(0.0, beta, current, hopeless_delta)) return std::nullopt;
-    }
-    for (std::size_t k = 0; k < n; ++k) {
-      const std::size_t j = order_[k];
-      terms_[j] = neighbour_term(x, y, j);
-      // Re-summing costs n adds: check after every term while that is at most 64 adds
-      // per evaluation in all, then after 2^k terms (so at most 64 + n log n adds).
-      const std::size_t done = k + 1;
-      if (bounded_ && done < n && (done * n <= 64 || (done & (done - 1)) == 0) &&
-          negligible(sum_terms(), beta, current, hopeless_delta))
-        return std::nullopt;
-    }
-    double total = sum_terms() + beta;  // eq. (10); every term is known now
-    if (c_on_) total += c_term(x, y);
-    return total;
-  }
+  // Whether V_i >= V_β holds for every point: no eq. (5) or c-agent term is negative.
+  bool bounded() const { return bounded_; }
 
   // V_i at (x, y), m. Exactly evaluate_potential's arithmetic.
   PotentialValue at(double x, double y) const {
     PotentialValue v;
     // eq. (6): sum of eq. (5) over the neighbour set, distances from the candidate.
-    for (std::size_t j = 0; j < order_.size(); ++j) v.alpha += neighbour_term(x, y, j);
+    for (std::size_t j = 0; j < n_; ++j) v.alpha += neighbour_term(x, y, j);
     v.beta = beta_at(x, y);
     v.total = v.alpha + v.beta;  // eq. (10)
     if (c_on_) v.total += c_term(x, y);
     return v;
   }
 
- private:
-  // eq. (5) for neighbour j from (x, y).
-  double neighbour_term(double x, double y, std::size_t j) const {
-    const double dx = x - xy_[2 * j];
-    const double dy = y - xy_[2 * j + 1];
-    const double r = std::sqrt(dx * dx + dy * dy);
-    if (std::isnan(r)) bad("inter_robot_potential: distance r must be >= 0", r);
-    return inter_robot_term(std::clamp(r, kMinPotentialDistance, kMaxPotentialDistance), d_r_);
-  }
-
-  // Optional group objective (docs/method-a.md §A.5): attraction k_c·‖p − r_c‖² to the virtual c-agent.
-  double c_term(double x, double y) const {
-    const double dx = x - cx_;
-    const double dy = y - cy_;
-    return k_c_ * (dx * dx + dy * dy);
-  }
-
-  // eq. (6) over terms_, in neighbour order as at() adds them.
-  double sum_terms() const {
-    double alpha = 0.0;
-    for (const double t : terms_) alpha += t;
-    return alpha;
-  }
-
-  // Whether a candidate with V_α >= alpha_low and V_β = beta is certainly rejected:
-  // ΔE of eq. (12) is then >= this lower bound (the c-agent term, >= 0, can only raise it).
-  static bool negligible(double alpha_low, double beta, double current, double hopeless_delta) {
-    return (alpha_low + beta) - current > hopeless_delta;
-  }
   // eq. (9): per obstacle, the β-agent of eq. (7) is its sensed point nearest to (x, y).
   double beta_at(double x, double y) const {
     double beta = 0.0;
@@ -224,15 +174,104 @@ class PreparedPotential {
     return beta;
   }
 
+  // V_i(x, y).total as an interval (alpha_enclosure.hpp), or exactly where the
+  // enclosure does not apply; `beta` is beta_at(x, y). β and the c-agent term are exact.
+  Energy enclose(double x, double y, double beta) const {
+    const AlphaEnclosure alpha = enclose_alpha(nx_.data(), ny_.data(), n_, x, y, d_r_, scratch_.data());
+    if (!alpha.valid) return Energy::exactly(at(x, y).total);
+    double total = alpha.value + beta;
+    double magnitude = alpha.magnitude + std::abs(beta);
+    if (c_on_) {
+      const double c = c_term(x, y);
+      total += c;
+      magnitude += c;
+    }
+    if (!std::isfinite(total)) return Energy::exactly(at(x, y).total);
+    // The two additions above and the exact evaluation's two round by at most 2^-53 of the
+    // magnitude each, and lower()/upper() once more: 8 of them covers all.
+    return {total, alpha.error + 8.0 * 0x1p-53 * magnitude, false};
+  }
+
+ private:
+  // eq. (5) for neighbour j from (x, y).
+  double neighbour_term(double x, double y, std::size_t j) const {
+    const double dx = x - nx_[j];
+    const double dy = y - ny_[j];
+    const double r = std::sqrt(dx * dx + dy * dy);
+    if (std::isnan(r)) bad("inter_robot_potential: distance r must be >= 0", r);
+    return inter_robot_term(std::clamp(r, kMinPotentialDistance, kMaxPotentialDistance), d_r_);
+  }
+
+  // Optional group objective (docs/method-a.md §A.5): attraction k_c·‖p − r_c‖² to the virtual c-agent.
+  double c_term(double x, double y) const {
+    const double dx = x - cx_;
+    const double dy = y - cy_;
+    return k_c_ * (dx * dx + dy * dy);
+  }
+
   double d_r_, d_s_, inv_d_s_ = 0.0, offset_, k_c_;
-  std::vector<double> xy_;  // neighbour positions, x0 y0 x1 y1 …, m
+  std::size_t n_ = 0;                   // neighbours
+  std::vector<double> nx_, ny_;         // neighbour positions, m, then enclose_alpha's padding
   std::vector<double> qx_, qy_;         // sensed obstacle points, grouped, m
   std::vector<std::size_t> group_end_;  // one past each (non-empty) group's last point
   bool c_on_ = false;
   double cx_ = 0.0, cy_ = 0.0;  // c-agent, m
-  bool bounded_ = false;              // partial sums are lower bounds of V_i
-  std::vector<std::size_t> order_;    // neighbours, largest term at the start first
-  mutable std::vector<double> terms_;  // eq. (5) terms of the evaluation in progress
+  bool bounded_ = false;         // V_β is a lower bound of V_i
+  mutable std::vector<double> scratch_;  // enclose_alpha's per-neighbour arrays
+};
+
+// A point of the search and V_i there: exact once `exact` is set, else within
+// ± error of value (PreparedPotential::enclose).
+struct SearchPoint {
+  double x = 0.0, y = 0.0;
+  Energy energy;
+};
+
+// Algorithm 1's comparisons on SearchPoints: each decided by the intervals when
+// they decide it, else by the exact energies, evaluated then (and kept). So every
+// outcome is the exact evaluation's.
+class Comparisons {
+ public:
+  // `exact_evaluations` counts the exact evaluations these comparisons needed.
+  Comparisons(const PreparedPotential& potential, int& exact_evaluations)
+      : potential_(potential), exact_evaluations_(exact_evaluations) {}
+
+  // V(a) < V(b), as the exact energies compare.
+  bool less(SearchPoint& a, SearchPoint& b) const {
+    if (a.energy.upper() < b.energy.lower()) return true;
+    if (a.energy.lower() > b.energy.upper()) return false;
+    return exact(a) < exact(b);
+  }
+
+  // Line 11 for the uphill (or level) candidate c from the current point k: the
+  // outcome of metropolis_accepts(−(V(c) − V(k))/T, u) on the exact energies.
+  bool accepts(SearchPoint& c, SearchPoint& k, double temperature, double u) const {
+    if (!c.energy.exact || !k.energy.exact) {
+      // ΔE's interval, widened by the subtraction's rounding; x = −ΔE/T rounds monotonically.
+      const double slack = 0x1p-52 * (std::abs(c.energy.value) + std::abs(k.energy.value));
+      const double x_high = -(c.energy.lower() - k.energy.upper() - slack) / temperature;
+      const double x_low = -(c.energy.upper() - k.energy.lower() + slack) / temperature;
+      // libm's exp is within 0.52 ulp: the 1e-14 margins cover it at both ends.
+      if (x_high < kNegligibleExponent && u >= kNegligibleUniform) return false;
+      if (std::exp(x_high) * (1.0 + 1e-14) < u) return false;
+      if ((x_low >= kNegligibleExponent || u < kNegligibleUniform) && std::exp(x_low) > u * (1.0 + 1e-14) &&
+          std::exp(x_low) > 1e-300)
+        return true;
+    }
+    return metropolis_accepts(-(exact(c) - exact(k)) / temperature, u);
+  }
+
+  double exact(SearchPoint& p) const {
+    if (!p.energy.exact) {
+      p.energy = Energy::exactly(potential_.at(p.x, p.y).total);
+      ++exact_evaluations_;
+    }
+    return p.energy.value;
+  }
+
+ private:
+  const PreparedPotential& potential_;
+  int& exact_evaluations_;
 };
 
 }  // namespace
@@ -262,73 +301,64 @@ AnnealResult anneal_detailed(const Eigen::Vector2d& start, const PotentialInputs
   PreparedPotential potential(inputs, params);  // once per search, not per candidate
 
   AnnealResult out;
+  const Comparisons compare(potential, out.exact_evaluations);
   // Lines 3–4: r_best ← r_i, r̃ ← r_i (the search starts where the robot is, not at random).
-  double cur_x = start.x(), cur_y = start.y();
-  double current_energy = potential.at(cur_x, cur_y).total;
-  potential.rank_neighbours(cur_x, cur_y);
-  out.start_energy = current_energy;
-  out.best = start;
-  out.best_energy = current_energy;
+  SearchPoint current{start.x(), start.y(), Energy::exactly(potential.at(start.x(), start.y()).total)};
+  SearchPoint best = current;
+  out.start_energy = current.energy.value;
 
   // Line 5, read as "while T > T_min" (docs/method-a.md §A.4): Table 1 gives 17 levels.
   for (double temperature = params.t0; temperature > params.t_min; temperature *= params.alpha) {
     ++out.temperature_levels;
-    const double hopeless = hopeless_delta(temperature);
     for (int n = 0; n < params.iterations; ++n) {
       // eq. (13): r_new = r̃ + Step·[ρ1, ρ2]ᵀ; ρ1 is drawn before ρ2.
       const double rho1 = paper_proposal ? rng.uniform() : rng.uniform(-1.0, 1.0);
       const double rho2 = paper_proposal ? rng.uniform() : rng.uniform(-1.0, 1.0);
-      const double cand_x = cur_x + params.step * rho1;
-      const double cand_y = cur_y + params.step * rho2;
+      SearchPoint candidate{current.x + params.step * rho1, current.y + params.step * rho2, {}};
       ++out.evaluations;
-      // Most uphill proposals at low temperature are hopeless: U of line 11, drawn
-      // here in its usual place, settles them before V_i is complete.
+      // Near an obstacle most uphill proposals at low temperature are hopeless from
+      // V_β alone: U of line 11, drawn here in its usual place, settles them.
+      const double beta = potential.beta_at(candidate.x, candidate.y);
       double u = -1.0;  // not drawn yet
-      std::optional<double> energy = potential.total_unless_negligible(cand_x, cand_y, current_energy, hopeless);
-      if (!energy) {
+      if (potential.bounded() && beta - current.energy.upper() > hopeless_delta(temperature)) {
         u = rng.uniform();
         if (u >= kNegligibleUniform) {
           ++out.rejected;
           continue;
         }
-        energy = potential.at(cand_x, cand_y).total;  // (probability ~1e-17)
       }
-      const double candidate_energy = *energy;
+      candidate.energy = potential.enclose(candidate.x, candidate.y, beta);
+      if (candidate.energy.exact) ++out.exact_evaluations;
 
       // Energies are finite by construction; should one ever not be, a NaN is
       // never taken and two infinities are compared, never subtracted.
-      if (std::isnan(candidate_energy) || (std::isinf(candidate_energy) && candidate_energy == current_energy)) {
+      const Energy& e = candidate.energy;
+      if (e.exact && (std::isnan(e.value) || (std::isinf(e.value) && current.energy.exact && e.value == current.energy.value))) {
         ++out.rejected;
         continue;
       }
-      if (candidate_energy < current_energy) {
+      if (compare.less(candidate, current)) {
         // Lines 8–10: a downhill move (ΔE < 0, eq. (12)) is always taken.
-        cur_x = cand_x;
-        cur_y = cand_y;
-        current_energy = candidate_energy;
+        current = candidate;
         ++out.downhill_moves;
         // Line 10 stores r̃ on every downhill move; true-best only on a new minimum.
         // (Uphill and rejected proposals can never be a new minimum: they are ≥ V(r̃) ≥ min.)
-        if (paper_best || current_energy < out.best_energy) {
-          out.best = {cur_x, cur_y};
-          out.best_energy = current_energy;
-        }
+        if (paper_best || compare.less(current, best)) best = current;
         continue;
       }
-      // Lines 11–12: Metropolis acceptance of an uphill (or level) move.
-      const double delta = candidate_energy - current_energy;  // eq. (12), ≥ 0 here
+      // Lines 11–12: Metropolis acceptance of an uphill (or level) move, ΔE ≥ 0.
       if (u < 0.0) u = rng.uniform();
-      if (metropolis_accepts(-delta / temperature, u)) {
-        cur_x = cand_x;
-        cur_y = cand_y;
-        current_energy = candidate_energy;
+      if (compare.accepts(candidate, current, temperature, u)) {
+        current = candidate;
         ++out.uphill_accepted;
       } else {
         ++out.rejected;
       }
     }
   }
-  out.chain_end = {cur_x, cur_y};
+  out.best = {best.x, best.y};
+  out.best_energy = compare.exact(best);
+  out.chain_end = {current.x, current.y};
   return out;  // line 14: r*_i ← r_best
 }
 

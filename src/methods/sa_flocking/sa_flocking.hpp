@@ -96,6 +96,9 @@ struct AnnealResult {
   int downhill_moves = 0;           ///< proposals with ΔE < 0 (always taken)
   int uphill_accepted = 0;          ///< proposals with ΔE ≥ 0 taken because exp(−ΔE/T) > U(0, 1)
   int rejected = 0;                 ///< proposals not taken
+  /// V_i evaluated exactly (libm's exp and log) besides V_i(start): where the enclosure of
+  /// alpha_enclosure.hpp could not decide a comparison, or did not apply
+  int exact_evaluations = 0;
 };
 
 /// Algorithm 1 (docs/method-a.md §A.4) from `start` (m) on V_i of `inputs`, drawing from `rng`

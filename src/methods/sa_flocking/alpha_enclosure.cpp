@@ -1,0 +1,136 @@
+#include "methods/sa_flocking/alpha_enclosure.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+
+#include "methods/sa_flocking/sa_flocking.hpp"
+
+namespace flocksim {
+
+namespace {
+
+constexpr double kLog2e = 1.4426950408889634;
+// ln 2 in two parts (fdlibm's split): k·kLn2Hi is exact for |k| < 2^20.
+constexpr double kLn2Hi = 6.93147180369123816490e-01;
+constexpr double kLn2Lo = 1.90821492927058770002e-10;
+// Adding 1.5·2^52 rounds to an integer and leaves it in the low bits of the sum.
+constexpr double kShift = 0x1.8p52;
+// √½'s bits less 1022's exponent field, and that field.
+constexpr std::uint64_t kExponent1022 = 1022ull << 52;
+constexpr std::uint64_t kSqrtHalfBelowOne = 0x3FE6A09E667F3BCDull - kExponent1022;
+
+[[gnu::always_inline]] inline std::uint64_t bits(double v) { return std::bit_cast<std::uint64_t>(v); }
+[[gnu::always_inline]] inline double from_bits(std::uint64_t b) { return std::bit_cast<double>(b); }
+
+// Taylor coefficients 1/k!, k = 2..13.
+constexpr double kF2 = 1.0 / 2.0, kF3 = 1.0 / 6.0, kF4 = 1.0 / 24.0, kF5 = 1.0 / 120.0, kF6 = 1.0 / 720.0,
+                 kF7 = 1.0 / 5040.0, kF8 = 1.0 / 40320.0, kF9 = 1.0 / 362880.0, kF10 = 1.0 / 3628800.0,
+                 kF11 = 1.0 / 39916800.0, kF12 = 1.0 / 479001600.0, kF13 = 1.0 / 6227020800.0;
+
+// e^u = 2^k·e^t, t = u − k ln 2, |t| ≤ ln 2 / 2 (plus 2^-40); e^t to t^13: the
+// remainder is below 5·10⁻¹⁸ relative, the roundings a few ulp.
+[[gnu::always_inline]] inline double exp_poly(double u) {
+  const double s = u * kLog2e + kShift;
+  const double k = s - kShift;
+  const double t = (u - k * kLn2Hi) - k * kLn2Lo;
+  // Estrin's scheme: the products pair up, so a term waits on 5 steps, not Horner's 13.
+  const double t2 = t * t;
+  const double t4 = t2 * t2;
+  const double t8 = t4 * t4;
+  const double q0 = (1.0 + t) + (kF2 + kF3 * t) * t2;
+  const double q1 = (kF4 + kF5 * t) + (kF6 + kF7 * t) * t2;
+  const double q2 = (kF8 + kF9 * t) + (kF10 + kF11 * t) * t2;
+  const double q3 = kF12 + kF13 * t;
+  const double p = (q0 + q1 * t4) + (q2 + q3 * t4) * t8;
+  // 2^k from k's bits in s (k ≥ 0 for u ≥ 0).
+  return p * from_bits((bits(s) - bits(kShift) + 1023u) << 52);
+}
+
+// The atanh series' coefficients 1/k, k = 3, 5, …, 19.
+constexpr double kI3 = 1.0 / 3.0, kI5 = 1.0 / 5.0, kI7 = 1.0 / 7.0, kI9 = 1.0 / 9.0, kI11 = 1.0 / 11.0,
+                 kI13 = 1.0 / 13.0, kI15 = 1.0 / 15.0, kI17 = 1.0 / 17.0, kI19 = 1.0 / 19.0;
+
+// ln r = e ln 2 + ln m, m ∈ [√½, √2); ln m = 2 atanh f, f = (m − 1)/(m + 1),
+// |f| ≤ 0.1716, by its series to f^19: the remainder is below 3·10⁻¹⁷ relative.
+// e and m by integer steps alone (no select, so the loop vectorises): past
+// √½·2^(e − 1022)'s bits the exponent field counts e + 1022 (r ≥ 2^-1021).
+[[gnu::always_inline]] inline double log_poly(double r) {
+  const std::uint64_t b = bits(r);
+  const std::uint64_t q = (b - kSqrtHalfBelowOne) >> 52;
+  const double m = from_bits(b - (q << 52) + kExponent1022);
+  const double e = (from_bits(q | bits(0x1p52)) - 0x1p52) - 1022.0;
+  const double f = (m - 1.0) / (m + 1.0);
+  const double z = f * f;
+  const double z2 = z * z;
+  const double z4 = z2 * z2;
+  const double z8 = z4 * z4;
+  const double q0 = (1.0 + kI3 * z) + (kI5 + kI7 * z) * z2;
+  const double q1 = (kI9 + kI11 * z) + (kI13 + kI15 * z) * z2;
+  const double q2 = kI17 + kI19 * z;
+  const double p = (q0 + q1 * z4) + q2 * z8;
+  return e * kLn2Hi + (e * kLn2Lo + 2.0 * f * p);
+}
+
+// Error budget. Each polynomial is within 1e-15 of the true function and libm's
+// exp and log within 0.52 ulp, so for the same argument a term is within ~3e-15
+// of the exact evaluation's; kTermError leaves a factor 30. The arguments need
+// not be the same: r from this loop and from the exact one may differ by a couple
+// of ulp (an FMA in one of them), which moves u = (r − d_r)² by up to
+// ~1e-15·(u + |r − d_r|·r) and e^u by that much relative: kCondition, a factor 10 over it.
+// Each of the two sums (this one, the exact one) adds at most n·2^-53 of the magnitude.
+constexpr double kTermError = 1e-13;
+constexpr double kCondition = 1e-14;
+constexpr double kUnitRoundoff = 0x1p-53;
+
+}  // namespace
+
+double exp_polynomial(double u) { return exp_poly(u); }
+double log_polynomial(double r) { return log_poly(r); }
+
+// One copy for AVX2 and FMA, one for any x86-64, chosen at load (glibc's ifunc):
+// the enclosure's bound holds for both, so results do not depend on the copy.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+#endif
+AlphaEnclosure enclose_alpha(const double* __restrict xs, const double* __restrict ys, std::size_t n, double x,
+                             double y, double d_r, double* __restrict scratch) {
+  // The loop the compiler vectorises (no call, no branch but selects) runs over
+  // whole vectors: the padding's terms are computed and never summed.
+  const std::size_t padded = enclosure_padding(n);
+  double* __restrict term = scratch;
+  double* __restrict size = scratch + padded;
+  double* __restrict exponent = scratch + 2 * padded;
+  double* __restrict error = scratch + 3 * padded;
+  for (std::size_t j = 0; j < padded; ++j) {
+    const double dx = x - xs[j];
+    const double dy = y - ys[j];
+    const double r = std::sqrt(dx * dx + dy * dy);
+    const double low = r < kMinPotentialDistance ? kMinPotentialDistance : r;
+    const double rr = low > kMaxPotentialDistance ? kMaxPotentialDistance : low;
+    const double ratio = d_r / rr;
+    const double s = rr - d_r;
+    const double u = s * s;
+    const double lg = 2.0 * log_poly(rr);
+    const double ex = exp_poly(u > kMaxPotentialExponent ? kMaxPotentialExponent : u);
+    term[j] = ratio * ratio + lg + ex;
+    size[j] = ratio * ratio + std::abs(lg) + ex;
+    error[j] = kTermError * size[j] + kCondition * ex * (u + std::abs(s) * rr);
+    exponent[j] = u;
+  }
+  AlphaEnclosure out;
+  double magnitude = 0.0, terms_error = 0.0;
+  for (std::size_t j = 0; j < n; ++j) {
+    out.value += term[j];
+    magnitude += size[j];
+    terms_error += error[j];
+    // NaN fails this test too.
+    if (!(exponent[j] <= kMaxPotentialExponent)) out.valid = false;
+  }
+  out.magnitude = magnitude;
+  out.error = terms_error + 2.0 * static_cast<double>(n + 1) * kUnitRoundoff * magnitude;
+  return out;
+}
+
+}  // namespace flocksim
