@@ -598,11 +598,10 @@ TEST(AlphaEnclosure, ContainsTheExactSumAndIsTightEnoughToDecide) {
       xs.push_back(rng.uniform(-scale, scale));
       ys.push_back(rng.uniform(-scale, scale));
     }
-    std::vector<double> scratch(4 * enclosure_padding(xs.size()));
     const std::size_t count = xs.size();
     xs.resize(enclosure_padding(count), 1e300);  // the padding is read, never summed
     ys.resize(enclosure_padding(count), 1e300);
-    const AlphaEnclosure got = enclose_alpha(xs.data(), ys.data(), count, 0.0, 0.0, d_r, scratch.data());
+    const AlphaEnclosure got = enclose_alpha(xs.data(), ys.data(), count, 0.0, 0.0, d_r);
     double exact = 0.0;
     bool in_range = true;
     for (int j = 0; j < n; ++j) {

@@ -17,6 +17,7 @@ constexpr double kLn2Hi = 6.93147180369123816490e-01;
 constexpr double kLn2Lo = 1.90821492927058770002e-10;
 // Adding 1.5·2^52 rounds to an integer and leaves it in the low bits of the sum.
 constexpr double kShift = 0x1.8p52;
+constexpr std::uint64_t kMantissa = 0x000FFFFFFFFFFFFFull;
 // √½'s bits less 1022's exponent field, and that field.
 constexpr std::uint64_t kExponent1022 = 1022ull << 52;
 constexpr std::uint64_t kSqrtHalfBelowOne = 0x3FE6A09E667F3BCDull - kExponent1022;
@@ -94,42 +95,63 @@ double log_polynomial(double r) { return log_poly(r); }
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 __attribute__((target_clones("arch=x86-64-v3", "default")))
 #endif
-AlphaEnclosure enclose_alpha(const double* __restrict xs, const double* __restrict ys, std::size_t n, double x,
-                             double y, double d_r, double* __restrict scratch) {
-  // The loop the compiler vectorises (no call, no branch but selects) runs over
-  // whole vectors: the padding's terms are computed and never summed.
-  const std::size_t padded = enclosure_padding(n);
-  double* __restrict term = scratch;
-  double* __restrict size = scratch + padded;
-  double* __restrict exponent = scratch + 2 * padded;
-  double* __restrict error = scratch + 3 * padded;
-  for (std::size_t j = 0; j < padded; ++j) {
-    const double dx = x - xs[j];
-    const double dy = y - ys[j];
-    const double r = std::sqrt(dx * dx + dy * dy);
-    const double low = r < kMinPotentialDistance ? kMinPotentialDistance : r;
-    const double rr = low > kMaxPotentialDistance ? kMaxPotentialDistance : low;
-    const double ratio = d_r / rr;
-    const double s = rr - d_r;
-    const double u = s * s;
-    const double lg = 2.0 * log_poly(rr);
-    const double ex = exp_poly(u > kMaxPotentialExponent ? kMaxPotentialExponent : u);
-    term[j] = ratio * ratio + lg + ex;
-    size[j] = ratio * ratio + std::abs(lg) + ex;
-    error[j] = kTermError * size[j] + kCondition * ex * (u + std::abs(s) * rr);
-    exponent[j] = u;
-  }
+AlphaEnclosure enclose_alpha(const double* xs, const double* ys, std::size_t n, double x, double y, double d_r) {
   AlphaEnclosure out;
-  double magnitude = 0.0, terms_error = 0.0;
-  for (std::size_t j = 0; j < n; ++j) {
-    out.value += term[j];
-    magnitude += size[j];
-    terms_error += error[j];
-    // NaN fails this test too.
-    if (!(exponent[j] <= kMaxPotentialExponent)) out.valid = false;
+  double magnitude = 0.0, terms_error = 0.0, product = 1.0, powers = 0.0;
+  // Chunks of kChunk neighbours: the first loop, which the compiler vectorises (no
+  // call, no branch but selects, only local arrays written), runs over whole
+  // vectors, the padding's terms computed and never summed. Σ ln r_j² is taken as
+  // ln Π r_j², one logarithm per call: each r_j² gives its mantissa to a product
+  // and its exponent to a sum.
+  constexpr std::size_t kChunk = 64;
+  double term[kChunk], size[kChunk], exponent[kChunk], error[kChunk], mantissa[kChunk], power[kChunk];
+  for (std::size_t first = 0; first < n; first += kChunk) {
+    const std::size_t count = std::min(kChunk, n - first);
+    const std::size_t width = enclosure_padding(count);
+    const double* cx = xs + first;
+    const double* cy = ys + first;
+    for (std::size_t j = 0; j < width; ++j) {
+      const double dx = x - cx[j];
+      const double dy = y - cy[j];
+      const double r = std::sqrt(dx * dx + dy * dy);
+      const double low = r < kMinPotentialDistance ? kMinPotentialDistance : r;
+      const double rr = low > kMaxPotentialDistance ? kMaxPotentialDistance : low;
+      const double ratio = d_r / rr;
+      const double s = rr - d_r;
+      const double u = s * s;
+      const double ex = exp_poly(u > kMaxPotentialExponent ? kMaxPotentialExponent : u);
+      // r² = m·2^e, m ∈ [1, 2): |ln r²| < (|e| + 1) ln 2.
+      const std::uint64_t b = bits(rr * rr);
+      const double e = (from_bits((b >> 52) | bits(0x1p52)) - 0x1p52) - 1023.0;
+      mantissa[j] = from_bits((b & kMantissa) | bits(1.0));
+      power[j] = e;
+      term[j] = ratio * ratio + ex;
+      size[j] = ratio * ratio + ex + (std::abs(e) + 1.0) * kLn2Hi * (1.0 + 0x1p-20);
+      error[j] = kTermError * size[j] + kCondition * ex * (u + std::abs(s) * rr);
+      exponent[j] = u;
+    }
+    for (std::size_t j = 0; j < count; ++j) {
+      out.value += term[j];
+      magnitude += size[j];
+      terms_error += error[j];
+      product *= mantissa[j];
+      powers += power[j];
+      // NaN fails this test too.
+      if (!(exponent[j] <= kMaxPotentialExponent)) out.valid = false;
+    }
+    // A product of 64 factors m ∈ [1, 2) stays below 2^64: renormalised once a chunk.
+    const std::uint64_t b = bits(product);
+    powers += static_cast<double>(static_cast<int>(b >> 52) - 1023);
+    product = from_bits((b & kMantissa) | bits(1.0));
   }
+  // Σ_j ln r_j²: powers·ln 2 (exact in kLn2Hi below 2^20 powers) plus ln of the product.
+  const double logs = powers * kLn2Hi + (powers * kLn2Lo + log_poly(product));
+  out.value += logs;
   out.magnitude = magnitude;
-  out.error = terms_error + 2.0 * static_cast<double>(n + 1) * kUnitRoundoff * magnitude;
+  // The product rounds n times (n·2^-53 of it, so as much of its log), the log
+  // polynomial and the three roundings above by 1e-15·(1 + |logs|); the sums as before.
+  out.error = terms_error + 1e-14 * (1.0 + std::abs(logs)) + 2.0 * static_cast<double>(n) * kUnitRoundoff +
+              2.0 * static_cast<double>(n + 2) * kUnitRoundoff * magnitude;
   return out;
 }
 

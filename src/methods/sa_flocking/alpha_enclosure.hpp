@@ -21,15 +21,13 @@ struct AlphaEnclosure {
   bool valid = true;
 };
 
-/// The length enclose_alpha reads of xs and ys: below 16 neighbours n rounded up to
-/// whole vectors of 4 (a short loop would otherwise run as its scalar tail), else n.
-constexpr std::size_t enclosure_padding(std::size_t n) { return n >= 16 ? n : (n + 3) & ~std::size_t{3}; }
+/// The length enclose_alpha reads of xs and ys: n rounded up to whole vectors of 4
+/// (a loop shorter than a vector would otherwise run as its scalar tail).
+constexpr std::size_t enclosure_padding(std::size_t n) { return (n + 3) & ~std::size_t{3}; }
 
 /// eq. (6) at (x, y) (m) over n neighbours at (xs[j], ys[j]) (m), spacing d_r (m, > 0).
-/// xs and ys hold enclosure_padding(n) finite values (the ones past n are read, not summed);
-/// `scratch` has room for 4·enclosure_padding(n) doubles.
-AlphaEnclosure enclose_alpha(const double* xs, const double* ys, std::size_t n, double x, double y, double d_r,
-                             double* scratch);
+/// xs and ys hold enclosure_padding(n) finite values (the ones past n are read, not summed).
+AlphaEnclosure enclose_alpha(const double* xs, const double* ys, std::size_t n, double x, double y, double d_r);
 
 /// e^u for 0 ≤ u ≤ 709, relative error below 1e-15 (the polynomial enclose_alpha uses).
 double exp_polynomial(double u);

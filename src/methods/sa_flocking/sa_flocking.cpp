@@ -138,7 +138,6 @@ class PreparedPotential {
     // enclose_alpha reads whole vectors; the padding is any finite point, never summed.
     nx_.resize(enclosure_padding(n), 0.0);
     ny_.resize(enclosure_padding(n), 0.0);
-    scratch_.resize(4 * enclosure_padding(n));
     bounded_ = d_r_ >= kMinBoundedSpacing && (!c_on_ || (std::isfinite(cx_) && std::isfinite(cy_)));
   }
 
@@ -177,7 +176,7 @@ class PreparedPotential {
   // V_i(x, y).total as an interval (alpha_enclosure.hpp), or exactly where the
   // enclosure does not apply; `beta` is beta_at(x, y). β and the c-agent term are exact.
   Energy enclose(double x, double y, double beta) const {
-    const AlphaEnclosure alpha = enclose_alpha(nx_.data(), ny_.data(), n_, x, y, d_r_, scratch_.data());
+    const AlphaEnclosure alpha = enclose_alpha(nx_.data(), ny_.data(), n_, x, y, d_r_);
     if (!alpha.valid) return Energy::exactly(at(x, y).total);
     double total = alpha.value + beta;
     double magnitude = alpha.magnitude + std::abs(beta);
@@ -217,7 +216,6 @@ class PreparedPotential {
   bool c_on_ = false;
   double cx_ = 0.0, cy_ = 0.0;  // c-agent, m
   bool bounded_ = false;         // V_β is a lower bound of V_i
-  mutable std::vector<double> scratch_;  // enclose_alpha's per-neighbour arrays
 };
 
 // A point of the search and V_i there: exact once `exact` is set, else within
