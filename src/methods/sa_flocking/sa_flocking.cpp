@@ -331,7 +331,8 @@ AnnealResult anneal_detailed(const Eigen::Vector2d& start, const PotentialInputs
       // Energies are finite by construction; should one ever not be, a NaN is
       // never taken and two infinities are compared, never subtracted.
       const Energy& e = candidate.energy;
-      if (e.exact && (std::isnan(e.value) || (std::isinf(e.value) && current.energy.exact && e.value == current.energy.value))) {
+      const bool same_infinity = std::isinf(e.value) && current.energy.exact && e.value == current.energy.value;
+      if (e.exact && (std::isnan(e.value) || same_infinity)) {
         ++out.rejected;
         continue;
       }
