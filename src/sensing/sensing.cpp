@@ -1,6 +1,7 @@
 #include "flocksim/sensing.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -302,6 +303,34 @@ RingTarget ring_target(const Vec3& origin, const Vec3& centre, double radius, in
   return {fx, fy, c, lower, id, order};
 }
 
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+// Directions around the ring in bins: a ray tests only the bodies its bin lists.
+constexpr int kRingBins = 128;
+constexpr double kRingBinWidth = kTwoPi / kRingBins;
+
+// The bin of a direction `angle` (rad, any turn).
+int ring_bin(double angle) {
+  const double a = angle - kTwoPi * std::floor(angle / kTwoPi);
+  return std::clamp(static_cast<int>(a / kRingBinWidth), 0, kRingBins - 1);
+}
+
+// The bins a ray may enter body `b` from: those within its angular half-width
+// asin(r/‖f‖) of its centre's direction, plus 1e-6 rad (far above the rounding of
+// the angles and of enter_disc's tangency test); every bin from inside it.
+// Outside them enter_disc is infinite (the ray passes by or points away).
+void ring_bins_of(const RingTarget& b, double radius, int& first, int& last) {
+  const double dist = std::sqrt(b.fx * b.fx + b.fy * b.fy);
+  if (b.c <= 0.0 || !(dist > radius * 1.000001)) {
+    first = 0, last = kRingBins - 1;
+    return;
+  }
+  const double half = std::asin(radius / dist) + 1e-6;
+  const double centre = std::atan2(-b.fy, -b.fx);
+  first = static_cast<int>(std::floor((centre - half) / kRingBinWidth));
+  last = static_cast<int>(std::floor((centre + half) / kRingBinWidth));
+  if (last - first >= kRingBins - 1) first = 0, last = kRingBins - 1;
+}
+
 void sense_ring(const Vec3& position, double heading_rad, const SonarRing& ring, const World& world,
                 const SonarRobotTargets* robots, std::vector<Vec3>& out, std::vector<Vec3>* normals) {
   out.clear();
@@ -333,6 +362,26 @@ void sense_ring(const Vec3& position, double heading_rad, const SonarRing& ring,
   std::sort(targets.begin(), targets.end(), [](const RingTarget& a, const RingTarget& b) {
     return a.lower_bound < b.lower_bound || (a.lower_bound == b.lower_bound && a.order < b.order);
   });
+  // Each bin's bodies, in the sorted order (compressed rows: bin k's are
+  // binned[start[k] .. start[k + 1])).
+  thread_local std::vector<int> span_first, span_last, binned;
+  std::array<int, kRingBins + 1> start{};
+  span_first.resize(targets.size());
+  span_last.resize(targets.size());
+  for (std::size_t q = 0; q < targets.size(); ++q) {
+    ring_bins_of(targets[q], (*robots->radii)[static_cast<std::size_t>(targets[q].id)], span_first[q], span_last[q]);
+    for (int k = span_first[q]; k <= span_last[q]; ++k) ++start[static_cast<std::size_t>((k % kRingBins + kRingBins) % kRingBins) + 1];
+  }
+  for (int k = 0; k < kRingBins; ++k) start[k + 1] += start[k];
+  binned.resize(static_cast<std::size_t>(start[kRingBins]));
+  {
+    std::array<int, kRingBins> fill{};
+    for (std::size_t q = 0; q < targets.size(); ++q)
+      for (int k = span_first[q]; k <= span_last[q]; ++k) {
+        const int bin = (k % kRingBins + kRingBins) % kRingBins;
+        binned[static_cast<std::size_t>(start[bin] + fill[bin]++)] = static_cast<int>(q);
+      }
+  }
   const int rays = ring.rays_per_sonar;
   for (const double bearing : ring.bearings_rad) {
     double nearest = kInfinity;
@@ -351,7 +400,9 @@ void sense_ring(const Vec3& position, double heading_rad, const SonarRing& ring,
       // grid's order (as a scan of every body in that order would choose).
       int robot = -1;
       std::size_t robot_order = 0;
-      for (const RingTarget& b : targets) {
+      const int bin = ring_bin(angle);
+      for (int q = start[bin]; q < start[bin + 1]; ++q) {
+        const RingTarget& b = targets[static_cast<std::size_t>(binned[static_cast<std::size_t>(q)])];
         if (b.lower_bound > t) break;
         const double tj = enter_disc(b.fx, b.fy, b.c, dir);
         if (tj < t || (tj == t && robot >= 0 && b.order < robot_order)) {
