@@ -308,6 +308,9 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr int kRingBins = 128;
 constexpr double kRingBinWidth = kTwoPi / kRingBins;
 
+// A bin index of any turn, in [0, kRingBins).
+int wrap_bin(int k) { return (k % kRingBins + kRingBins) % kRingBins; }
+
 // The bin of a direction `angle` (rad, any turn).
 int ring_bin(double angle) {
   const double a = angle - kTwoPi * std::floor(angle / kTwoPi);
@@ -346,13 +349,13 @@ void sense_ring(const Vec3& position, double heading_rad, const SonarRing& ring,
     robots->grid->query(position, ring.max_range + robots->max_radius + 1e-9, near);
     std::erase(near, robots->self);
   }
-  // The bodies a ray could hit, relative to the ring, nearest lower bound first: a
-  // ray's search stops at the first body that cannot come closer than its hit so far.
   // A robot's body as the ring sees it: its nearest image in a periodic world.
   auto robot_centre = [&](int j) -> Vec3 {
     const Vec3& c = (*robots->positions)[static_cast<std::size_t>(j)];
     return world.periodic() ? Vec3(position + world.offset(position, c)) : c;
   };
+  // The bodies a ray could hit, relative to the ring, nearest lower bound first: a
+  // ray's search stops at the first body that cannot come closer than its hit so far.
   thread_local std::vector<RingTarget> targets;
   targets.clear();
   for (std::size_t q = 0; q < near.size(); ++q) {
@@ -370,7 +373,7 @@ void sense_ring(const Vec3& position, double heading_rad, const SonarRing& ring,
   span_last.resize(targets.size());
   for (std::size_t q = 0; q < targets.size(); ++q) {
     ring_bins_of(targets[q], (*robots->radii)[static_cast<std::size_t>(targets[q].id)], span_first[q], span_last[q]);
-    for (int k = span_first[q]; k <= span_last[q]; ++k) ++start[static_cast<std::size_t>((k % kRingBins + kRingBins) % kRingBins) + 1];
+    for (int k = span_first[q]; k <= span_last[q]; ++k) ++start[static_cast<std::size_t>(wrap_bin(k)) + 1];
   }
   for (int k = 0; k < kRingBins; ++k) start[k + 1] += start[k];
   binned.resize(static_cast<std::size_t>(start[kRingBins]));
@@ -378,7 +381,7 @@ void sense_ring(const Vec3& position, double heading_rad, const SonarRing& ring,
     std::array<int, kRingBins> fill{};
     for (std::size_t q = 0; q < targets.size(); ++q)
       for (int k = span_first[q]; k <= span_last[q]; ++k) {
-        const int bin = (k % kRingBins + kRingBins) % kRingBins;
+        const int bin = wrap_bin(k);
         binned[static_cast<std::size_t>(start[bin] + fill[bin]++)] = static_cast<int>(q);
       }
   }
