@@ -290,6 +290,8 @@ inline double enter_disc(double fx, double fy, double c, const Vec3& dir) {
 // A robot body as one ring sees it.
 struct RingTarget {
   double fx, fy, c;     // enter_disc's
+  double distance;      // ‖f‖, m
+  double radius;        // m
   double lower_bound;   // no ray enters it nearer than this, m
   int id;               // robot id
   std::size_t order;    // its place in the grid's answer
@@ -298,9 +300,10 @@ struct RingTarget {
 RingTarget ring_target(const Vec3& origin, const Vec3& centre, double radius, int id, std::size_t order) {
   const double fx = origin.x() - centre.x(), fy = origin.y() - centre.y();
   const double c = fx * fx + fy * fy - radius * radius;
+  const double distance = std::sqrt(fx * fx + fy * fy);
   // ‖f‖ − radius, less a margin far above the rounding of enter_disc's value.
-  const double lower = (std::sqrt(fx * fx + fy * fy) - radius) * (1.0 - 1e-12) - 1e-12;
-  return {fx, fy, c, lower, id, order};
+  const double lower = (distance - radius) * (1.0 - 1e-12) - 1e-12;
+  return {fx, fy, c, distance, radius, lower, id, order};
 }
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
@@ -321,13 +324,12 @@ int ring_bin(double angle) {
 // asin(r/‖f‖) of its centre's direction, plus 1e-6 rad (far above the rounding of
 // the angles and of enter_disc's tangency test); every bin from inside it.
 // Outside them enter_disc is infinite (the ray passes by or points away).
-void ring_bins_of(const RingTarget& b, double radius, int& first, int& last) {
-  const double dist = std::sqrt(b.fx * b.fx + b.fy * b.fy);
-  if (b.c <= 0.0 || !(dist > radius * 1.000001)) {
+void ring_bins_of(const RingTarget& b, int& first, int& last) {
+  if (b.c <= 0.0 || !(b.distance > b.radius * 1.000001)) {
     first = 0, last = kRingBins - 1;
     return;
   }
-  const double half = std::asin(radius / dist) + 1e-6;
+  const double half = std::asin(b.radius / b.distance) + 1e-6;
   const double centre = std::atan2(-b.fy, -b.fx);
   first = static_cast<int>(std::floor((centre - half) / kRingBinWidth));
   last = static_cast<int>(std::floor((centre + half) / kRingBinWidth));
@@ -372,7 +374,7 @@ void sense_ring(const Vec3& position, double heading_rad, const SonarRing& ring,
   span_first.resize(targets.size());
   span_last.resize(targets.size());
   for (std::size_t q = 0; q < targets.size(); ++q) {
-    ring_bins_of(targets[q], (*robots->radii)[static_cast<std::size_t>(targets[q].id)], span_first[q], span_last[q]);
+    ring_bins_of(targets[q], span_first[q], span_last[q]);
     for (int k = span_first[q]; k <= span_last[q]; ++k) ++start[static_cast<std::size_t>(wrap_bin(k)) + 1];
   }
   for (int k = 0; k < kRingBins; ++k) start[k + 1] += start[k];

@@ -24,6 +24,11 @@ constexpr std::uint64_t kSqrtHalfBelowOne = 0x3FE6A09E667F3BCDull - kExponent102
 
 [[gnu::always_inline]] inline std::uint64_t bits(double v) { return std::bit_cast<std::uint64_t>(v); }
 [[gnu::always_inline]] inline double from_bits(std::uint64_t b) { return std::bit_cast<double>(b); }
+// A positive normal v's bits b as m·2^e, m ∈ [1, 2): e (exact, as a double) and m.
+[[gnu::always_inline]] inline double exponent_of(std::uint64_t b) {
+  return (from_bits((b >> 52) | bits(0x1p52)) - 0x1p52) - 1023.0;
+}
+[[gnu::always_inline]] inline double mantissa_of(std::uint64_t b) { return from_bits((b & kMantissa) | bits(1.0)); }
 
 // Taylor coefficients 1/k!, k = 2..13.
 constexpr double kF2 = 1.0 / 2.0, kF3 = 1.0 / 6.0, kF4 = 1.0 / 24.0, kF5 = 1.0 / 120.0, kF6 = 1.0 / 720.0,
@@ -122,8 +127,8 @@ AlphaEnclosure enclose_alpha(const double* xs, const double* ys, std::size_t n, 
       const double ex = exp_poly(u > kMaxPotentialExponent ? kMaxPotentialExponent : u);
       // r² = m·2^e, m ∈ [1, 2): |ln r²| < (|e| + 1) ln 2.
       const std::uint64_t b = bits(rr * rr);
-      const double e = (from_bits((b >> 52) | bits(0x1p52)) - 0x1p52) - 1023.0;
-      mantissa[j] = from_bits((b & kMantissa) | bits(1.0));
+      const double e = exponent_of(b);
+      mantissa[j] = mantissa_of(b);
       power[j] = e;
       term[j] = ratio * ratio + ex;
       size[j] = ratio * ratio + ex + (std::abs(e) + 1.0) * kLn2Hi * (1.0 + 0x1p-20);
@@ -140,9 +145,8 @@ AlphaEnclosure enclose_alpha(const double* xs, const double* ys, std::size_t n, 
       if (!(exponent[j] <= kMaxPotentialExponent)) out.valid = false;
     }
     // A product of 64 factors m ∈ [1, 2) stays below 2^64: renormalised once a chunk.
-    const std::uint64_t b = bits(product);
-    powers += static_cast<double>(static_cast<int>(b >> 52) - 1023);
-    product = from_bits((b & kMantissa) | bits(1.0));
+    powers += exponent_of(bits(product));
+    product = mantissa_of(bits(product));
   }
   // Σ_j ln r_j²: powers·ln 2 (exact in kLn2Hi below 2^20 powers) plus ln of the product.
   const double logs = powers * kLn2Hi + (powers * kLn2Lo + log_poly(product));

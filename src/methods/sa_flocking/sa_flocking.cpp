@@ -252,9 +252,10 @@ class Comparisons {
       // libm's exp is within 0.52 ulp: the 1e-14 margins cover it at both ends.
       if (x_high < kNegligibleExponent && u >= kNegligibleUniform) return false;
       if (std::exp(x_high) * (1.0 + 1e-14) < u) return false;
-      if ((x_low >= kNegligibleExponent || u < kNegligibleUniform) && std::exp(x_low) > u * (1.0 + 1e-14) &&
-          std::exp(x_low) > 1e-300)
-        return true;
+      if (x_low >= kNegligibleExponent || u < kNegligibleUniform) {
+        const double surely = std::exp(x_low);
+        if (surely > u * (1.0 + 1e-14) && surely > 1e-300) return true;
+      }
     }
     return metropolis_accepts(-(exact(c) - exact(k)) / temperature, u);
   }
