@@ -4,10 +4,13 @@
 // compare worlds (0.5 m bodies). Deterministic, so the counts are exact.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <numbers>
 #include <string>
 
 #include "flocksim/batch.hpp"
 #include "flocksim/scenario.hpp"
+#include "flocksim/simulation.hpp"
 #include "test_helpers.hpp"
 
 namespace flocksim {
@@ -61,41 +64,141 @@ TEST(MethodBSeparationClaims, WithoutItTheFollowersTouch) {
   EXPECT_GT(off.contact_runs, 0);
 }
 
-// The default separation (parent_hold 8 m, max_change 1.25 m/s, floor 3 m,
-// docs/method-b.md §11) keeps open migration's time to goal within issue 21's
-// 10 % of flocksim mode without it. Same seeds: 162.12 s against 152.56 s
-// (+6.3 %); the same runs with parent_hold 0 take 184.0 s (+20.6 %), so the
-// bound can fail. (Before leader_from_heartbeats: 163.6, 153.0 and 183.24 s.)
+// The default separation (docs/method-b.md §11) keeps open migration's time
+// to goal within issue 21's 10 % of flocksim mode without it. Same seeds:
+// 157.32 s against 152.56 s (+3.1 %). The pull toward the leader is what
+// holds the formation together: from 8 m instead of 7 m the swarm spreads past
+// η·F_R, gathering follows gathering and the runs take 212.16 s (+39 %), so the
+// bound can fail. The parent hold's share: 166.36 s without it (+9.0 %).
+// (Before the braking prediction, the leader's room, floor 4 m and pull from
+// 7 m: 162.12 s, and 184.0 s without the hold.)
 TEST(MethodBSeparationClaims, OpenMigrationTimeToGoalWithinTenPercent) {
-  double on_time = 0.0, off_time = 0.0, unheld_time = 0.0;
-  const Outcome on = fly("baselines/compare/open_migration", 25, true, {}, &on_time);
-  const Outcome off = fly("baselines/compare/open_migration", 25, false, {}, &off_time);
-  const Outcome unheld =
-      fly("baselines/compare/open_migration", 25, true, {{"leader_flocking.separation.parent_hold", "0"}}, &unheld_time);
+  double on_time = 0.0, off_time = 0.0, spread_time = 0.0, unheld_time = 0.0;
+  const char* world = "baselines/compare/open_migration";
+  const Outcome on = fly(world, 25, true, {}, &on_time);
+  const Outcome off = fly(world, 25, false, {}, &off_time);
+  const Outcome spread = fly(world, 25, true, {{"leader_flocking.separation.leader_radius", "8"}}, &spread_time);
+  const Outcome unheld = fly(world, 25, true, {{"leader_flocking.separation.parent_hold", "0"}}, &unheld_time);
   EXPECT_EQ(on.successes, 25);
   EXPECT_EQ(on.contacts, 0);
   EXPECT_EQ(off.successes, 25);
+  EXPECT_EQ(spread.successes, 25);
   EXPECT_EQ(unheld.successes, 25);
   ASSERT_GT(off_time, 0.0);
-  EXPECT_NEAR(on_time, 162.12, 1e-9);
+  EXPECT_NEAR(on_time, 157.32, 1e-9);
   EXPECT_NEAR(off_time, 152.56, 1e-9);
   EXPECT_LT(on_time, 1.10 * off_time) << on_time << " s against " << off_time << " s";
-  // Without the hold, standing robots back away from their parents and the
-  // gatherings drag on: the bound above is the hold's doing.
-  EXPECT_NEAR(unheld_time, 184.0, 1e-9);
-  EXPECT_GT(unheld_time, 1.10 * off_time) << unheld_time << " s against " << off_time << " s";
+  EXPECT_NEAR(spread_time, 212.16, 1e-9);
+  EXPECT_GT(spread_time, 1.10 * off_time) << spread_time << " s against " << off_time << " s";
+  EXPECT_NEAR(unheld_time, 166.36, 1e-9);
+  EXPECT_GT(unheld_time, on_time);
+}
+
+// The chance that noise N(0, 2σ²I) (two robots' σ per axis) added to a
+// predicted offset of length p leaves the centres closer than c: the
+// noncentral chi distribution of 3 degrees of freedom below c, by the midpoint
+// rule (its density vanishes at 0 and is smooth).
+double contact_chance(double p, double c, double sigma) {
+  const double s = std::sqrt(2.0) * sigma;
+  if (p > c + 7.0 * s) return 0.0;  // beyond, below 10⁻¹⁰
+  constexpr int kNodes = 64;
+  double sum = 0.0;
+  for (int k = 0; k < kNodes; ++k) {
+    const double r = c * (k + 0.5) / kNodes;
+    const double density = p > 1e-9 ? r / (p * s * std::sqrt(2.0 * std::numbers::pi)) *
+                                           (std::exp(-(r - p) * (r - p) / (2 * s * s)) - std::exp(-(r + p) * (r + p) / (2 * s * s)))
+                                     : std::sqrt(2.0 / std::numbers::pi) * r * r / (s * s * s) * std::exp(-r * r / (2 * s * s));
+    sum += density;
+  }
+  return sum * c / kNodes;
+}
+
+struct Exposure {
+  double expected = 0.0;  // Σ over pair-steps of contact_chance of the commanded (noise-free) offset
+  long long contacts = 0;  // contact onsets counted by the engine
+};
+
+// The contact onsets the process noise is expected to cause, from where the
+// commands alone would take each pair in each step: a continuous measure of
+// the separation's margin, so a change of rate shows in a few hundred runs
+// where counting onsets (about one per 1,500 runs before this) needs 10⁴.
+Exposure expose(const std::string& scenario, int runs, std::uint64_t batch_seed,
+                const std::vector<ScenarioOverride>& sets = {}) {
+  const Scenario s = load_scenario_file(test_util::source_path("scenarios/" + scenario + ".yaml"), sets);
+  const double dt = s.model.dt, sigma = s.model.process_noise_sigma;
+  Exposure e;
+  for (int run = 0; run < runs; ++run) {
+    Simulation sim(s.model, batch_run_seed(batch_seed, run));
+    while (!sim.finished()) {
+      const std::vector<Vec3> before = sim.positions();
+      sim.step();
+      const std::vector<Vec3>& v = sim.velocities();
+      for (std::size_t i = 0; i < before.size(); ++i)
+        for (std::size_t j = i + 1; j < before.size(); ++j) {
+          const double p = ((before[i] + dt * v[i]) - (before[j] + dt * v[j])).norm();
+          e.expected += contact_chance(p, s.model.robots[i].body_radius + s.model.robots[j].body_radius, sigma);
+        }
+    }
+    e.contacts += sim.metrics().robot_contacts;
+  }
+  return e;
+}
+
+TEST(MethodBSeparationClaims, ContactChanceIsTheNoncentralChiDistribution) {
+  // At p = 0 the chance is that of a Maxwell variable below c; far away, none.
+  const double s = std::sqrt(2.0) * 0.5;
+  const double maxwell = std::erf(1.0 / (s * std::sqrt(2.0))) -
+                         std::sqrt(2.0 / std::numbers::pi) * (1.0 / s) * std::exp(-1.0 / (2 * s * s));
+  EXPECT_NEAR(contact_chance(0.0, 1.0, 0.5), maxwell, 1e-5);
+  EXPECT_NEAR(contact_chance(1e-6, 1.0, 0.5), maxwell, 1e-5);
+  EXPECT_EQ(contact_chance(20.0, 1.0, 0.5), 0.0);
+  // Monotone in p, and about 10⁻³ at 3 m: a pair held at the old 3 m floor.
+  EXPECT_GT(contact_chance(3.0, 1.0, 0.5), contact_chance(4.0, 1.0, 0.5));
+  EXPECT_GT(contact_chance(3.0, 1.0, 0.5), 1e-4);
+  EXPECT_LT(contact_chance(5.0, 1.0, 0.5), 1e-6);
+}
+
+// Held-out batch seed 7 (the claims above use 21, the docs' table 1): 100
+// runs of each of the six scenarios, 600 in all. The defaults (the braking
+// prediction, the leader's room, floor 4 m, pull from 7 m; docs/method-b.md
+// §11) expect 0.017 onsets in them, about 0.4 per 14,400 runs (measured 0 in
+// 28,800 runs at 24 batch seeds); the previous defaults expect 0.39 (9.3 per
+// 14,400; measured 10).
+TEST(MethodBSeparationClaims, NoiseIsExpectedToCauseAContactInFewerThanOneIn30000Runs) {
+  const char* scenarios[] = {"kim2023/scenario1", "kim2023/scenario2", "kim2023/scenario3",
+                             "kim2023/scenario4", "baselines/compare/kim3d", "baselines/compare/open_migration"};
+  const auto total = [&](const std::vector<ScenarioOverride>& sets) {
+    Exposure sum;
+    for (const char* scenario : scenarios) {
+      const Exposure e = expose(scenario, 100, 7, sets);
+      sum.expected += e.expected;
+      sum.contacts += e.contacts;
+    }
+    return sum;
+  };
+  const Exposure now = total({});
+  EXPECT_EQ(now.contacts, 0);
+  EXPECT_LT(now.expected, 0.02) << "expected onsets in 600 runs";
+  const Exposure before = total({{"leader_flocking.separation.predict_braking", "off"},
+                                 {"leader_flocking.separation.leader_room", "off"},
+                                 {"leader_flocking.separation.floor", "3"},
+                                 {"leader_flocking.separation.leader_radius", "6"}});
+  EXPECT_GT(before.expected, 0.2) << "expected onsets in 600 runs";
 }
 
 // A follower cut off from the tree heads for its estimate of the leader
-// (docs/method-b.md §5 item 5). Open migration's one failure at the default
-// batch seed (run 114): follower 2's estimate, dead-reckoned since it last
-// sensed the leader, was about 15 m off; it arrived there at step 161 out of
-// everyone's F_R and stood until the time limit while the leader waited for
-// it. Re-based on a neighbour's heartbeat naming the leader as parent
-// (`leader_from_heartbeats`), the same run reaches the goal.
+// (docs/method-b.md §5 item 5). Dead-reckoned alone, the estimate drifts with
+// both robots' noise, and a follower can arrive at an empty place out of
+// everyone's F_R and stay there while the leader gathers for it: open
+// migration's one failure over batch seeds 1, 5, 7, 11, 13, 17 and 21 with
+// `leader_from_heartbeats` off (batch seed 7, run 94: robot 7, without a
+// parent, 33 m from the leader at the stall). Re-based on a neighbour's
+// heartbeat naming the leader as parent, the same run reaches the goal.
+// (Before the braking prediction and the leader's room it was run 114 of
+// batch seed 1.)
 TEST(MethodBSeparationClaims, CutOffFollowerRejoinsThroughANeighboursHeartbeat) {
-  const std::uint64_t seed = batch_run_seed(1, 114);
-  ASSERT_EQ(seed, 16920227410506246481ULL);
+  const std::uint64_t seed = batch_run_seed(7, 94);
+  ASSERT_EQ(seed, 15674337383756795460ULL);
   const auto run = [&](const char* value) {
     return run_once(load_scenario_file(test_util::source_path("scenarios/baselines/compare/open_migration.yaml"),
                                        {{"leader_flocking.leader_from_heartbeats", value}}),
@@ -107,7 +210,7 @@ TEST(MethodBSeparationClaims, CutOffFollowerRejoinsThroughANeighboursHeartbeat) 
   EXPECT_EQ(on.robot_contacts, 0);
   const RunSummary off = run("off");
   EXPECT_FALSE(off.success);
-  EXPECT_EQ(off.end_reason, "time_limit");
+  EXPECT_EQ(off.end_reason, "stalled");
 }
 
 }  // namespace

@@ -57,9 +57,9 @@ compare:
   #    leader_flocking.sonar_range=10:20 --set swarm.max_speed=0.1 --set swarm.leader_max_speed=0.1 --set
   #    leader_flocking.follower_range=3 --set leader_flocking.leader_range=4 --set
   #    leader_flocking.sonar_range=10 --budget 80 --runs 10 --holdout 20 --seed 1 (scripts/tune_worlds.sh)
-  # tune: default objective: start 4.92e-06, best 6.17e-06 (trial 32); held out (20 runs): start 5.77e-06, best
-  #    7.51e-06
-  leader_flocking: {leader_flocking.follower_range: 2.04949, leader_flocking.leader_range: 4.19103,
+  # tune: default objective: start 3.76e-06, best 6.24e-06 (trial 75); held out (20 runs): start 5.69e-06, best
+  #    7.29e-06
+  leader_flocking: {leader_flocking.follower_range: 1.63589, leader_flocking.leader_range: 5.87454,
                     leader_flocking.sonar_range: 20, leader_flocking.separation: {distance: 0.6},
                     swarm.max_speed: 0.1, swarm.leader_max_speed: 0.1}
   # The baselines at the AmigoBots' scale (docs/comparison.md): spacing 1 m,

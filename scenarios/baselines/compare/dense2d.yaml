@@ -78,10 +78,10 @@ compare:
   #    leader_flocking.sonar_range=10:20 --set swarm.max_speed=0.1 --set swarm.leader_max_speed=0.1 --set
   #    leader_flocking.follower_range=3 --set leader_flocking.leader_range=4 --set
   #    leader_flocking.sonar_range=10 --budget 80 --runs 10 --holdout 20 --seed 1 (scripts/tune_worlds.sh)
-  # tune: default objective: start 3.82e-06, best 6.01e-06 (trial 22); held out (20 runs): start 5.35e-06, best
-  #    7.54e-06
-  leader_flocking: {leader_flocking.follower_range: 1.6789, leader_flocking.leader_range: 4.8368,
-                    leader_flocking.sonar_range: 19.6871, leader_flocking.separation: {distance: 0.6},
+  # tune: default objective: start 3.05e-06, best 6.91e-06 (trial 63); held out (20 runs): start 5.33e-06, best
+  #    7.31e-06
+  leader_flocking: {leader_flocking.follower_range: 1.61309, leader_flocking.leader_range: 7.0506,
+                    leader_flocking.sonar_range: 16.429, leader_flocking.separation: {distance: 0.6},
                     swarm.max_speed: 0.1, swarm.leader_max_speed: 0.1}
   # The baselines at the AmigoBots' scale (docs/comparison.md): spacing 1 m,
   # 0.1 m/s (twice Cheng & Wang's v_max), distances scaled by 1/7 (Olfati-Saber)

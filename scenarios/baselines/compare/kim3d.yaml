@@ -42,8 +42,8 @@ compare:
   #    leader_flocking.sonar_range=40:80 --set leader_flocking.follower_range=10 --set
   #    leader_flocking.leader_range=20 --set leader_flocking.sonar_range=40 --budget 80 --runs 10 --holdout 20
   #    --seed 1 (scripts/tune_worlds.sh)
-  # tune: default objective: start 0.252, best 0.567 (trial 46); held out (20 runs): start 0.4, best 0.402
-  leader_flocking: {leader_flocking.follower_range: 10.8802, leader_flocking.leader_range: 16,
+  # tune: default objective: start 0.549, best 0.708 (trial 15); held out (20 runs): start 0.408, best 0.54
+  leader_flocking: {leader_flocking.follower_range: 15, leader_flocking.leader_range: 16,
                     leader_flocking.sonar_range: 40}
   # The baselines (docs/comparison.md): the world's speed (3 m/s) and an
   # acceleration limit; each navigates to the goal its own way.

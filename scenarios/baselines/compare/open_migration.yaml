@@ -33,9 +33,8 @@ compare:
   #    leader_flocking.follower_range=6:15 --param leader_flocking.leader_range=16:30 --set
   #    leader_flocking.follower_range=10 --set leader_flocking.leader_range=20 --budget 80 --runs 10 --holdout
   #    20 --seed 1 (scripts/tune_worlds.sh)
-  # tune: default objective: start 0.501, best 0.536 (trial 70); held out (20 runs): start 0.47, best 0.47; the
-  #    start kept (the best is worse held out)
-  leader_flocking: {leader_flocking.follower_range: 10, leader_flocking.leader_range: 20}
+  # tune: default objective: start 0.522, best 0.789 (trial 27); held out (20 runs): start 0.5, best 0.651
+  leader_flocking: {leader_flocking.follower_range: 13.0062, leader_flocking.leader_range: 16}
   # The baselines (docs/comparison.md): the world's speed (3 m/s) and an
   # acceleration limit; each navigates to the goal its own way.
   # tune: flocksim tune scenarios/baselines/compare/open_migration.yaml --method olfati_saber --param

@@ -69,6 +69,24 @@ int stall_steps(const LeaderFlockingParams& p) {
   return static_cast<int>(std::min(kMaxStallSteps, 2LL * std::max(1, p.announce_expiry_steps) + 4));
 }
 
+// Where a sensed robot will be after the step, relative to us: at
+// `relative` now, moving with its own velocity `own` as last tracked (its
+// velocity minus the shared command) plus this step's `shared` command, while
+// we move with `ours`. Braking is free for every robot (separation.max_change
+// limits only the rest), so with `may_brake` its own motion is taken at the
+// point of its braking segment, t·own for t in [0, 1], that brings it nearest
+// to us: a neighbour escaping from us may stop escaping at the very step we
+// stop, and two robots that each relied on the other's escape closed 1–2 m
+// unforeseen (docs/method-b.md §11).
+Vec3 predicted_offset(const Vec3& relative, const Vec3& own, const Vec3& shared, const Vec3& ours, double dt,
+                      bool may_brake) {
+  if (!may_brake) return relative + (own + shared - ours) * dt;
+  const Vec3 base = relative + (shared - ours) * dt, step = own * dt;
+  const double length_sq = step.squaredNorm();
+  if (!(length_sq > 1e-18)) return base + step;
+  return base + std::clamp(-base.dot(step) / length_sq, 0.0, 1.0) * step;
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------
@@ -388,6 +406,7 @@ Decision KimLeader::decide(const Observation& obs) {
   }
 
   if (!gathering_ && obs.position) velocity = guidance_.update(*obs.position, goal_, obs.obstacle_echoes);
+  if (p_.separation && p_.separation_leader_room && !gathering_) velocity = make_room(obs, velocity);
 
   // Velocity matching: broadcast this step's own command (eq. (26)). The
   // followers apply it one step late; in lockstep the leader does too, so a
@@ -401,6 +420,32 @@ Decision KimLeader::decide(const Observation& obs) {
   }
   out.outbox.push_back(broadcast(LeaderCommandMsg{step, velocity, gathering_, epoch_}));
   return out;
+}
+
+Vec3 KimLeader::make_room(const Observation& obs, const Vec3& velocity) const {
+  // A follower within d_s ahead of the leader cannot open the gap when the
+  // shared command already takes its whole speed (S_i = S_N in every shipped
+  // world): its push forward is scaled away and the noise random-walks the
+  // gap (docs/method-b.md §11). The leader lowers the broadcast speed until a
+  // push of the missing distance, (d_s − d)/dt along the follower's bearing,
+  // fits within the follower's S together with it. Everyone applies the
+  // broadcast in the same step, so the followers behind foresee the slowdown.
+  const double speed = velocity.norm();
+  if (!(speed > 1e-9)) return velocity;
+  const Vec3 direction = velocity / speed;
+  const double ds = p_.separation_distance > 0.0 ? p_.separation_distance : 0.5 * p_.follower_range;
+  const double s_max = self_.max_speed;
+  double room = speed;
+  for (const NeighbourReading& n : obs.neighbours) {
+    if (!(n.distance < ds) || !(n.distance > 1e-9)) continue;
+    const double ahead = direction.dot(n.relative_position) / n.distance;  // cos of the bearing off the heading
+    if (ahead <= 0.0) continue;
+    // |room·direction + push·bearing| = S_i, solved for room (≥ 0).
+    const double push = (ds - n.distance) / dt_;
+    const double disc = s_max * s_max - push * push * (1.0 - ahead * ahead);
+    room = std::min(room, disc > 0.0 ? std::max(0.0, std::sqrt(disc) - push * ahead) : 0.0);
+  }
+  return room < speed ? Vec3(room * direction) : velocity;
 }
 
 int KimLeader::gather_timeout() const {
@@ -611,8 +656,8 @@ Vec3 KimFollower::separate(const Observation& obs, const Vec3& task, const Vec3&
   const bool lockstep = mode_ == FollowerMode::Flocking;
   Vec3 correction = Vec3::Zero();
   for (const NeighbourReading& n : obs.neighbours) {
-    const Vec3 velocity = n.velocity - last_shared_ + shared;
-    const Vec3 predicted = n.relative_position + (velocity - task) * dt_;
+    const Vec3 predicted = predicted_offset(n.relative_position, n.velocity - last_shared_, shared, task, dt_,
+                                            p_.separation_predict_braking);
     const double d = predicted.norm();
     if (!(d < ds)) continue;
     Vec3 away = d > 1e-9 ? Vec3(predicted / d) : Vec3(n.distance > 1e-9 ? Vec3(n.relative_position / n.distance) : kUp);
@@ -970,7 +1015,8 @@ Decision KimFollower::decide(const Observation& obs) {
     if (floor > 0.0)
       for (int pass = 0; pass < 3; ++pass)
         for (const NeighbourReading& n : obs.neighbours) {
-          const Vec3 q = n.relative_position + (n.velocity - last_shared_ + shared - v) * dt_;
+          const Vec3 q = predicted_offset(n.relative_position, n.velocity - last_shared_, shared, v, dt_,
+                                          p_.separation_predict_braking);
           const double d = q.norm();
           if (d < floor && d > 1e-9) v -= (floor - d) / dt_ * (q / d);
         }

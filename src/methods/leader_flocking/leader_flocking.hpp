@@ -118,6 +118,8 @@ class KimLeader final : public Controller {
   bool in_roster(int i) const;
   /// Gathering steps after which the leader starts over (docs/method-b.md §B.5 rebuild).
   int gather_timeout() const;
+  // The broadcast velocity lowered so that a follower within d_s ahead can open the gap (separation.leader_room).
+  Vec3 make_room(const Observation& obs, const Vec3& velocity) const;
 };
 
 /// A follower u_i: velocity matching (eq. 26) and Algorithms 1–2 by messages.

@@ -56,10 +56,12 @@ struct LeaderFlockingParams {
   bool separation_section = true; ///< the `separation:` sub-map is reported (its keys hold in every mode)
   bool separation = true;         ///< followers keep `separation_distance` from every sensed robot (paper: point agents, off)
   double separation_distance = 0.0;  ///< d_s, m between centres: standoff of an approach and radius of the separation projection; 0 = follower_range/2
-  double separation_leader_radius = 6.0;  ///< a flocking follower farther than this from the sensed leader steers back toward it, m; 0 = never
+  double separation_leader_radius = 7.0;  ///< a flocking follower farther than this from the sensed leader steers back toward it, m; 0 = never
   double separation_max_change = 1.25;  ///< the part of a follower's command that is its own (not the shared leader command) changes by at most this per step beyond braking, m/s; 0 = unlimited
-  double separation_floor = 3.0;  ///< after the rate limit, no sensed robot may be predicted closer than this (capped at d_s), m between centres; 0 = no floor
+  double separation_floor = 4.0;  ///< after the rate limit, no sensed robot may be predicted closer than this (capped at d_s), m between centres; 0 = no floor
   double separation_parent_hold = 8.0;  ///< a building or waiting follower farther than this from its sensed parent makes room without backing away from it, m; 0 = never (docs/method-b.md §11)
+  bool separation_predict_braking = true;  ///< a sensed robot is predicted at the nearest point of its braking segment (it may stop its own motion), not only where its last velocity takes it
+  bool separation_leader_room = true;      ///< the leader lowers its broadcast speed so a follower within d_s ahead can open the gap
   bool leader_lockstep = true;    ///< the leader applies its broadcast command one step late, as the followers do (eq. (26) lag removed)
 
   /// Every key of the `leader_flocking:` section (`mode` is applied before, by apply_leader_flocking_mode).
