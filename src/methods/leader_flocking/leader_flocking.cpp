@@ -78,14 +78,25 @@ int stall_steps(const LeaderFlockingParams& p) {
 // to us: a neighbour escaping from us may stop escaping at the very step we
 // stop, and two robots that each relied on the other's escape closed 1–2 m
 // unforeseen (docs/method-b.md §11).
-Vec3 predicted_offset(const Vec3& relative, const Vec3& own, const Vec3& shared, const Vec3& ours, double dt,
-                      bool may_brake) {
+// Inline: the floor's passes call it per neighbour up to four times a step.
+inline Vec3 predicted_offset(const Vec3& relative, const Vec3& own, const Vec3& shared, const Vec3& ours, double dt,
+                             bool may_brake) {
   if (!may_brake) return relative + (own + shared - ours) * dt;
   const Vec3 base = relative + (shared - ours) * dt, step = own * dt;
   const double length_sq = step.squaredNorm();
   if (!(length_sq > 1e-18)) return base + step;
-  return base + std::clamp(-base.dot(step) / length_sq, 0.0, 1.0) * step;
+  // t = clamp(−base·step / ‖step‖², 0, 1), dividing only inside the segment.
+  const double toward = -base.dot(step);
+  if (!(toward > 0.0)) return base;
+  if (toward >= length_sq) return base + step;
+  return base + (toward / length_sq) * step;
 }
+
+// A squared length from which the length is surely ≥ `limit` (m, ≥ 0): limit²
+// is rounded, so it is raised by 10⁻¹² (far above the rounding), and a length
+// compared only past it gives the same answer as comparing every length,
+// without most square roots.
+inline double surely_beyond_sq(double limit) { return limit * limit * (1.0 + 1e-12); }
 
 }  // namespace
 
@@ -655,9 +666,11 @@ Vec3 KimFollower::separate(const Observation& obs, const Vec3& task, const Vec3&
   const double ds = separation_distance_ + (mode_ == FollowerMode::Flocking ? 0.0 : p_.separation_max_change * dt_);
   const bool lockstep = mode_ == FollowerMode::Flocking;
   Vec3 correction = Vec3::Zero();
+  const double beyond_sq = surely_beyond_sq(ds);
   for (const NeighbourReading& n : obs.neighbours) {
     const Vec3 predicted = predicted_offset(n.relative_position, n.velocity - last_shared_, shared, task, dt_,
                                             p_.separation_predict_braking);
+    if (predicted.squaredNorm() >= beyond_sq) continue;
     const double d = predicted.norm();
     if (!(d < ds)) continue;
     Vec3 away = d > 1e-9 ? Vec3(predicted / d) : Vec3(n.distance > 1e-9 ? Vec3(n.relative_position / n.distance) : kUp);
@@ -1012,11 +1025,13 @@ Decision KimFollower::decide(const Observation& obs) {
     // the floor is near the bodies, where an unforeseen move costs less than
     // a contact (docs/method-b.md §11).
     const double floor = std::min(p_.separation_floor, separation_distance_);
+    const double floor_beyond_sq = surely_beyond_sq(floor);
     if (floor > 0.0)
       for (int pass = 0; pass < 3; ++pass)
         for (const NeighbourReading& n : obs.neighbours) {
           const Vec3 q = predicted_offset(n.relative_position, n.velocity - last_shared_, shared, v, dt_,
                                           p_.separation_predict_braking);
+          if (q.squaredNorm() >= floor_beyond_sq) continue;
           const double d = q.norm();
           if (d < floor && d > 1e-9) v -= (floor - d) / dt_ * (q / d);
         }
