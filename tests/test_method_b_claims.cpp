@@ -152,10 +152,12 @@ TEST(MethodBSeparationClaims, ContactChanceIsTheNoncentralChiDistribution) {
   EXPECT_NEAR(contact_chance(0.0, 1.0, 0.5), maxwell, 1e-5);
   EXPECT_NEAR(contact_chance(1e-6, 1.0, 0.5), maxwell, 1e-5);
   EXPECT_EQ(contact_chance(20.0, 1.0, 0.5), 0.0);
-  // Monotone in p, and about 10⁻³ at 3 m: a pair held at the old 3 m floor.
-  EXPECT_GT(contact_chance(3.0, 1.0, 0.5), contact_chance(4.0, 1.0, 0.5));
-  EXPECT_GT(contact_chance(3.0, 1.0, 0.5), 1e-4);
-  EXPECT_LT(contact_chance(5.0, 1.0, 0.5), 1e-6);
+  // Monotone in p, and 6·10⁻⁴ at 3 m: a pair held at the old 3 m floor (2·10⁻⁶ at 4 m).
+  // (The 2,000-node rule gives 6.1662·10⁻⁴ and 2.3419·10⁻⁶.)
+  EXPECT_NEAR(contact_chance(3.0, 1.0, 0.5), 6.1662e-4, 1e-6);
+  EXPECT_NEAR(contact_chance(4.0, 1.0, 0.5), 2.3419e-6, 1e-8);
+  EXPECT_GT(contact_chance(3.0, 1.0, 0.5), contact_chance(3.5, 1.0, 0.5));
+  EXPECT_LT(contact_chance(5.0, 1.0, 0.5), 1e-8);
 }
 
 // Held-out batch seed 7 (the claims above use 21, the docs' table 1): 100
