@@ -92,12 +92,6 @@ inline Vec3 predicted_offset(const Vec3& relative, const Vec3& own, const Vec3& 
   return base + (toward / length_sq) * step;
 }
 
-// d_s, m: written, or F_R/2 (Method B's resolve writes it; controllers made
-// from unresolved parameters, as in the unit tests, fall back the same way).
-double standoff_distance(const LeaderFlockingParams& p) {
-  return p.separation_distance > 0.0 ? p.separation_distance : 0.5 * p.follower_range;
-}
-
 // A squared length from which the length is surely ≥ `limit` (m, ≥ 0): limit²
 // is rounded, so it is raised by 10⁻¹² (far above the rounding), and a length
 // compared only past it gives the same answer as comparing every length,
@@ -450,7 +444,7 @@ Vec3 KimLeader::make_room(const Observation& obs, const Vec3& velocity) const {
   const double speed = velocity.norm();
   if (!(speed > 1e-9)) return velocity;
   const Vec3 direction = velocity / speed;
-  const double ds = standoff_distance(p_);
+  const double ds = p_.standoff_distance();
   const double s_max = self_.max_speed;
   double room = speed;
   for (const NeighbourReading& n : obs.neighbours) {
@@ -495,7 +489,7 @@ KimFollower::KimFollower(const LeaderFlockingParams& params, const RobotSpec& se
       self_(self),
       leader_id_(leader_id),
       dt_(dt),
-      separation_distance_(standoff_distance(params)),
+      separation_distance_(params.standoff_distance()),
       meeting_distance_((params.meeting_distance > 0.0 ? params.meeting_distance : self.max_speed * dt) +
                         (params.separation ? separation_distance_ : 0.0)) {}
 

@@ -47,7 +47,7 @@ void resolve(Model& model, const std::vector<std::string>& keys) {
   if (!written(keys, "circling_speed")) p.circling_speed = leader_speed;
   // d_s follows F_R when unwritten, so a file that only shrinks F_R is not
   // told about a key it never wrote (docs/method-b.md §11).
-  if (!(p.separation_distance > 0.0)) p.separation_distance = 0.5 * p.follower_range;
+  p.separation_distance = p.standoff_distance();
   // Bodies that keep apart cannot start inside each other: the cube is then
   // drawn robot by robot clear of the bodies placed, with a gap of 5σ: the
   // swarm needs a few steps to spread to d_s, and pairs that start 2σ apart

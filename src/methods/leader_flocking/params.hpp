@@ -64,6 +64,9 @@ struct LeaderFlockingParams {
   bool separation_leader_room = true;      ///< the leader lowers its broadcast speed so a follower within d_s ahead can open the gap
   bool leader_lockstep = true;    ///< the leader applies its broadcast command one step late, as the followers do (eq. (26) lag removed)
 
+  /// d_s, m: `separation_distance`, or follower_range/2 where it is 0 (unwritten; Method B's resolve writes it).
+  double standoff_distance() const { return separation_distance > 0.0 ? separation_distance : 0.5 * follower_range; }
+
   /// Every key of the `leader_flocking:` section (`mode` is applied before, by apply_leader_flocking_mode).
   void visit(ParamVisitor& v);
 };
