@@ -112,6 +112,7 @@ std::vector<Case> family() {
 struct Rates {
   std::map<Layout, int> reached, stalled, runs;
   int total_reached = 0, total = 0, collisions = 0;
+  long long robot_contacts = 0;  // onsets, 0.5 m bodies
 };
 
 Rates fly(const std::string& mode, int runs_per_case) {
@@ -124,9 +125,11 @@ Rates fly(const std::string& mode, int runs_per_case) {
     out.total_reached += mc.successes;
     out.total += mc.runs;
     out.collisions += mc.runs_with_collision;
+    out.robot_contacts += mc.robot_contacts_total;
     const auto st = mc.end_reasons.find("stalled");
     if (st != mc.end_reasons.end()) out.stalled[c.layout] += st->second;
   }
+  std::printf("  %-7s %lld robot contact onsets\n", mode.c_str(), out.robot_contacts);
   for (Layout l : kLayouts)
     std::printf("  %-7s %-22s %3d/%-3d reached, %3d stalled\n", mode.c_str(), name(l), out.reached[l], out.runs[l],
                 out.stalled[l]);
@@ -148,6 +151,10 @@ TEST(MethodBFamily, FlocksimReachesGoalsAboveBelowAndBesideObstacles) {
     EXPECT_EQ(r.stalled.count(l) ? r.stalled.at(l) : 0, 0) << name(l);
   }
   EXPECT_EQ(r.collisions, 0);
+  // The bodies (0.5 m) kept apart on layouts nobody shipped (docs/method-b.md
+  // §11); paper mode's point agents pass through each other (18,886 onsets in
+  // its 80 runs below).
+  EXPECT_EQ(r.robot_contacts, 0) << "robot-robot contact onsets";
 }
 
 TEST(MethodBFamily, PaperLivelocksInTheVerticalShadowAndSaysStalled) {
@@ -156,6 +163,7 @@ TEST(MethodBFamily, PaperLivelocksInTheVerticalShadowAndSaysStalled) {
   // Kim's rule as printed: r_C reverses across the goal's vertical (docs/method-b.md):
   // 56/80 reached, goal above 11/16 (5 stalled), straight above the start 0/16 (13 stalled).
   EXPECT_EQ(r.total_reached, 56);
+  EXPECT_GT(r.robot_contacts, 0) << "paper mode's agents are points";
   const std::map<Layout, std::pair<int, int>> measured = {  // reached, stalled of 16
       {Layout::GoalAbove, {11, 5}}, {Layout::GoalBelow, {16, 0}}, {Layout::GoalBeside, {14, 2}},
       {Layout::StartAbove, {0, 13}}, {Layout::StartBelow, {15, 1}}};
