@@ -39,6 +39,21 @@ TEST_F(ExtraMethod, IsRegisteredAfterTheBuiltInOnes) {
   EXPECT_THROW(register_method(flocksim_test::straight_line_method()), std::invalid_argument);
 }
 
+// trajectory.csv's columns are taken by name: no method's status column may
+// repeat a column every row has, or another of its own (Vicsek's "heading" did).
+TEST_F(ExtraMethod, StatusColumnsNeverRepeatATrajectoryColumn) {
+  for (const MethodInfo& m : method_registry()) EXPECT_EQ(status_column_clash(m), "") << m.name;
+  MethodInfo clash = flocksim_test::straight_line_method();
+  clash.name = "straight_line_clash";
+  clash.status_columns = {"speed"};
+  EXPECT_THAT(status_column_clash(clash), HasSubstr("'speed' is a trajectory.csv column"));
+  EXPECT_THROW(register_method(clash), std::invalid_argument);
+  clash.status_columns = {"turns", "turns"};
+  EXPECT_THAT(status_column_clash(clash), HasSubstr("'turns' is named twice"));
+  EXPECT_THROW(register_method(clash), std::invalid_argument);
+  EXPECT_EQ(find_method("straight_line_clash"), nullptr);
+}
+
 TEST_F(ExtraMethod, LoadsItsSectionFromYaml) {
   const Scenario s = load_scenario_file(kScenario);
   EXPECT_EQ(s.model.controller, "straight_line");

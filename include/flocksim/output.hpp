@@ -51,6 +51,10 @@ class TrajectoryWriter {
   int log_every_;
 };
 
+/// The columns every trajectory.csv row starts with; the method's status
+/// columns (MethodInfo::status_columns, none of these names) follow.
+const std::vector<std::string>& trajectory_csv_columns();
+
 /// trajectory.csv: one row per robot per logged step, to `path.partial`, renamed to `path` by commit();
 /// the metrics rows, if any, likewise to metrics.csv in the same directory (docs/metrics.md#in-runs).
 class CsvTrajectoryWriter final : public TrajectoryWriter {

@@ -107,8 +107,12 @@ struct MethodInfo {
 const std::vector<MethodInfo>& method_registry();
 /// The method called `name`, or nullptr.
 const MethodInfo* find_method(std::string_view name);
-/// Adds a method (e.g. one defined by a test or a plug-in) after the built-in ones; throws on a duplicate name.
+/// Adds a method (e.g. one defined by a test or a plug-in) after the built-in ones; throws
+/// on a duplicate name or a status_columns clash (status_column_clash).
 void register_method(MethodInfo info);
+/// Why `info`'s status columns cannot head trajectory.csv columns: one named twice, or
+/// like a column every row has (trajectory_csv_columns); empty when they can.
+std::string status_column_clash(const MethodInfo& info);
 /// The registered method of `model` (throws std::invalid_argument naming it if unknown).
 const MethodInfo& method_of(const Model& model);
 

@@ -283,10 +283,17 @@ void CsvTrajectoryWriter::write_metrics(const Simulation& sim, const std::vector
     throw std::runtime_error("error writing " + metrics_partial_);
 }
 
+const std::vector<std::string>& trajectory_csv_columns() {
+  static const std::vector<std::string> columns = {"step", "time", "robot", "leader", "x",     "y",        "z",
+                                                   "heading", "vx", "vy", "vz", "speed", "clearance"};
+  return columns;
+}
+
 void CsvTrajectoryWriter::write_step(const Simulation& sim) {
   std::size_t used = 0;  // rows_ keeps its size between steps: the bytes written are rows_[0, used)
   if (!header_written_) {
-    std::string header = "step,time,robot,leader,x,y,z,heading,vx,vy,vz,speed,clearance";
+    std::string header;
+    for (const std::string& c : trajectory_csv_columns()) header += (header.empty() ? "" : ",") + c;
     for (const auto& c : sim.status_columns()) header += "," + c;
     header += '\n';
     if (rows_.size() < header.size()) rows_.resize(header.size());

@@ -1,7 +1,10 @@
 #include "flocksim/registry.hpp"
 
+#include <algorithm>
 #include <mutex>
 #include <stdexcept>
+
+#include "flocksim/output.hpp"
 
 namespace flocksim {
 
@@ -30,6 +33,21 @@ std::vector<MethodInfo>& registry() {
 
 const std::vector<MethodInfo>& method_registry() { return registry(); }
 
+std::string status_column_clash(const MethodInfo& info) {
+  // A reader of trajectory.csv takes columns by name: a second "heading" would
+  // be renamed (pandas) or overwrite the first (csv.DictReader).
+  const std::vector<std::string>& fixed = trajectory_csv_columns();
+  const std::vector<std::string>& status = info.status_columns;
+  for (std::size_t k = 0; k < status.size(); ++k) {
+    if (std::find(fixed.begin(), fixed.end(), status[k]) != fixed.end())
+      return "status column '" + status[k] + "' is a trajectory.csv column of every method";
+    if (std::find(status.begin(), status.begin() + static_cast<std::ptrdiff_t>(k), status[k]) !=
+        status.begin() + static_cast<std::ptrdiff_t>(k))
+      return "status column '" + status[k] + "' is named twice";
+  }
+  return {};
+}
+
 const MethodInfo* find_method(std::string_view name) {
   for (const auto& info : registry())
     if (info.name == name) return &info;
@@ -41,6 +59,8 @@ void register_method(MethodInfo info) {
   if (find_method(info.name)) throw std::invalid_argument("register_method: '" + info.name + "' is already registered");
   if (!info.create) throw std::invalid_argument("register_method: '" + info.name + "' has no controller factory");
   if (!info.defaults) throw std::invalid_argument("register_method: '" + info.name + "' has no parameter defaults");
+  if (const std::string clash = status_column_clash(info); !clash.empty())
+    throw std::invalid_argument("register_method: '" + info.name + "': " + clash);
   registry().push_back(std::move(info));
 }
 

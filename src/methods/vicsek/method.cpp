@@ -76,7 +76,7 @@ MethodInfo vicsek_method() {
   m.needs.comm_range = 1.0;   // r (paper)
   m.needs.information = "no robot localises or knows a goal; each senses the headings (velocities) of the "
                         "neighbours within r and its own; no messages";
-  m.status_columns = {"neighbours", "heading"};
+  m.status_columns = {"neighbours", "commanded_heading"};
   m.defaults = [](int) { return AnyParams::of(VicsekParams{}); };
   m.resolve = resolve;
   m.create = create;
