@@ -240,9 +240,19 @@ set_target_properties(flocksim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 set_source_files_properties(src/core/data_paths.cpp PROPERTIES COMPILE_DEFINITIONS
   "FLOCKSIM_SCENARIO_DIR=\"${CMAKE_CURRENT_SOURCE_DIR}/scenarios\";FLOCKSIM_INSTALLED_SCENARIO_DIR=\"${FLOCKSIM_REL_SCENARIOS}\"")
 
+# What every build of apps/flocksim/main.cpp links besides the library: the CLI
+# keeps OpenMP serial (main.cpp), since only CHOLMOD, under λ₂, uses it.
+add_library(flocksim_cli_deps INTERFACE)
+target_link_libraries(flocksim_cli_deps INTERFACE flocksim CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+find_package(OpenMP COMPONENTS CXX)
+if(OpenMP_CXX_FOUND)
+  target_link_libraries(flocksim_cli_deps INTERFACE OpenMP::OpenMP_CXX)
+  target_compile_definitions(flocksim_cli_deps INTERFACE FLOCKSIM_SERIAL_OPENMP=1)
+endif()
+
 add_executable(flocksim_cli apps/flocksim/main.cpp)
 set_target_properties(flocksim_cli PROPERTIES OUTPUT_NAME flocksim)
-target_link_libraries(flocksim_cli PRIVATE flocksim CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+target_link_libraries(flocksim_cli PRIVATE flocksim_cli_deps)
 target_compile_definitions(flocksim_cli PRIVATE ${FLOCKSIM_CLI_PATHS})
 target_compile_options(flocksim_cli PRIVATE ${FLOCKSIM_WARNINGS}
   $<$<BOOL:${FLOCKSIM_WARNINGS_AS_ERRORS}>:-Werror>)
@@ -279,8 +289,7 @@ if(FLOCKSIM_WITH_MPI)
   add_executable(flocksim_mpi apps/flocksim/main.cpp src/mpi/mpi_driver.cpp)
   set_target_properties(flocksim_mpi PROPERTIES OUTPUT_NAME flocksim-mpi)
   target_include_directories(flocksim_mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src/mpi)
-  target_link_libraries(flocksim_mpi PRIVATE flocksim MPI::MPI_CXX CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
-    Threads::Threads)
+  target_link_libraries(flocksim_mpi PRIVATE flocksim_cli_deps MPI::MPI_CXX Threads::Threads)
   target_compile_definitions(flocksim_mpi PRIVATE FLOCKSIM_MPI ${FLOCKSIM_CLI_PATHS})
   target_compile_options(flocksim_mpi PRIVATE ${FLOCKSIM_WARNINGS}
     $<$<BOOL:${FLOCKSIM_WARNINGS_AS_ERRORS}>:-Werror>)

@@ -108,7 +108,7 @@ if(TARGET test_extra_method)
     extra_method/runaway.cpp)
   add_executable(flocksim_extra ${PROJECT_SOURCE_DIR}/apps/flocksim/main.cpp extra_method/straight_line.cpp
     extra_method/runaway.cpp extra_method/register.cpp)
-  target_link_libraries(flocksim_extra PRIVATE flocksim CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json)
+  target_link_libraries(flocksim_extra PRIVATE flocksim_cli_deps)
   get_target_property(cli_definitions flocksim_cli COMPILE_DEFINITIONS)
   target_compile_definitions(flocksim_extra PRIVATE ${cli_definitions})
   target_compile_definitions(test_extra_method PRIVATE FLOCKSIM_EXTRA_CLI="$<TARGET_FILE:flocksim_extra>")

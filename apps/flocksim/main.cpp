@@ -1,4 +1,7 @@
 // flocksim command-line interface: run, mc, sweep, tune, compare, plot, view, validate, list.
+#ifdef FLOCKSIM_SERIAL_OPENMP
+#include <omp.h>
+#endif
 #include <fmt/format.h>
 #include <signal.h>
 #include <spawn.h>
@@ -820,6 +823,14 @@ int cmd_docs_tables(const std::vector<std::string>& files) {
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifdef FLOCKSIM_SERIAL_OPENMP
+  // λ₂'s sparse Cholesky (CHOLMOD) asks OpenMP for a team of four at each
+  // supernode, whatever OMP_NUM_THREADS says. Beside the run's own threads
+  // that team only woke and waited (the ARGoS 10⁴ run: 30 k futex calls per
+  // solve, docs/performance.md); serial, λ₂ is bit for bit the same. Not in the
+  // library: a host process (Python) keeps its own OpenMP settings.
+  omp_set_max_active_levels(0);
+#endif
 #ifdef FLOCKSIM_MPI
   // Every rank starts here with the same arguments; only rank 0 reads them,
   // the others compute what it hands out until it is done.
