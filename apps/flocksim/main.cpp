@@ -826,9 +826,10 @@ int main(int argc, char** argv) {
 #ifdef FLOCKSIM_SERIAL_OPENMP
   // λ₂'s sparse Cholesky (CHOLMOD) asks OpenMP for a team of four at each
   // supernode, whatever OMP_NUM_THREADS says. Beside the run's own threads
-  // that team only woke and waited (the ARGoS 10⁴ run: 30 k futex calls per
-  // solve, docs/performance.md); serial, λ₂ is bit for bit the same. Not in the
-  // library: a host process (Python) keeps its own OpenMP settings.
+  // that team only woke and waited (the ARGoS 10⁴ workload: 31 k futex calls
+  // in a 30-step run's two solves, docs/performance.md); serial, λ₂ is bit for
+  // bit the same. Not in the library: a host process (Python) keeps its own
+  // OpenMP settings.
   omp_set_max_active_levels(0);
 #endif
 #ifdef FLOCKSIM_MPI

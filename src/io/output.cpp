@@ -284,8 +284,8 @@ void CsvTrajectoryWriter::write_metrics(const Simulation& sim, const std::vector
 }
 
 const std::vector<std::string>& trajectory_csv_columns() {
-  static const std::vector<std::string> columns = {"step", "time", "robot", "leader", "x",     "y",        "z",
-                                                   "heading", "vx", "vy", "vz", "speed", "clearance"};
+  static const std::vector<std::string> columns = {
+      "step", "time", "robot", "leader", "x", "y", "z", "heading", "vx", "vy", "vz", "speed", "clearance"};
   return columns;
 }
 
