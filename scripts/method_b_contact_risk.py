@@ -77,7 +77,7 @@ def expected(binary, runs, seed, sets, work):
                 positions, velocities = h["position"][:], h["velocity"][:]
             with open(os.path.join(run_dir, "summary.json")) as s:
                 onsets += json.load(s)["robot_contacts"]
-            model = model_figures(os.path.join(run_dir, "scenario.yaml"))
+            model = model_figures(os.path.join(run_dir, "model.json"))
             # A step's row holds the velocity applied during it: row k + 1's, from row k's positions.
             commanded = positions[:-1] + model["dt"] * velocities[1:]
             n = commanded.shape[1]
@@ -90,14 +90,14 @@ def expected(binary, runs, seed, sets, work):
     print(f"all: expected {total:.4f} in {runs_all} runs = {total * 14400 / runs_all:.2f} per 14,400 runs")
 
 
-def model_figures(scenario_yaml):
-    """dt, the process noise σ and the body radius of a run's scenario.yaml (as run)."""
-    import yaml
-    with open(scenario_yaml) as s:
-        doc = yaml.safe_load(s)
-    return {"dt": float(doc.get("time", {}).get("dt", 1.0)),
-            "sigma": float(doc.get("swarm", {}).get("process_noise_sigma", 0.5)),
-            "body_radius": float(doc.get("swarm", {}).get("body_radius", 0.5))}
+def model_figures(model_json):
+    """dt, the process noise σ and the body radius of a run, from its model.json (the model as resolved)."""
+    with open(model_json) as m:
+        model = json.load(m)
+    radii = {r["body_radius"] for r in model["robots"]}
+    if len(radii) != 1:
+        sys.exit(f"{model_json}: bodies of different radii; the measure takes one r for every pair")
+    return {"dt": model["dt"], "sigma": model["process_noise_sigma"], "body_radius": radii.pop()}
 
 
 def count(binary, runs, seeds, sets, work):

@@ -3,6 +3,7 @@
 #include "flocksim/trajectory_hdf5.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -292,8 +293,7 @@ const std::vector<std::string>& trajectory_csv_columns() {
 void CsvTrajectoryWriter::write_step(const Simulation& sim) {
   std::size_t used = 0;  // rows_ keeps its size between steps: the bytes written are rows_[0, used)
   if (!header_written_) {
-    std::string header;
-    for (const std::string& c : trajectory_csv_columns()) header += (header.empty() ? "" : ",") + c;
+    std::string header = fmt::format("{}", fmt::join(trajectory_csv_columns(), ","));
     for (const auto& c : sim.status_columns()) header += "," + c;
     header += '\n';
     if (rows_.size() < header.size()) rows_.resize(header.size());

@@ -38,12 +38,10 @@ std::string status_column_clash(const MethodInfo& info) {
   // be renamed (pandas) or overwrite the first (csv.DictReader).
   const std::vector<std::string>& fixed = trajectory_csv_columns();
   const std::vector<std::string>& status = info.status_columns;
-  for (std::size_t k = 0; k < status.size(); ++k) {
-    if (std::find(fixed.begin(), fixed.end(), status[k]) != fixed.end())
-      return "status column '" + status[k] + "' is a trajectory.csv column of every method";
-    if (std::find(status.begin(), status.begin() + static_cast<std::ptrdiff_t>(k), status[k]) !=
-        status.begin() + static_cast<std::ptrdiff_t>(k))
-      return "status column '" + status[k] + "' is named twice";
+  for (const std::string& c : status) {
+    if (std::find(fixed.begin(), fixed.end(), c) != fixed.end())
+      return "status column '" + c + "' is a trajectory.csv column of every method";
+    if (std::count(status.begin(), status.end(), c) > 1) return "status column '" + c + "' is named twice";
   }
   return {};
 }
